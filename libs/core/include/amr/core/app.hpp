@@ -1,0 +1,22 @@
+#pragma once
+// Conventions every amr app follows (MRPT-app style, see docs/apps.md):
+//   --help, --version, --config FILE.ini (CLI11: "[section]" keys map to options), and
+//   exit codes 0 ok, 1 internal failure, 2 bad input, 3 no solution,
+//   with one line "TOOL: error: MESSAGE" on stderr.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace amr::app {
+
+/// Sets --version and the INI --config option on a CLI11 app.
+void setupApp(CLI::App& app);
+
+/// Parses argv with `app`, then runs `body`, mapping exceptions to exit codes. If a RunLog is live
+/// when an exception escapes, it is written with "complete": false and the error.
+int guardedMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+/// Parses "a,b,c" into exactly n numbers; throws BadInput naming `what` otherwise.
+std::vector<double> parseNumbers(const std::string& text, size_t n, const std::string& what);
+
+}  // namespace amr::app

@@ -1,0 +1,77 @@
+#include "amr/core/app.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "amr/core/error.hpp"
+#include "amr/core/run_log.hpp"
+#include "amr/core/version.hpp"
+
+namespace amr::app {
+
+void setupApp(CLI::App& app) {
+  app.set_version_flag("--version", std::string(app.get_name()) + " (amr) " + version());
+  app.set_config("--config", "", "INI configuration file ([section] keys name the options)");
+  app.get_formatter()->column_width(36);
+}
+
+namespace {
+int report(CLI::App& app, const std::string& msg, int code) {
+  std::cerr << app.get_name() << ": error: " << msg << "\n";
+  if (RunLog* log = RunLog::current(); log && !log->finished()) {
+    try {
+      log->fail(msg, code);
+    } catch (...) {
+    }
+  }
+  return code;
+}
+}  // namespace
+
+int guardedMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << app.get_name() << ": error: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  }
+  try {
+    return body();
+  } catch (const BadInput& e) {
+    return report(app, e.what(), kExitBadInput);
+  } catch (const NoSolution& e) {
+    return report(app, e.what(), kExitNoSolution);
+  } catch (const std::bad_alloc&) {
+    return report(app, "out of memory", kExitInternal);
+  } catch (const std::exception& e) {
+    return report(app, e.what(), kExitInternal);
+  }
+}
+
+std::vector<double> parseNumbers(const std::string& text, size_t n, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const double d = std::stod(item, &used);
+      if (item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(d)) throw 0;
+      v.push_back(d);
+    } catch (...) {
+      throw BadInput(what + ": '" + text + "' is not a list of " + std::to_string(n) + " numbers");
+    }
+  }
+  if (v.size() != n)
+    throw BadInput(what + ": expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
+  return v;
+}
+
+}  // namespace amr::app
