@@ -8,6 +8,7 @@
 #include <mrpt/serialization/CArchive.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/error.hpp"
@@ -36,6 +37,9 @@ void toMrpt(const OccupancyGrid& g, mrpt::maps::COccupancyGridMap2D& m) {
   m.setSize(g.origin().x, g.origin().x + g.width() * res, g.origin().y, g.origin().y + g.height() * res, res, 0.5f);
   if (int(m.getSizeX()) != g.width() || int(m.getSizeY()) != g.height())
     throw std::runtime_error("MRPT resized the grid unexpectedly");
+  if (std::abs(m.getXMin() - g.origin().x) > 1e-6 || std::abs(m.getYMin() - g.origin().y) > 1e-6)
+    std::cerr << "amr: warning: MRPT grids put the origin on a multiple of the resolution: origin moved from ("
+              << g.origin().x << ", " << g.origin().y << ") to (" << m.getXMin() << ", " << m.getYMin() << ")\n";
   for (int r = 0; r < g.height(); ++r)
     for (int c = 0; c < g.width(); ++c) {
       const int8_t v = g.at(c, r);

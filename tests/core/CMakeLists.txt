@@ -1,0 +1,1 @@
+amr_add_test(test_core SOURCES test_core.cpp DEPS amr::core)

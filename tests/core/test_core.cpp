@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "amr/core/app.hpp"
+#include "amr/core/atomic_file.hpp"
+#include "amr/core/csv.hpp"
+#include "amr/core/error.hpp"
+#include "amr/core/pose2.hpp"
+#include "amr/core/run_log.hpp"
+#include "amr/core/sha256.hpp"
+#include "amr/core/tum.hpp"
+
+namespace fs = std::filesystem;
+using namespace amr;
+
+namespace {
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("amr_test_core_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+size_t filesIn(const fs::path& d) { return size_t(std::distance(fs::directory_iterator(d), {})); }
+}  // namespace
+
+TEST(Sha256, Fips180Vectors) {
+  EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(Pose2, WrapAngleRange) {
+  EXPECT_DOUBLE_EQ(wrapAngle(kPi), kPi);
+  EXPECT_DOUBLE_EQ(wrapAngle(-kPi), kPi);
+  EXPECT_NEAR(wrapAngle(3 * kPi + 0.1), -kPi + 0.1, 1e-12);
+  EXPECT_NEAR(wrapAngle(-0.25), -0.25, 1e-15);
+}
+
+TEST(Pose2, ComposeInverseBetween) {
+  const Pose2 a{1.0, 2.0, 0.5}, d{0.3, -0.2, 0.1};
+  const Pose2 b = a.compose(d);
+  EXPECT_NEAR(b.x, 1.0 + std::cos(0.5) * 0.3 + std::sin(0.5) * 0.2, 1e-12);
+  EXPECT_NEAR(b.y, 2.0 + std::sin(0.5) * 0.3 - std::cos(0.5) * 0.2, 1e-12);
+  EXPECT_NEAR(b.yaw, 0.6, 1e-12);
+  const Pose2 back = a.between(b);
+  EXPECT_NEAR(back.x, d.x, 1e-12);
+  EXPECT_NEAR(back.y, d.y, 1e-12);
+  EXPECT_NEAR(back.yaw, d.yaw, 1e-12);
+  const Pose2 id = a.compose(a.inverse());
+  EXPECT_NEAR(id.x, 0, 1e-12);
+  EXPECT_NEAR(id.y, 0, 1e-12);
+  EXPECT_NEAR(id.yaw, 0, 1e-12);
+}
+
+TEST(Tum, RoundTripAndBadRow) {
+  const auto d = tempDir("tum");
+  std::vector<StampedPose2> poses{{0.0, {1, 2, 0.3}}, {0.5, {-1.5, 0.25, -3.0}}, {1.0, {0, 0, kPi}}};
+  writeTum(d / "a.tum", poses);
+  const auto back = readTum(d / "a.tum");
+  ASSERT_EQ(back.size(), poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_DOUBLE_EQ(back[i].t, poses[i].t);
+    EXPECT_DOUBLE_EQ(back[i].pose.x, poses[i].pose.x);
+    EXPECT_NEAR(wrapAngle(back[i].pose.yaw - poses[i].pose.yaw), 0.0, 1e-12);
+  }
+  std::ofstream(d / "bad.tum") << "# header\n0 1 2 0 0 0 0 1\n1 1 2 0 0 0 1\n";
+  try {
+    readTum(d / "bad.tum");
+    FAIL() << "expected BadInput";
+  } catch (const BadInput& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.tum:3:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("7 fields"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AtomicFile, NothingLeftBehindWithoutCommit) {
+  const auto d = tempDir("atomic");
+  {
+    AtomicFile f(d / "out.txt");
+    f.stream() << "partial";
+  }
+  EXPECT_EQ(filesIn(d), 0u);
+  writeFileAtomically(d / "out.txt", "whole");
+  EXPECT_EQ(slurp(d / "out.txt"), "whole");
+  EXPECT_EQ(filesIn(d), 1u);
+}
+
+TEST(RunLog, CompleteAndFailed) {
+  const auto d = tempDir("runlog");
+  const char* argv[] = {"tool", "--x", "1"};
+  std::ofstream(d / "input.txt") << "abc";
+  {
+    RunLog log("tool", 3, argv, d / "ok");
+    log.addInput(d / "input.txt");
+    log.metrics()["ate_rmse"] = 0.01;
+    log.finish();
+  }
+  const auto ok = nlohmann::json::parse(slurp(d / "ok" / "run.json"));
+  EXPECT_TRUE(ok["complete"].get<bool>());
+  EXPECT_EQ(ok["exit_status"].get<int>(), 0);
+  EXPECT_EQ(ok["inputs"][0]["sha256"], sha256Hex("abc"));
+  EXPECT_EQ(ok["inputs"][0]["size"].get<int>(), 3);
+  EXPECT_DOUBLE_EQ(ok["metrics"]["ate_rmse"].get<double>(), 0.01);
+  EXPECT_EQ(ok["command_line"].size(), 3u);
+  { RunLog log("tool", 1, argv, d / "aborted"); }
+  const auto bad = nlohmann::json::parse(slurp(d / "aborted" / "run.json"));
+  EXPECT_FALSE(bad["complete"].get<bool>());
+  EXPECT_FALSE(bad["error"].get<std::string>().empty());
+}
+
+TEST(App, GuardedMainExitCodes) {
+  auto run = [](auto body) {
+    CLI::App app{"t", "t"};
+    app::setupApp(app);
+    const char* argv[] = {"t"};
+    return app::guardedMain(app, 1, const_cast<char**>(argv), body);
+  };
+  EXPECT_EQ(run([] { return 0; }), 0);
+  EXPECT_EQ(run([]() -> int { throw BadInput("f: bad"); }), 2);
+  EXPECT_EQ(run([]() -> int { throw NoSolution("none"); }), 3);
+  EXPECT_EQ(run([]() -> int { throw std::runtime_error("bug"); }), 1);
+  CLI::App app{"t", "t"};
+  app::setupApp(app);
+  const char* argv[] = {"t", "--no-such-option"};
+  EXPECT_EQ(app::guardedMain(app, 2, const_cast<char**>(argv), [] { return 0; }), 2);
+}
+
+TEST(App, ParseNumbers) {
+  const auto v = app::parseNumbers("1.5,-2,3e-1", 3, "--init");
+  EXPECT_DOUBLE_EQ(v[2], 0.3);
+  EXPECT_THROW(app::parseNumbers("1,2", 3, "--init"), BadInput);
+  EXPECT_THROW(app::parseNumbers("1,x,3", 3, "--init"), BadInput);
+  EXPECT_THROW(app::parseNumbers("1,nan,3", 3, "--init"), BadInput);
+}
+
+TEST(Csv, HeaderRowsAndShortestNumbers) {
+  const auto d = tempDir("csv");
+  CsvWriter w(d / "steps.csv", {"t", "step_ms"});
+  w.row({0.1, 2.0});
+  w.row({1.0 / 3.0, 1e-9});
+  EXPECT_THROW(w.row({1.0}), std::logic_error);
+  w.commit();
+  EXPECT_EQ(slurp(d / "steps.csv"), "t,step_ms\n0.1,2\n0.3333333333333333,1e-09\n");
+}
