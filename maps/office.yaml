@@ -1,0 +1,8 @@
+# office floor: corridor, six rooms with 1 m doors, furniture
+image: office.png
+mode: trinary
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
