@@ -80,6 +80,7 @@ if(AMR_BUILD_TESTS)
     cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
     add_executable(${name} ${A_SOURCES})
     target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest_main)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/tests/common)
     target_compile_definitions(${name} PRIVATE
       AMR_SOURCE_DIR="${AMR_SHARE_DIR}" AMR_SHARED_DATASETS="${AMR_SHARED_DATASETS}"
       AMR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

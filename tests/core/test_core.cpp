@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "amr_test_util.hpp"
 #include "amr/core/app.hpp"
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/csv.hpp"
@@ -17,16 +18,8 @@ namespace fs = std::filesystem;
 using namespace amr;
 
 namespace {
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("amr_test_core_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using amr::test::slurp;
+fs::path tempDir(const std::string& name) { return amr::test::tempDir("core_" + name); }
 size_t filesIn(const fs::path& d) { return size_t(std::distance(fs::directory_iterator(d), {})); }
 }  // namespace
 

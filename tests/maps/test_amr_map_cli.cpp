@@ -1,34 +1,19 @@
 // amr-map as a user runs it: exit codes, one-line errors, no output left behind on bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "amr_test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string out;
-};
-Result run(const std::string& args) {
-  const std::string cmd = std::string(AMR_BIN_DIR) + "/amr-map " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("amr_test_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using amr::test::AppResult;
+AppResult run(const std::string& args) { return amr::test::runApp("amr-map", args); }
+fs::path tempDir(const std::string& name) { return amr::test::tempDir("cli_" + name); }
 size_t countLines(const std::string& s) { return size_t(std::count(s.begin(), s.end(), '\n')); }
 }  // namespace
 
@@ -36,12 +21,12 @@ TEST(AmrMapCli, HelpVersionInfoJson) {
   EXPECT_EQ(run("--help").code, 0);
   const auto v = run("--version");
   EXPECT_EQ(v.code, 0);
-  EXPECT_NE(v.out.find("0."), std::string::npos);
+  EXPECT_NE(v.output.find("0."), std::string::npos);
   const auto d = tempDir("info");
   { std::ofstream(d / "m.map") << "type octile\nheight 2\nwidth 3\nmap\n.@.\n...\n"; }
   const auto r = run("info " + (d / "m.map").string() + " --json");
-  ASSERT_EQ(r.code, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["width"], 3);
   EXPECT_EQ(j["cells"]["occupied"], 1);
   EXPECT_EQ(j["cells"]["free"], 5);
@@ -58,9 +43,9 @@ TEST(AmrMapCli, BadInputExitTwoOneLineNoOutput) {
   for (const char* in : {"missing.png", "garbage.png", "nores.yaml", "negres.yaml", "noimg.yaml", "short.map", "huge.map"}) {
     const fs::path out = d / "out.gridmap.gz";
     const auto r = run("convert " + (d / in).string() + " " + out.string());
-    EXPECT_EQ(r.code, 2) << in << ": " << r.out;
-    EXPECT_EQ(countLines(r.out), 1u) << in << ": " << r.out;
-    EXPECT_NE(r.out.find(in), std::string::npos) << r.out;
+    EXPECT_EQ(r.code, 2) << in << ": " << r.output;
+    EXPECT_EQ(countLines(r.output), 1u) << in << ": " << r.output;
+    EXPECT_NE(r.output.find(in), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out)) << in;
   }
   // Nothing but the inputs is left in the folder (no temporary files either).

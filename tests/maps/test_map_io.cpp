@@ -3,6 +3,7 @@
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -10,6 +11,7 @@
 #include "amr/core/error.hpp"
 #include "amr/maps/map_io.hpp"
 #include "amr/maps/mrpt_conversion.hpp"
+#include "amr_test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace amr;
@@ -18,12 +20,7 @@ using maps::OccupancyGrid;
 namespace {
 const fs::path kRosMaps = fs::path(AMR_SHARED_DATASETS) / "ros-occupancy-maps";
 
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("amr_test_maps_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path tempDir(const std::string& name) { return amr::test::tempDir("maps_" + name); }
 
 // MRPT cell value p is the probability of being free: 0 occupied, 0.5 unknown, 1 free.
 int mrptState(float pFree) { return pFree < 0.25f ? 1 : (pFree > 0.75f ? 0 : -1); }
@@ -182,19 +179,18 @@ TEST(BadInput, MessagesNameFileAndProblem) {
     }
   };
   expectBad(d / "missing.png", "no such file");
-  std::ofstream(d / "text.png") << "this is not an image";
-  expectBad(d / "text.png", "not a readable image");
-  std::ofstream(d / "nores.yaml") << "image: x.pgm\norigin: [0,0,0]\n";
-  expectBad(d / "nores.yaml", "resolution");
-  std::ofstream(d / "negres.yaml") << "image: x.pgm\nresolution: -0.05\norigin: [0,0,0]\n";
-  expectBad(d / "negres.yaml", "resolution");
-  std::ofstream(d / "noimg.yaml") << "image: nowhere.pgm\nresolution: 0.05\norigin: [0,0,0]\n";
-  expectBad(d / "noimg.yaml", "does not exist");
-  std::ofstream(d / "short.map") << "type octile\nheight 2\nwidth 3\nmap\n...\n..\n";
-  expectBad(d / "short.map", "short.map:6");
-  std::ofstream(d / "huge.map") << "type octile\nheight 900000\nwidth 900000\nmap\n...\n";
-  expectBad(d / "huge.map", "absurd size");
-  std::ofstream(d / "x.txt") << "x";
-  expectBad(d / "x.txt", "unknown map format");
+  // file name, content, what the message must say
+  const std::vector<std::array<std::string, 3>> cases = {
+      {"text.png", "this is not an image", "not a readable image"},
+      {"nores.yaml", "image: x.pgm\norigin: [0,0,0]\n", "resolution"},
+      {"negres.yaml", "image: x.pgm\nresolution: -0.05\norigin: [0,0,0]\n", "resolution"},
+      {"noimg.yaml", "image: nowhere.pgm\nresolution: 0.05\norigin: [0,0,0]\n", "does not exist"},
+      {"short.map", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n", "short.map:6"},
+      {"huge.map", "type octile\nheight 900000\nwidth 900000\nmap\n...\n", "absurd size"},
+      {"x.txt", "x", "unknown map format"}};
+  for (const auto& [name, content, needle] : cases) {
+    std::ofstream(d / name) << content;
+    expectBad(d / name, needle);
+  }
   EXPECT_THROW(OccupancyGrid(100000, 100000, 0.05), BadInput);
 }

@@ -6,17 +6,13 @@
 #include <set>
 
 #include "amr/maps3d/cloud_io.hpp"
+#include "amr_test_util.hpp"
 
 namespace fs = std::filesystem;
 using amr::maps::OccupancyGrid;
 
 namespace {
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("amr_test_maps3d_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path tempDir(const std::string& name) { return amr::test::tempDir("maps3d_" + name); }
 OccupancyGrid sampleGrid() {
   OccupancyGrid g(40, 25, 0.1, {-2.0, 1.0, 0.0}, OccupancyGrid::kFree);
   std::mt19937 rng(3);
