@@ -145,3 +145,21 @@ TEST(Csv, HeaderRowsAndShortestNumbers) {
   w.commit();
   EXPECT_EQ(slurp(d / "steps.csv"), "t,step_ms\n0.1,2\n0.3333333333333333,1e-09\n");
 }
+
+TEST(App, IniConfigSetsOptionsAndRejectsUnknownKeys) {
+  const auto d = tempDir("ini");
+  std::ofstream(d / "good.ini") << "# comment\nradius = 0.3\n";
+  std::ofstream(d / "bad.ini") << "raduis = 0.3\n";
+  auto run = [&](const std::string& ini, double& radius) {
+    CLI::App app{"t", "t"};
+    app::setupApp(app);
+    app.add_option("--radius", radius);
+    const std::string cfg = (d / ini).string();
+    const char* argv[] = {"t", "--config", cfg.c_str()};
+    return app::guardedMain(app, 3, const_cast<char**>(argv), [] { return 0; });
+  };
+  double radius = 0;
+  EXPECT_EQ(run("good.ini", radius), 0);
+  EXPECT_DOUBLE_EQ(radius, 0.3);
+  EXPECT_EQ(run("bad.ini", radius), 2);
+}
