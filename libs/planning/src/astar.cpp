@@ -1,0 +1,104 @@
+// A* on the 8-connected grid (P. Hart, N. Nilsson, B. Raphael, "A Formal Basis for the Heuristic
+// Determination of Minimum Cost Paths", IEEE Trans. SSC 4(2), 1968). Moves cost 1 (orthogonal) and
+// sqrt(2) (diagonal); a diagonal move needs both orthogonal neighbours free (no corner cutting).
+// Octile heuristic h = max(dx,dy) + (sqrt2 - 1) min(dx,dy): admissible and consistent, so the first
+// expansion of the goal is optimal.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <queue>
+
+#include "amr/planning/astar.hpp"
+
+namespace amr::planning {
+
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+}
+
+GridPath astarGrid(const CSpace& cs, int sc, int sr, int gc, int gr, size_t* expanded) {
+  GridPath out;
+  if (!cs.isFree(sc, sr) || !cs.isFree(gc, gr)) return out;
+  const int W = cs.width;
+  const size_t n = cs.freeMask.size();
+  std::vector<double> g(n, INFINITY);
+  std::vector<int32_t> parent(n, -1);
+  std::vector<uint8_t> closed(n, 0);
+  auto h = [&](int c, int r) {
+    const double dx = std::abs(c - gc), dy = std::abs(r - gr);
+    return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
+  };
+  using Item = std::pair<double, int32_t>;  // f, cell
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  const size_t s = cs.idx(sc, sr), t = cs.idx(gc, gr);
+  g[s] = 0;
+  open.push({h(sc, sr), int32_t(s)});
+  static const int dc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
+  static const int dr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
+  size_t nexp = 0;
+  while (!open.empty()) {
+    const auto [f, u] = open.top();
+    open.pop();
+    if (closed[u]) continue;
+    closed[u] = 1;
+    ++nexp;
+    if (size_t(u) == t) break;
+    const int uc = u % W, ur = u / W;
+    for (int k = 0; k < 8; ++k) {
+      const int vc = uc + dc[k], vr = ur + dr[k];
+      if (!cs.isFree(vc, vr)) continue;
+      if (k >= 4 && (!cs.isFree(uc + dc[k], ur) || !cs.isFree(uc, ur + dr[k]))) continue;
+      const size_t v = cs.idx(vc, vr);
+      if (closed[v]) continue;
+      const double ng = g[u] + (k >= 4 ? kSqrt2 : 1.0);
+      if (ng < g[v]) {
+        g[v] = ng;
+        parent[v] = u;
+        open.push({ng + h(vc, vr), int32_t(v)});
+      }
+    }
+  }
+  if (expanded) *expanded = nexp;
+  if (!closed[t]) return out;
+  out.found = true;
+  out.cost = g[t];
+  for (int32_t v = int32_t(t); v != -1; v = parent[v]) out.cells.push_back({v % W, v / W});
+  std::reverse(out.cells.begin(), out.cells.end());
+  return out;
+}
+
+namespace {
+class AStarPlanner : public Planner {
+ public:
+  std::string name() const override { return "astar"; }
+  void setup(const CSpace& cs) override { cs_ = &cs; }
+  Plan solve(const Query& q) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    Plan plan;
+    const int sc = int(std::floor(q.start.x)), sr = int(std::floor(q.start.y));
+    const int gc = int(std::floor(q.goal.x)), gr = int(std::floor(q.goal.y));
+    size_t expanded = 0;
+    GridPath gp = astarGrid(*cs_, sc, sr, gc, gr, &expanded);
+    plan.stats["expanded"] = expanded;
+    if (!gp.found) {
+      plan.reason = "the goal cell is not reachable from the start cell (8-connected, no corner cutting)";
+    } else {
+      plan.found = true;
+      Polyline p{q.start};
+      for (const auto& [c, r] : gp.cells) p.push_back({c + 0.5, r + 0.5});
+      p.push_back(q.goal);
+      plan.waypoints = removeCollinear(p);
+      plan.stats["grid_cost"] = gp.cost;
+    }
+    plan.timeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return plan;
+  }
+
+ private:
+  const CSpace* cs_ = nullptr;
+};
+}  // namespace
+
+std::unique_ptr<Planner> makeAStarPlanner() { return std::make_unique<AStarPlanner>(); }
+
+}  // namespace amr::planning

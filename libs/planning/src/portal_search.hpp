@@ -1,0 +1,28 @@
+#pragma once
+// Shortest path through the midpoints of the common boundaries ("portals") of convex cells: the
+// connectivity graph of a cell decomposition searched with Dijkstra, nodes = portal midpoints, start, goal.
+#include <functional>
+#include <vector>
+
+#include "amr/planning/planner.hpp"
+
+namespace amr::planning::detail {
+
+struct Portal {
+  int cellA = -1, cellB = -1;
+  Point a, b;  ///< endpoints of the common boundary
+  Point mid() const { return {(a.x + b.x) / 2, (a.y + b.y) / 2}; }
+};
+
+struct PortalPath {
+  bool found = false;
+  Polyline points;             ///< start, portal midpoints, goal
+  std::vector<int> cells;      ///< the channel: cells from the start cell to the goal cell
+};
+
+/// `cellPortals[c]` lists the portals of cell c. Segments inside a cell are accepted if `segmentOk`.
+PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<std::vector<int>>& cellPortals,
+                         int startCell, int goalCell, const Point& start, const Point& goal,
+                         const std::function<bool(const Point&, const Point&)>& segmentOk);
+
+}  // namespace amr::planning::detail

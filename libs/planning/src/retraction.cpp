@@ -1,0 +1,507 @@
+// Retraction onto the generalized Voronoi diagram (C. Ó'Dúnlaing, C. Yap, "A retraction method for planning
+// the motion of a disc", J. Algorithms 6(1), 1985; H. Choset, J. Burdick, "Sensor-based exploration: the
+// hierarchical generalized Voronoi graph", IJRR 19(2), 2000).
+// Raster GVD: clearance d from the exact EDT (Felzenszwalb-Huttenlocher); a cell is *medial* when the nearest
+// obstacle points of it and a 4-neighbour are far apart (|f(p)-f(q)| > 2 cells and > 0.75 d: the
+// feature-transform discontinuity / theta-medial axis); the GVD is the distance-ordered homotopic thinning of
+// C_free (J. Pudney, "Distance-ordered homotopic thinning", CVIU 72(3), 1998) anchored at the medial cells:
+// simple cells (Yokoi connectivity number N4 = 1) are deleted in increasing d, so the result is thin, follows
+// the ridges of d and has the topology (components, holes) of C_free under 4-connectivity.
+// Planning: q -> r(q) by steepest ascent of d (8-neighbour moves, no corner cutting) until a GVD cell;
+// Dijkstra over the arcs; the path is q_s -> r(q_s) -> arcs -> r(q_g) -> q_g.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <numeric>
+#include <queue>
+
+#include "amr/maps/distance_transform.hpp"
+#include "amr/planning/retraction.hpp"
+
+namespace amr::planning {
+
+int GvdGraph::components() const {
+  std::vector<int> p(nodes.size());
+  std::iota(p.begin(), p.end(), 0);
+  std::function<int(int)> find = [&](int x) { return p[x] == x ? x : p[x] = find(p[x]); };
+  for (const auto& a : arcs) p[find(a.a)] = find(a.b);
+  int n = 0;
+  for (size_t i = 0; i < p.size(); ++i) n += find(int(i)) == int(i);
+  return n;
+}
+
+namespace {
+
+// Neighbour bit k in the order E, NE, N, NW, W, SW, S, SE.
+const int kDc[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+const int kDr[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+
+// Yokoi's 4-connectivity number: N4 = sum_{k in {0,2,4,6}} x_k - x_k x_{k+1} x_{k+2}.
+struct SimpleLut {
+  uint8_t simple[256];
+  SimpleLut() {
+    for (int m = 0; m < 256; ++m) {
+      auto x = [&](int k) { return (m >> (k & 7)) & 1; };
+      int n4 = 0;
+      for (int k = 0; k < 8; k += 2) n4 += x(k) - x(k) * x(k + 1) * x(k + 2);
+      simple[m] = n4 == 1;
+    }
+  }
+};
+const SimpleLut& lut() {
+  static const SimpleLut l;
+  return l;
+}
+
+}  // namespace
+
+RasterGvd buildRasterGvd(const CSpace& cs) {
+  RasterGvd g;
+  const int W = cs.width, H = cs.height;
+  g.width = W;
+  g.height = H;
+  const size_t n = size_t(W) * H;
+  // EDT of the padded grid so that the map border is an obstacle too.
+  const int PW = W + 2, PH = H + 2;
+  std::vector<uint8_t> seed(size_t(PW) * PH, 1);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) seed[size_t(r + 1) * PW + c + 1] = cs.freeMask[cs.idx(c, r)] ? 0 : 1;
+  maps::DistanceField df = maps::euclideanDistanceTransform(seed, PW, PH, true);
+  g.dist.resize(n);
+  std::vector<int32_t> feat(n);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const size_t pi = size_t(r + 1) * PW + c + 1;
+      g.dist[cs.idx(c, r)] = df.dist[pi];
+      feat[cs.idx(c, r)] = df.nearest[pi];
+    }
+  df = {};
+  const std::vector<uint8_t>& fr = cs.freeMask;
+  // Medial cells: feature-transform discontinuities between 4-neighbours.
+  g.medial.assign(n, 0);
+  auto farApart = [&](size_t p, size_t q) {
+    const int fp = feat[p], fq = feat[q];
+    const int dx = fp % PW - fq % PW, dy = fp / PW - fq / PW;
+    const double d2 = double(dx) * dx + double(dy) * dy;
+    const double dm = std::max(g.dist[p], g.dist[q]);
+    return d2 > 4.0 && d2 > 0.5625 * dm * dm;
+  };
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const size_t p = cs.idx(c, r);
+      if (!fr[p]) continue;
+      if (c + 1 < W && fr[p + 1] && farApart(p, p + 1)) g.medial[g.dist[p] >= g.dist[p + 1] ? p : p + 1] = 1;
+      if (r + 1 < H && fr[p + W] && farApart(p, p + W)) g.medial[g.dist[p] >= g.dist[p + W] ? p : p + W] = 1;
+    }
+  // Distance-ordered homotopic thinning with a monotone bucket queue on integer d^2.
+  std::vector<uint8_t>& fg = g.skeleton;
+  fg = fr;
+  auto key = [&](size_t p) { return int(std::lround(double(g.dist[p]) * g.dist[p])); };
+  int maxKey = 0;
+  for (size_t p = 0; p < n; ++p)
+    if (fr[p]) maxKey = std::max(maxKey, key(p));
+  std::vector<int> keyIndex(size_t(maxKey) + 1, -1);
+  for (size_t p = 0; p < n; ++p)
+    if (fr[p]) keyIndex[key(p)] = 0;
+  int nb = 0;
+  for (auto& k : keyIndex)
+    if (k == 0) k = nb++;
+  std::vector<std::vector<int32_t>> buckets(size_t(std::max(nb, 1)));
+  std::vector<uint8_t> state(n, 0);  // 0 idle, 1 queued
+  auto mask = [&](int c, int r) {
+    int m = 0;
+    for (int k = 0; k < 8; ++k) {
+      const int cc = c + kDc[k], rr = r + kDr[k];
+      if (cc >= 0 && rr >= 0 && cc < W && rr < H && fg[size_t(rr) * W + cc]) m |= 1 << k;
+    }
+    return m;
+  };
+  int cur = 0;
+  auto push = [&](size_t p) {
+    if (state[p] || !fg[p] || g.medial[p]) return;
+    state[p] = 1;
+    buckets[size_t(std::max(keyIndex[key(p)], cur))].push_back(int32_t(p));
+  };
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const size_t p = cs.idx(c, r);
+      if (!fg[p]) continue;
+      if (mask(c, r) != 255) push(p);
+    }
+  const SimpleLut& L = lut();
+  for (cur = 0; cur < nb; ++cur) {
+    for (size_t i = 0; i < buckets[size_t(cur)].size(); ++i) {
+      const int32_t p = buckets[size_t(cur)][i];
+      state[size_t(p)] = 0;
+      const int c = p % W, r = p / W;
+      if (!L.simple[mask(c, r)]) continue;
+      fg[size_t(p)] = 0;
+      for (int k = 0; k < 8; ++k) {
+        const int cc = c + kDc[k], rr = r + kDr[k];
+        if (cc >= 0 && rr >= 0 && cc < W && rr < H) push(size_t(rr) * W + cc);
+      }
+    }
+    std::vector<int32_t>().swap(buckets[size_t(cur)]);
+  }
+  // Graph: nodes = clusters of GVD cells whose 4-degree != 2; arcs = chains of degree-2 cells.
+  auto deg = [&](int c, int r) {
+    int d = 0;
+    for (int k = 0; k < 8; k += 2) {
+      const int cc = c + kDc[k], rr = r + kDr[k];
+      d += cc >= 0 && rr >= 0 && cc < W && rr < H && fg[size_t(rr) * W + cc];
+    }
+    return d;
+  };
+  g.nodeOf.assign(n, -1);
+  g.arcOf.assign(n, -1);
+  g.posInArc.assign(n, -1);
+  std::vector<int32_t> uf;  // union-find over node cells, by temporary index
+  std::vector<int32_t> nodeCells;
+  std::vector<int32_t> tmp(n, -1);
+  std::function<int(int)> find = [&](int x) { return uf[size_t(x)] == x ? x : uf[size_t(x)] = find(uf[size_t(x)]); };
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const size_t p = cs.idx(c, r);
+      if (!fg[p] || deg(c, r) == 2) continue;
+      tmp[p] = int32_t(nodeCells.size());
+      uf.push_back(int32_t(nodeCells.size()));
+      nodeCells.push_back(int32_t(p));
+      if (c > 0 && tmp[p - 1] >= 0) uf[size_t(find(tmp[p - 1]))] = find(tmp[p]);
+      if (r > 0 && tmp[p - W] >= 0) uf[size_t(find(tmp[p - W]))] = find(tmp[p]);
+    }
+  std::vector<int32_t> rootNode(nodeCells.size(), -1);
+  std::vector<double> bestD;
+  for (size_t i = 0; i < nodeCells.size(); ++i) {
+    const int root = find(int(i));
+    if (rootNode[size_t(root)] < 0) {
+      rootNode[size_t(root)] = int32_t(g.graph.nodes.size());
+      g.graph.nodes.push_back({nodeCells[i] % W + 0.5, nodeCells[i] / W + 0.5});
+      bestD.push_back(-1);
+    }
+    const int id = rootNode[size_t(root)];
+    g.nodeOf[size_t(nodeCells[i])] = id;
+    if (g.dist[size_t(nodeCells[i])] > bestD[size_t(id)]) {  // node drawn at its cell of largest clearance
+      bestD[size_t(id)] = g.dist[size_t(nodeCells[i])];
+      g.graph.nodes[size_t(id)] = {nodeCells[i] % W + 0.5, nodeCells[i] / W + 0.5};
+    }
+  }
+  auto walk = [&](int32_t start) {
+    const int sc = start % W, sr = start / W;
+    for (int k = 0; k < 8; k += 2) {
+      const int cc = sc + kDc[k], rr = sr + kDr[k];
+      if (cc < 0 || rr < 0 || cc >= W || rr >= H) continue;
+      const int32_t v = rr * W + cc;
+      if (!fg[size_t(v)] || g.nodeOf[size_t(v)] >= 0 || g.arcOf[size_t(v)] >= 0) continue;
+      const int aid = int(g.arcCells.size());
+      std::vector<int32_t> chain{start, v};
+      g.arcOf[size_t(v)] = aid;
+      int32_t prev = start, c0 = v;
+      while (true) {
+        int32_t next = -1;
+        const int c = c0 % W, r = c0 / W;
+        for (int j = 0; j < 8; j += 2) {
+          const int c2 = c + kDc[j], r2 = r + kDr[j];
+          if (c2 < 0 || r2 < 0 || c2 >= W || r2 >= H) continue;
+          const int32_t w = r2 * W + c2;
+          if (w == prev || !fg[size_t(w)]) continue;
+          next = w;
+          break;
+        }
+        if (next < 0) break;  // cannot happen for a degree-2 cell
+        chain.push_back(next);
+        if (g.nodeOf[size_t(next)] >= 0) break;
+        if (g.arcOf[size_t(next)] >= 0) break;  // closed loop back into itself
+        g.arcOf[size_t(next)] = aid;
+        prev = c0;
+        c0 = next;
+      }
+      for (size_t i = 1; i + 1 < chain.size(); ++i) g.posInArc[size_t(chain[i])] = int32_t(i);
+      g.arcCells.push_back(std::move(chain));
+    }
+  };
+  for (int32_t p : nodeCells) walk(p);
+  // Loops of degree-2 cells only (around an island): make one of their cells a node.
+  for (size_t p = 0; p < n; ++p) {
+    if (!fg[p] || g.nodeOf[p] >= 0 || g.arcOf[p] >= 0) continue;
+    g.nodeOf[p] = int32_t(g.graph.nodes.size());
+    g.graph.nodes.push_back({p % W + 0.5, double(p / W) + 0.5});
+    walk(int32_t(p));
+  }
+  for (const auto& chain : g.arcCells) {
+    GvdGraph::Arc a;
+    a.a = g.nodeOf[size_t(chain.front())];
+    a.b = g.nodeOf[size_t(chain.back())];
+    if (a.b < 0) a.b = a.a;
+    for (int32_t p : chain) {
+      a.points.push_back({p % W + 0.5, p / W + 0.5});
+      a.clearance.push_back(g.dist[size_t(p)]);
+    }
+    a.length = pathLength(a.points);
+    g.graph.arcs.push_back(std::move(a));
+  }
+  return g;
+}
+
+namespace {
+
+/// Cell chain -> polyline of cell centres; diagonal shortcuts of staircase corners where both
+/// orthogonal cells are free; immediate back-and-forth removed.
+Polyline cellsToPolyline(const CSpace& cs, const std::vector<int32_t>& cells) {
+  const int W = cs.width;
+  std::vector<int32_t> out;
+  for (int32_t p : cells) {
+    if (!out.empty() && out.back() == p) continue;
+    if (out.size() >= 2 && out[out.size() - 2] == p) {
+      out.pop_back();
+      continue;
+    }
+    if (out.size() >= 2) {
+      const int32_t a = out[out.size() - 2];
+      const int ac = a % W, ar = a / W, pc = p % W, pr = p / W;
+      if (std::abs(ac - pc) == 1 && std::abs(ar - pr) == 1 && cs.isFree(ac, pr) && cs.isFree(pc, ar)) {
+        out.back() = p;
+        continue;
+      }
+    }
+    out.push_back(p);
+  }
+  Polyline pl;
+  for (int32_t p : out) pl.push_back({p % W + 0.5, p / W + 0.5});
+  return pl;
+}
+
+class RetractionPlanner : public Planner {
+ public:
+  std::string name() const override { return "retraction"; }
+  void setup(const CSpace& cs) override {
+    cs_ = &cs;
+    const auto t0 = std::chrono::steady_clock::now();
+    gvd_ = buildRasterGvd(cs);
+    buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // Arc weights: length of the arc after staircase shortcuts.
+    weight_.clear();
+    for (const auto& ch : gvd_.arcCells) weight_.push_back(pathLength(cellsToPolyline(cs, ch)));
+  }
+  nlohmann::json setupStats() const override {
+    size_t cells = 0, medial = 0;
+    for (size_t i = 0; i < gvd_.skeleton.size(); ++i) {
+      cells += gvd_.skeleton[i];
+      medial += gvd_.medial[i];
+    }
+    return {{"gvd_build_ms", buildMs_}, {"gvd_nodes", gvd_.graph.nodes.size()}, {"gvd_arcs", gvd_.graph.arcs.size()},
+            {"gvd_cells", cells}, {"medial_cells", medial}, {"gvd_components", gvd_.graph.components()}};
+  }
+
+  void describe(Plan& plan) const override {
+    for (const auto& a : gvd_.graph.arcs) plan.roadmap.push_back(a.points);
+  }
+
+  /// Steepest ascent of the clearance from cell s until a GVD cell (BFS to the nearest one on a plateau).
+  std::vector<int32_t> retract(int32_t s, bool* usedBfs) const {
+    const CSpace& cs = *cs_;
+    const int W = cs.width;
+    std::vector<int32_t> chain{s};
+    int32_t cur = s;
+    while (!gvd_.skeleton[size_t(cur)]) {
+      const int c = cur % W, r = cur / W;
+      int32_t best = -1;
+      float bd = gvd_.dist[size_t(cur)];
+      for (int k = 0; k < 8; ++k) {
+        const int cc = c + kDc[k], rr = r + kDr[k];
+        if (!cs.isFree(cc, rr)) continue;
+        if ((k & 1) && (!cs.isFree(cc, r) || !cs.isFree(c, rr))) continue;
+        const int32_t v = rr * W + cc;
+        if (gvd_.dist[size_t(v)] > bd) {
+          bd = gvd_.dist[size_t(v)];
+          best = v;
+        }
+      }
+      if (best < 0) {
+        *usedBfs = true;
+        std::vector<int32_t> par(cs.freeMask.size(), -2);
+        std::deque<int32_t> q{cur};
+        par[size_t(cur)] = -1;
+        int32_t hit = -1;
+        while (!q.empty() && hit < 0) {
+          const int32_t u = q.front();
+          q.pop_front();
+          for (int k = 0; k < 8; k += 2) {
+            const int cc = u % W + kDc[k], rr = u / W + kDr[k];
+            if (!cs.isFree(cc, rr)) continue;
+            const int32_t v = rr * W + cc;
+            if (par[size_t(v)] != -2) continue;
+            par[size_t(v)] = u;
+            if (gvd_.skeleton[size_t(v)]) {
+              hit = v;
+              break;
+            }
+            q.push_back(v);
+          }
+        }
+        if (hit < 0) return {};  // cannot happen: every free component keeps a GVD cell
+        std::vector<int32_t> tail;
+        for (int32_t v = hit; v != cur; v = par[size_t(v)]) tail.push_back(v);
+        chain.insert(chain.end(), tail.rbegin(), tail.rend());
+        break;
+      }
+      chain.push_back(best);
+      cur = best;
+    }
+    return chain;
+  }
+
+  struct Attach {
+    int node;
+    double cost;
+    std::vector<int32_t> cells;  ///< from the retraction cell to the node cell
+  };
+  std::vector<Attach> attachments(int32_t p) const {
+    if (gvd_.nodeOf[size_t(p)] >= 0) return {{gvd_.nodeOf[size_t(p)], 0.0, {p}}};
+    const int a = gvd_.arcOf[size_t(p)];
+    const int i = gvd_.posInArc[size_t(p)];
+    const auto& ch = gvd_.arcCells[size_t(a)];
+    std::vector<int32_t> back(ch.rend() - i - 1, ch.rend()), fwd(ch.begin() + i, ch.end());
+    const double wb = pathLength(cellsToPolyline(*cs_, back)), wf = pathLength(cellsToPolyline(*cs_, fwd));
+    return {{gvd_.nodeOf[size_t(ch.front())], wb, back},
+            {gvd_.nodeOf[size_t(ch.back())] >= 0 ? gvd_.nodeOf[size_t(ch.back())] : gvd_.nodeOf[size_t(ch.front())],
+             wf, fwd}};
+  }
+
+  Plan solve(const Query& q) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CSpace& cs = *cs_;
+    const int W = cs.width;
+    Plan plan;
+    const int32_t s = int32_t(std::floor(q.start.y)) * W + int32_t(std::floor(q.start.x));
+    const int32_t t = int32_t(std::floor(q.goal.y)) * W + int32_t(std::floor(q.goal.x));
+    bool bfsS = false, bfsG = false;
+    const std::vector<int32_t> rs = retract(s, &bfsS), rg = retract(t, &bfsG);
+    plan.stats["retraction_start_cells"] = rs.size();
+    plan.stats["retraction_goal_cells"] = rg.size();
+    plan.stats["retraction_plateau_bfs"] = bfsS || bfsG;
+    std::vector<int32_t> cells;
+    if (s == t) {
+      cells = {s};
+    } else {
+      const std::vector<Attach> as = attachments(rs.back()), ag = attachments(rg.back());
+      // Same arc: direct walk along it is a candidate.
+      double bestDirect = INFINITY;
+      std::vector<int32_t> direct;
+      const int arcS = gvd_.arcOf[size_t(rs.back())], arcG = gvd_.arcOf[size_t(rg.back())];
+      if (arcS >= 0 && arcS == arcG) {
+        const auto& ch = gvd_.arcCells[size_t(arcS)];
+        const int i = gvd_.posInArc[size_t(rs.back())], j = gvd_.posInArc[size_t(rg.back())];
+        if (i <= j) direct.assign(ch.begin() + i, ch.begin() + j + 1);
+        else direct.assign(ch.rbegin() + (int(ch.size()) - 1 - i), ch.rbegin() + (int(ch.size()) - j));
+        bestDirect = pathLength(cellsToPolyline(cs, direct));
+      } else if (rs.back() == rg.back()) {
+        bestDirect = 0;
+        direct = {rs.back()};
+      }
+      // Dijkstra over nodes from the start attachments.
+      const size_t N = gvd_.graph.nodes.size();
+      std::vector<double> d(N, INFINITY);
+      std::vector<int> viaArc(N, -1), from(N, -1), srcAtt(N, -1);
+      using It = std::pair<double, int>;
+      std::priority_queue<It, std::vector<It>, std::greater<It>> pq;
+      for (size_t k = 0; k < as.size(); ++k)
+        if (as[k].node >= 0 && as[k].cost < d[size_t(as[k].node)]) {
+          d[size_t(as[k].node)] = as[k].cost;
+          srcAtt[size_t(as[k].node)] = int(k);
+          pq.push({as[k].cost, as[k].node});
+        }
+      if (adj_.size() != N) buildAdjacency();
+      while (!pq.empty()) {
+        const auto [du, u] = pq.top();
+        pq.pop();
+        if (du > d[size_t(u)]) continue;
+        for (const auto& [v, arc] : adj_[size_t(u)]) {
+          const double nd = du + weight_[size_t(arc)];
+          if (nd < d[size_t(v)]) {
+            d[size_t(v)] = nd;
+            viaArc[size_t(v)] = arc;
+            from[size_t(v)] = u;
+            srcAtt[size_t(v)] = -1;
+            pq.push({nd, v});
+          }
+        }
+      }
+      double best = bestDirect;
+      int bestG = -1;
+      for (size_t k = 0; k < ag.size(); ++k)
+        if (ag[k].node >= 0 && d[size_t(ag[k].node)] + ag[k].cost < best) {
+          best = d[size_t(ag[k].node)] + ag[k].cost;
+          bestG = int(k);
+        }
+      if (!std::isfinite(best)) {
+        plan.reason = "start and goal retract onto different components of the GVD: they are in different "
+                       "components of C_free";
+        plan.timeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        return plan;
+      }
+      cells = rs;
+      if (bestG < 0) {
+        cells.insert(cells.end(), direct.begin(), direct.end());
+      } else {
+        // Walk back from the goal node to a start attachment.
+        std::vector<std::vector<int32_t>> pieces;
+        int v = ag[size_t(bestG)].node;
+        while (srcAtt[size_t(v)] < 0) {
+          const int arc = viaArc[size_t(v)];
+          const auto& ch = gvd_.arcCells[size_t(arc)];
+          const int u = from[size_t(v)];
+          std::vector<int32_t> piece(ch);
+          // Orient the arc from u to v.
+          const int na = gvd_.nodeOf[size_t(ch.front())];
+          if (!(na == u && (gvd_.nodeOf[size_t(ch.back())] == v || gvd_.nodeOf[size_t(ch.back())] < 0))) {
+            std::reverse(piece.begin(), piece.end());
+          }
+          pieces.push_back(std::move(piece));
+          v = u;
+        }
+        const auto& sa = as[size_t(srcAtt[size_t(v)])].cells;
+        cells.insert(cells.end(), sa.begin(), sa.end());
+        for (auto it = pieces.rbegin(); it != pieces.rend(); ++it) cells.insert(cells.end(), it->begin(), it->end());
+        const auto& ga = ag[size_t(bestG)].cells;
+        cells.insert(cells.end(), ga.rbegin(), ga.rend());
+      }
+      cells.insert(cells.end(), rg.rbegin(), rg.rend());
+    }
+    Polyline p{q.start};
+    const Polyline mid = cellsToPolyline(cs, cells);
+    p.insert(p.end(), mid.begin(), mid.end());
+    p.push_back(q.goal);
+    plan.found = true;
+    plan.waypoints = removeCollinear(p);
+    plan.timeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return plan;
+  }
+
+  const RasterGvd& gvd() const { return gvd_; }
+
+ private:
+  void buildAdjacency() {
+    adj_.assign(gvd_.graph.nodes.size(), {});
+    for (size_t i = 0; i < gvd_.graph.arcs.size(); ++i) {
+      const auto& a = gvd_.graph.arcs[i];
+      if (a.a < 0 || a.b < 0) continue;
+      adj_[size_t(a.a)].push_back({a.b, int(i)});
+      adj_[size_t(a.b)].push_back({a.a, int(i)});
+    }
+  }
+  const CSpace* cs_ = nullptr;
+  RasterGvd gvd_;
+  std::vector<double> weight_;
+  std::vector<std::vector<std::pair<int, int>>> adj_;
+  double buildMs_ = 0;
+
+  friend std::unique_ptr<Planner> makeRetractionPlanner();
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> makeRetractionPlanner() { return std::make_unique<RetractionPlanner>(); }
+
+}  // namespace amr::planning
