@@ -297,7 +297,7 @@ int runBench(int argc, char** argv, const Common& opt, const std::string& scenFi
       o << "0 MB per run\n";
       o << problems.size() << " runs per planner\n";
       o << totalS << " seconds spent to collect the data\n";
-      o << "0 enum types\n";
+      o << "0 enum type\n";
       o << "1 planners\n";
       o << "amr_" << opt.method << "\n";
       o << "1 common properties\n";

@@ -2,8 +2,8 @@
 // the motion of a disc", J. Algorithms 6(1), 1985; H. Choset, J. Burdick, "Sensor-based exploration: the
 // hierarchical generalized Voronoi graph", IJRR 19(2), 2000).
 // Raster GVD: clearance d from the exact EDT (Felzenszwalb-Huttenlocher); a cell is *medial* when the nearest
-// obstacle points of it and a 4-neighbour are far apart (|f(p)-f(q)| > 2 cells and > 0.75 d: the
-// feature-transform discontinuity / theta-medial axis); the GVD is the distance-ordered homotopic thinning of
+// obstacle cells A, B of it and a 4-neighbour are more than 2 cells apart and their midpoint is clear
+// (feature-transform discontinuity, pruned of the bisectors between bumps of one wall); the GVD is the distance-ordered homotopic thinning of
 // C_free (J. Pudney, "Distance-ordered homotopic thinning", CVIU 72(3), 1998) anchored at the medial cells:
 // simple cells (Yokoi connectivity number N4 = 1) are deleted in increasing d, so the result is thin, follows
 // the ridges of d and has the topology (components, holes) of C_free under 4-connectivity.
@@ -77,16 +77,21 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
       g.dist[cs.idx(c, r)] = df.dist[pi];
       feat[cs.idx(c, r)] = df.nearest[pi];
     }
-  df = {};
   const std::vector<uint8_t>& fr = cs.freeMask;
-  // Medial cells: feature-transform discontinuities between 4-neighbours.
+  // Medial cells: feature-transform discontinuities between 4-neighbours p, q with nearest obstacle cells
+  // A, B more than 2 cells apart whose midpoint M is itself clear (d(M) >= max(1.5, |AB|/4)). The midpoint
+  // test keeps corridors (M on the axis) and concave corners (d(M) = |AB| / 2 sqrt 2) and rejects the
+  // bisectors between bumps of one wall (M on the wall).
   g.medial.assign(n, 0);
   auto farApart = [&](size_t p, size_t q) {
     const int fp = feat[p], fq = feat[q];
-    const int dx = fp % PW - fq % PW, dy = fp / PW - fq / PW;
-    const double d2 = double(dx) * dx + double(dy) * dy;
-    const double dm = std::max(g.dist[p], g.dist[q]);
-    return d2 > 4.0 && d2 > 0.5625 * dm * dm;
+    if (fp == fq) return false;
+    const int ax = fp % PW, ay = fp / PW, bx = fq % PW, by = fq / PW;
+    const double d2 = double(ax - bx) * (ax - bx) + double(ay - by) * (ay - by);
+    if (d2 <= 4.0) return false;
+    const int mx = (ax + bx) / 2, my = (ay + by) / 2;
+    const double dm = df.dist[size_t(my) * PW + mx];
+    return dm >= 1.5 && dm * dm * 16.0 >= d2;
   };
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
@@ -95,56 +100,63 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
       if (c + 1 < W && fr[p + 1] && farApart(p, p + 1)) g.medial[g.dist[p] >= g.dist[p + 1] ? p : p + 1] = 1;
       if (r + 1 < H && fr[p + W] && farApart(p, p + W)) g.medial[g.dist[p] >= g.dist[p + W] ? p : p + W] = 1;
     }
-  // Distance-ordered homotopic thinning with a monotone bucket queue on integer d^2.
+  df = {};
+  // Distance-ordered homotopic thinning with a monotone bucket queue on integer d^2, on a padded copy of the
+  // foreground (no bounds checks).
   std::vector<uint8_t>& fg = g.skeleton;
-  fg = fr;
-  auto key = [&](size_t p) { return int(std::lround(double(g.dist[p]) * g.dist[p])); };
+  std::vector<uint8_t> fp(size_t(PW) * PH, 0);
+  for (int r = 0; r < H; ++r) std::copy(fr.begin() + long(cs.idx(0, r)), fr.begin() + long(cs.idx(0, r)) + W, fp.begin() + long(size_t(r + 1) * PW + 1));
+  const long off[8] = {1, PW + 1, PW, PW - 1, -1, -PW - 1, -PW, -PW + 1};
+  std::vector<int32_t> bucketOf(n, 0);
   int maxKey = 0;
   for (size_t p = 0; p < n; ++p)
-    if (fr[p]) maxKey = std::max(maxKey, key(p));
+    if (fr[p]) {
+      bucketOf[p] = int32_t(std::lround(double(g.dist[p]) * g.dist[p]));
+      maxKey = std::max(maxKey, bucketOf[p]);
+    }
   std::vector<int> keyIndex(size_t(maxKey) + 1, -1);
   for (size_t p = 0; p < n; ++p)
-    if (fr[p]) keyIndex[key(p)] = 0;
+    if (fr[p]) keyIndex[size_t(bucketOf[p])] = 0;
   int nb = 0;
   for (auto& k : keyIndex)
     if (k == 0) k = nb++;
+  for (size_t p = 0; p < n; ++p)
+    if (fr[p]) bucketOf[p] = keyIndex[size_t(bucketOf[p])];
   std::vector<std::vector<int32_t>> buckets(size_t(std::max(nb, 1)));
-  std::vector<uint8_t> state(n, 0);  // 0 idle, 1 queued
-  auto mask = [&](int c, int r) {
+  // Queue entries are padded indices; state 1 = queued.
+  std::vector<uint8_t> state(fp.size(), 0);
+  auto unpad = [&](long q) { return size_t(q / PW - 1) * W + size_t(q % PW - 1); };
+  auto mask = [&](long q) {
     int m = 0;
-    for (int k = 0; k < 8; ++k) {
-      const int cc = c + kDc[k], rr = r + kDr[k];
-      if (cc >= 0 && rr >= 0 && cc < W && rr < H && fg[size_t(rr) * W + cc]) m |= 1 << k;
-    }
+    for (int k = 0; k < 8; ++k) m |= int(fp[size_t(q + off[k])]) << k;
     return m;
   };
   int cur = 0;
-  auto push = [&](size_t p) {
-    if (state[p] || !fg[p] || g.medial[p]) return;
-    state[p] = 1;
-    buckets[size_t(std::max(keyIndex[key(p)], cur))].push_back(int32_t(p));
+  auto push = [&](long q) {
+    if (state[size_t(q)] || !fp[size_t(q)]) return;
+    const size_t p = unpad(q);
+    if (g.medial[p]) return;
+    state[size_t(q)] = 1;
+    buckets[size_t(std::max(bucketOf[p], cur))].push_back(int32_t(q));
   };
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
-      const size_t p = cs.idx(c, r);
-      if (!fg[p]) continue;
-      if (mask(c, r) != 255) push(p);
+      const long q = long(r + 1) * PW + c + 1;
+      if (fp[size_t(q)] && mask(q) != 255) push(q);
     }
   const SimpleLut& L = lut();
   for (cur = 0; cur < nb; ++cur) {
     for (size_t i = 0; i < buckets[size_t(cur)].size(); ++i) {
-      const int32_t p = buckets[size_t(cur)][i];
-      state[size_t(p)] = 0;
-      const int c = p % W, r = p / W;
-      if (!L.simple[mask(c, r)]) continue;
-      fg[size_t(p)] = 0;
-      for (int k = 0; k < 8; ++k) {
-        const int cc = c + kDc[k], rr = r + kDr[k];
-        if (cc >= 0 && rr >= 0 && cc < W && rr < H) push(size_t(rr) * W + cc);
-      }
+      const long q = buckets[size_t(cur)][i];
+      state[size_t(q)] = 0;
+      if (!L.simple[mask(q)]) continue;
+      fp[size_t(q)] = 0;
+      for (int k = 0; k < 8; ++k) push(q + off[k]);
     }
     std::vector<int32_t>().swap(buckets[size_t(cur)]);
   }
+  fg.assign(n, 0);
+  for (int r = 0; r < H; ++r) std::copy(fp.begin() + long(size_t(r + 1) * PW + 1), fp.begin() + long(size_t(r + 1) * PW + 1) + W, fg.begin() + long(cs.idx(0, r)));
   // Graph: nodes = clusters of GVD cells whose 4-degree != 2; arcs = chains of degree-2 cells.
   auto deg = [&](int c, int r) {
     int d = 0;

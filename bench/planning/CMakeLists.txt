@@ -1,0 +1,8 @@
+find_package(OpenCV REQUIRED COMPONENTS core imgproc ximgproc)
+find_package(mrpt-nav QUIET)
+amr_add_app(bench_planning_gvd SOURCES bench_gvd.cpp DEPS amr::planning amr::maps opencv_ximgproc opencv_imgproc)
+set_target_properties(bench_planning_gvd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+if(mrpt-nav_FOUND)
+  amr_add_app(bench_planning_astar_mrpt SOURCES bench_astar_mrpt.cpp DEPS amr::planning amr::maps mrpt::nav)
+  set_target_properties(bench_planning_astar_mrpt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endif()
