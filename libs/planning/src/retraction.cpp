@@ -155,6 +155,20 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
     }
     std::vector<int32_t>().swap(buckets[size_t(cur)]);
   }
+  // Medial cells can form 2-cell-thick clumps; delete those of them that are simple and not end points
+  // (at least two 4-neighbours), which keeps the topology and every branch.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (long q = PW + 1; q < long(fp.size()) - PW - 1; ++q) {
+      if (!fp[size_t(q)]) continue;
+      const int m = mask(q);
+      const int n4 = (m & 1) + ((m >> 2) & 1) + ((m >> 4) & 1) + ((m >> 6) & 1);
+      if (n4 >= 2 && L.simple[m]) {
+        fp[size_t(q)] = 0;
+        changed = true;
+      }
+    }
+  }
   fg.assign(n, 0);
   for (int r = 0; r < H; ++r) std::copy(fp.begin() + long(size_t(r + 1) * PW + 1), fp.begin() + long(size_t(r + 1) * PW + 1) + W, fg.begin() + long(cs.idx(0, r)));
   // Graph: nodes = clusters of GVD cells whose 4-degree != 2; arcs = chains of degree-2 cells.
