@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -33,6 +34,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s MAP [MAP...]\n", argv[0]);
     return 2;
   }
+  // --amr-only: skip OpenCV (for profiling).
+  const bool amrOnly = std::string(argv[1]) == "--amr-only";
+  if (amrOnly) {
+    ++argv;
+    --argc;
+  }
   std::printf("%-40s %10s %10s %12s %12s %8s %8s %8s\n", "map", "cells", "amr_ms", "cv_zs_ms", "cv_gh_ms",
               "arcs", "nodes", "comps");
   for (int i = 1; i < argc; ++i) {
@@ -47,9 +54,19 @@ int main(int argc, char** argv) {
     const std::string pgm = "/tmp/amr_gvd_free_" + std::to_string(i) + ".pgm";
     cv::imwrite(pgm, img);
     cv::Mat out;
+    if (amrOnly) {
+      std::printf("%-40s %10zu %10.1f\n", argv[i], cs.freeMask.size(), amrMs);
+      continue;
+    }
     const double zs = bestOf(3, [&] { cv::ximgproc::thinning(img, out, cv::ximgproc::THINNING_ZHANGSUEN); });
     const double gh = bestOf(3, [&] { cv::ximgproc::thinning(img, out, cv::ximgproc::THINNING_GUOHALL); });
-    std::printf("%-40s %10zu %10.1f %12.1f %12.1f %8zu %8zu %8d\n", argv[i], cs.freeMask.size(), amrMs, zs, gh,
+    // --amr-only: skip OpenCV (for profiling).
+  const bool amrOnly = std::string(argv[1]) == "--amr-only";
+  if (amrOnly) {
+    ++argv;
+    --argc;
+  }
+  std::printf("%-40s %10zu %10.1f %12.1f %12.1f %8zu %8zu %8d\n", argv[i], cs.freeMask.size(), amrMs, zs, gh,
                 gvd.graph.arcs.size(), gvd.graph.nodes.size(), gvd.graph.components());
     std::printf("  free mask written to %s\n", pgm.c_str());
   }

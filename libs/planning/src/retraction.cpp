@@ -107,25 +107,30 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   std::vector<uint8_t> fp(size_t(PW) * PH, 0);
   for (int r = 0; r < H; ++r) std::copy(fr.begin() + long(cs.idx(0, r)), fr.begin() + long(cs.idx(0, r)) + W, fp.begin() + long(size_t(r + 1) * PW + 1));
   const long off[8] = {1, PW + 1, PW, PW - 1, -1, -PW - 1, -PW, -PW + 1};
-  std::vector<int32_t> bucketOf(n, 0);
+  // Buckets and medial flags in the padded layout (no index arithmetic in the inner loop).
+  std::vector<int32_t> bucketOf(fp.size(), 0);
+  std::vector<uint8_t> anchor(fp.size(), 0);
   int maxKey = 0;
-  for (size_t p = 0; p < n; ++p)
-    if (fr[p]) {
-      bucketOf[p] = int32_t(std::lround(double(g.dist[p]) * g.dist[p]));
-      maxKey = std::max(maxKey, bucketOf[p]);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const size_t p = cs.idx(c, r);
+      if (!fr[p]) continue;
+      const size_t q = size_t(r + 1) * PW + c + 1;
+      const int k = int(double(g.dist[p]) * g.dist[p] + 0.5);
+      bucketOf[q] = k;
+      anchor[q] = g.medial[p];
+      maxKey = std::max(maxKey, k);
     }
   std::vector<int> keyIndex(size_t(maxKey) + 1, -1);
-  for (size_t p = 0; p < n; ++p)
-    if (fr[p]) keyIndex[size_t(bucketOf[p])] = 0;
+  for (size_t q = 0; q < fp.size(); ++q)
+    if (fp[q]) keyIndex[size_t(bucketOf[q])] = 0;
   int nb = 0;
   for (auto& k : keyIndex)
     if (k == 0) k = nb++;
-  for (size_t p = 0; p < n; ++p)
-    if (fr[p]) bucketOf[p] = keyIndex[size_t(bucketOf[p])];
+  for (size_t q = 0; q < fp.size(); ++q)
+    if (fp[q]) bucketOf[q] = keyIndex[size_t(bucketOf[q])];
   std::vector<std::vector<int32_t>> buckets(size_t(std::max(nb, 1)));
-  // Queue entries are padded indices; state 1 = queued.
-  std::vector<uint8_t> state(fp.size(), 0);
-  auto unpad = [&](long q) { return size_t(q / PW - 1) * W + size_t(q % PW - 1); };
+  std::vector<uint8_t> state(fp.size(), 0);  // 1 = queued
   auto mask = [&](long q) {
     int m = 0;
     for (int k = 0; k < 8; ++k) m |= int(fp[size_t(q + off[k])]) << k;
@@ -133,11 +138,9 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   };
   int cur = 0;
   auto push = [&](long q) {
-    if (state[size_t(q)] || !fp[size_t(q)]) return;
-    const size_t p = unpad(q);
-    if (g.medial[p]) return;
+    if (state[size_t(q)] | anchor[size_t(q)] | !fp[size_t(q)]) return;
     state[size_t(q)] = 1;
-    buckets[size_t(std::max(bucketOf[p], cur))].push_back(int32_t(q));
+    buckets[size_t(std::max(bucketOf[size_t(q)], cur))].push_back(int32_t(q));
   };
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
@@ -146,8 +149,9 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
     }
   const SimpleLut& L = lut();
   for (cur = 0; cur < nb; ++cur) {
-    for (size_t i = 0; i < buckets[size_t(cur)].size(); ++i) {
-      const long q = buckets[size_t(cur)][i];
+    std::vector<int32_t>& bucket = buckets[size_t(cur)];
+    for (size_t i = 0; i < bucket.size(); ++i) {
+      const long q = bucket[i];
       state[size_t(q)] = 0;
       if (!L.simple[mask(q)]) continue;
       fp[size_t(q)] = 0;
@@ -157,9 +161,15 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   }
   // Medial cells can form 2-cell-thick clumps; delete those of them that are simple and not end points
   // (at least two 4-neighbours), which keeps the topology and every branch.
+  std::vector<long> rest;
+  for (size_t p = 0; p < n; ++p)
+    if (g.medial[p]) {
+      const long q = long(p / size_t(W) + 1) * PW + long(p % size_t(W)) + 1;
+      if (fp[size_t(q)]) rest.push_back(q);
+    }
   for (bool changed = true; changed;) {
     changed = false;
-    for (long q = PW + 1; q < long(fp.size()) - PW - 1; ++q) {
+    for (long q : rest) {
       if (!fp[size_t(q)]) continue;
       const int m = mask(q);
       const int n4 = (m & 1) + ((m >> 2) & 1) + ((m >> 4) & 1) + ((m >> 6) & 1);
