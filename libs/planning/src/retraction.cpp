@@ -5,7 +5,8 @@
 // obstacle cells A, B of it and a 4-neighbour are more than 2 cells apart and their midpoint is clear
 // (feature-transform discontinuity, pruned of the bisectors between bumps of one wall); the GVD is the distance-ordered homotopic thinning of
 // C_free (J. Pudney, "Distance-ordered homotopic thinning", CVIU 72(3), 1998) anchored at the medial cells:
-// simple cells (Yokoi connectivity number N4 = 1) are deleted in increasing d, so the result is thin, follows
+// simple cells (Yokoi connectivity number N4 = 1) are deleted in increasing d (one sequential pass in d order;
+// a deletion re-examines the visited neighbours), so the result is thin, follows
 // the ridges of d and has the topology (components, holes) of C_free under 4-connectivity.
 // Planning: q -> r(q) by steepest ascent of d (8-neighbour moves, no corner cutting) until a GVD cell;
 // Dijkstra over the arcs; the path is q_s -> r(q_s) -> arcs -> r(q_g) -> q_g.
@@ -101,7 +102,7 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
       if (r + 1 < H && fr[p + W] && farApart(p, p + W)) g.medial[g.dist[p] >= g.dist[p + W] ? p : p + W] = 1;
     }
   df = {};
-  // Distance-ordered homotopic thinning with a monotone bucket queue on integer d^2, on a padded copy of the
+  // Distance-ordered homotopic thinning on integer d^2 levels, on a padded copy of the
   // foreground (no bounds checks).
   std::vector<uint8_t>& fg = g.skeleton;
   std::vector<uint8_t> fp(size_t(PW) * PH, 0);
@@ -129,38 +130,42 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
     if (k == 0) k = nb++;
   for (size_t q = 0; q < fp.size(); ++q)
     if (fp[q]) bucketOf[q] = keyIndex[size_t(bucketOf[q])];
-  std::vector<std::vector<int32_t>> buckets(size_t(std::max(nb, 1)));
-  std::vector<uint8_t> state(fp.size(), 0);  // 1 = queued
+  // Sequential DOHT: visit the free cells once in increasing d (counting sort; raster order within one
+  // value, which keeps memory access local), delete a visited cell when simple; a deletion re-examines
+  // the already visited, kept neighbours (a local stack) — they may have become simple.
+  std::vector<int32_t> start(size_t(nb) + 1, 0);
+  for (size_t q = 0; q < fp.size(); ++q)
+    if (fp[q]) ++start[size_t(bucketOf[q]) + 1];
+  for (int k = 0; k < nb; ++k) start[size_t(k) + 1] += start[size_t(k)];
+  std::vector<int32_t> order(size_t(start[size_t(nb)]));
+  {
+    std::vector<int32_t> fill(start.begin(), start.end() - 1);
+    for (size_t q = 0; q < fp.size(); ++q)
+      if (fp[q]) order[size_t(fill[size_t(bucketOf[q])]++)] = int32_t(q);
+  }
+  std::vector<uint8_t> visited(fp.size(), 0);
   auto mask = [&](long q) {
     int m = 0;
     for (int k = 0; k < 8; ++k) m |= int(fp[size_t(q + off[k])]) << k;
     return m;
   };
-  int cur = 0;
-  auto push = [&](long q) {
-    if (state[size_t(q)] | anchor[size_t(q)] | !fp[size_t(q)]) return;
-    state[size_t(q)] = 1;
-    buckets[size_t(std::max(bucketOf[size_t(q)], cur))].push_back(int32_t(q));
-  };
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c) {
-      const long q = long(r + 1) * PW + c + 1;
-      if (fp[size_t(q)] && mask(q) != 255) push(q);
-    }
   const SimpleLut& L = lut();
-  for (cur = 0; cur < nb; ++cur) {
-    std::vector<int32_t>& bucket = buckets[size_t(cur)];
-    for (size_t i = 0; i < bucket.size(); ++i) {
-      const long q = bucket[i];
-      state[size_t(q)] = 0;
-      if (!L.simple[mask(q)]) continue;
+  std::vector<int32_t> stack;
+  for (const int32_t q0 : order) {
+    visited[size_t(q0)] = 1;
+    if (anchor[size_t(q0)]) continue;
+    stack.push_back(q0);
+    while (!stack.empty()) {
+      const long q = stack.back();
+      stack.pop_back();
+      if (!fp[size_t(q)] || !L.simple[mask(q)]) continue;
       fp[size_t(q)] = 0;
-      for (int k = 0; k < 8; ++k) push(q + off[k]);
+      for (int k = 0; k < 8; ++k) {
+        const long r = q + off[k];
+        if (fp[size_t(r)] && visited[size_t(r)] && !anchor[size_t(r)]) stack.push_back(int32_t(r));
+      }
     }
-    std::vector<int32_t>().swap(buckets[size_t(cur)]);
   }
-  // Medial cells can form 2-cell-thick clumps; delete those of them that are simple and not end points
-  // (at least two 4-neighbours), which keeps the topology and every branch.
   std::vector<long> rest;
   for (size_t p = 0; p < n; ++p)
     if (g.medial[p]) {
