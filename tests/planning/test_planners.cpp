@@ -134,3 +134,23 @@ TEST(Planning, EveryMethodReportsNoPathAcrossComponents) {
     EXPECT_EQ(firstCollision(cs, ok.waypoints), -1) << m;
   }
 }
+
+TEST(Planning, UnknownCellsAreObstaclesUnlessFree) {
+  const auto grid = test::gridFromText({
+      ".....?.....",
+      ".....?.....",
+      ".....?.....",
+  });
+  const CSpace occ = buildCSpace(grid, 0, false), fre = buildCSpace(grid, 0, true);
+  EXPECT_FALSE(occ.isFree(5, 1));
+  EXPECT_TRUE(fre.isFree(5, 1));
+  EXPECT_FALSE(astarGrid(occ, 0, 1, 10, 1).found);
+  const GridPath p = astarGrid(fre, 0, 1, 10, 1);
+  ASSERT_TRUE(p.found);
+  EXPECT_DOUBLE_EQ(p.cost, 10.0);
+  // Robot radius: with r = 1 cell the cells next to the unknown column are blocked too.
+  const CSpace big = buildCSpace(grid, 1.0, false);
+  EXPECT_FALSE(big.isFree(4, 1));
+  EXPECT_FALSE(big.isFree(6, 1));
+  EXPECT_TRUE(big.isFree(3, 1));
+}
