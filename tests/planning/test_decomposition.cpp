@@ -173,7 +173,9 @@ TEST(Quadtree, CoversFreeSpaceAndTradesAccuracy) {
     for (int r = l.y; r < std::min(l.y + l.size, cs.height); ++r)
       for (int c = l.x; c < std::min(l.x + l.size, cs.width); ++c) {
         ++cover[cs.idx(c, r)];
-        if (l.kind == QuadLeaf::Free) EXPECT_TRUE(cs.isFree(c, r));
+        if (l.kind == QuadLeaf::Free) {
+          EXPECT_TRUE(cs.isFree(c, r));
+        }
       }
   for (int v : cover) EXPECT_EQ(v, 1);
 }

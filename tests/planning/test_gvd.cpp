@@ -63,7 +63,9 @@ TEST(RasterGvd, CorridorMedialAxisIsTheCentreLine) {
   for (int c = 6; c < 35; ++c) {
     EXPECT_TRUE(g.skeleton[cs.idx(c, 4)]) << "column " << c;
     for (int r = 0; r < 9; ++r)
-      if (r != 4) EXPECT_FALSE(g.skeleton[cs.idx(c, r)]) << c << "," << r;
+      if (r != 4) {
+        EXPECT_FALSE(g.skeleton[cs.idx(c, r)]) << c << "," << r;
+      }
   }
   EXPECT_EQ(g.graph.components(), 1);
   // Exact GVD: the centre line is an arc at clearance 4.5 (cell edges at y = 0 and 9).
