@@ -1,0 +1,82 @@
+#pragma once
+// EKF localization on a known map: unicycle prediction from odometry, iterated (Gauss-Newton) update
+// from range scans ray-cast on an occupancy grid (information form, O(beams)), and update from
+// range-bearing landmarks with known or estimated correspondences; NIS-based divergence watch.
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "amr/core/pose2.hpp"
+#include "amr/localization/data_association.hpp"
+#include "amr/localization/landmark_model.hpp"
+#include "amr/localization/ray_casting.hpp"
+#include "amr/localization/scan_model.hpp"
+#include "amr/localization/unicycle.hpp"
+
+namespace amr::localization {
+
+struct LandmarkModelConfig {
+  double rangeStd = 0.1;                ///< sigma of a range (m), used when the observation carries none
+  double bearingStdDeg = 2.0;           ///< sigma of a bearing (deg)
+  bool useObservationNoise = true;      ///< prefer the noise stored in the observation when > 0
+  Association association = Association::Known;
+  double gateProb = 0.99;
+  int iterations = 2;                   ///< iterated EKF iterations
+};
+
+struct EkfConfig {
+  Integration integration = Integration::Exact;
+  MotionNoise motion;
+  ScanModelConfig scan;
+  LandmarkModelConfig landmarks;
+  double nisBoundProb = 0.99;  ///< divergence watch: NIS above chi2_dof(p) ...
+  int divergenceSteps = 10;    ///< ... for this many consecutive updates
+};
+
+struct UpdateStats {
+  bool applied = false;
+  int used = 0, rejected = 0;
+  std::array<int, size_t(BeamStatus::kCount)> byStatus{};  ///< scans: beams per status
+  double nis = std::numeric_limits<double>::quiet_NaN();   ///< at the prior, over the used measurements
+  int dof = 0;
+  int iterations = 0;
+  bool nisAboveBound = false;
+};
+
+class EkfLocalizer {
+ public:
+  explicit EkfLocalizer(EkfConfig cfg, const RayCaster* caster = nullptr, const LandmarkMap* landmarks = nullptr);
+
+  void reset(const Pose2& x, const Eigen::Matrix3d& P);
+  const Pose2& pose() const { return x_; }
+  const Eigen::Matrix3d& covariance() const { return P_; }
+  const EkfConfig& config() const { return cfg_; }
+
+  /// Prediction by an odometry increment (robot frame at the previous step).
+  void predictOdometry(const Pose2& delta);
+  void predict(const UnicycleControl& u);
+
+  /// Scan update; beams failing the gates are rejected and counted, never applied.
+  UpdateStats updateScan(const Scan& scan);
+  /// Landmark update with the configured association; `sensorStd` (range, bearing) overrides when > 0.
+  UpdateStats updateLandmarks(const std::vector<RangeBearingObs>& obs, const Pose2& sensorPose,
+                              double rangeStd = 0, double bearingStd = 0, std::vector<int>* association = nullptr);
+
+  /// Divergence watch: true once the NIS has been above its bound for divergenceSteps consecutive updates
+  /// (cleared when it comes back inside).
+  bool diverging() const { return aboveCount_ >= cfg_.divergenceSteps; }
+  int nisAboveCount() const { return aboveCount_; }
+
+ private:
+  void watch(UpdateStats& s);
+  EkfConfig cfg_;
+  const RayCaster* rc_;
+  const LandmarkMap* lm_;
+  Pose2 x_;
+  Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
+  int aboveCount_ = 0;
+};
+
+}  // namespace amr::localization

@@ -1,0 +1,73 @@
+#pragma once
+// Range-scan measurement model against an occupancy grid: predicted ranges by ray casting from the
+// predicted sensor pose, analytic Jacobians of each range with respect to the robot pose (x, y, theta)
+// through the surface normal at the hit, and per-beam gating.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "amr/core/pose2.hpp"
+#include "amr/localization/ray_casting.hpp"
+
+namespace amr::localization {
+
+/// A planar scan: beam k at angle angleStart + k * angleIncrement in the sensor frame.
+struct Scan {
+  double t = 0;
+  Pose2 sensorPose;  ///< sensor on the robot
+  double angleStart = 0, angleIncrement = 0;
+  double maxRange = 0;
+  std::vector<float> ranges;
+  std::vector<uint8_t> valid;  ///< optional per-beam validity (empty = all valid)
+};
+
+struct ScanModelConfig {
+  int beamStep = 1;           ///< use every beamStep-th beam
+  int maxBeams = 0;           ///< then at most this many, evenly spread (0 = no cap)
+  double rangeStd = 0.05;     ///< sigma of one range (m)
+  double rangeStdRel = 0.0;   ///< plus this fraction of the range
+  double gateProb = 0.99;     ///< per-beam chi-square (1 dof) gate on the innovation
+  double minIncidence = 0.2;  ///< |cos| of the angle between ray and surface normal
+  double noReturnFraction = 0.99;  ///< ranges >= this * maxRange carry no return
+  double minRange = 0.02;     ///< shorter measured ranges are invalid
+  int iterations = 4;         ///< iterated EKF (Gauss-Newton) iterations
+  int minBeams = 8;           ///< fewer usable beams: skip the update
+};
+
+enum class BeamStatus : uint8_t {
+  Used = 0,
+  Invalid,           ///< NaN, negative, too short, or flagged invalid in the scan
+  NoReturn,          ///< measured at max range
+  PredictedUnknown,  ///< predicted ray enters an unknown cell
+  PredictedOutside,  ///< predicted ray leaves the map (or the sensor is outside / in an obstacle)
+  PredictedMax,      ///< predicted ray meets nothing within range
+  Grazing,           ///< ray nearly parallel to the surface
+  Gated,             ///< innovation fails the chi-square gate
+  kCount
+};
+const char* beamStatusName(BeamStatus s);
+
+/// One beam's prediction at robot pose `x`: predicted range and dr/d(x, y, theta).
+struct BeamPrediction {
+  BeamStatus status = BeamStatus::Used;  ///< Used = usable (gate not yet applied)
+  double predicted = 0;
+  Eigen::RowVector3d H = Eigen::RowVector3d::Zero();
+};
+
+/// Beam indices used after decimation.
+std::vector<int> selectBeams(const Scan& scan, const ScanModelConfig& cfg);
+/// True if beam k's measured range is usable (finite, in (minRange, noReturn * maxRange), flagged valid).
+BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg);
+/// Predicted range of beam k from robot pose x, with its Jacobian (analytic, via the normal at the hit).
+BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan, int k, const ScanModelConfig& cfg);
+/// The same by central finite differences of the ray cast (for tests).
+Eigen::RowVector3d numericBeamJacobian(const RayCaster& rc, const Pose2& x, const Scan& scan, int k,
+                                       const ScanModelConfig& cfg, double h = 1e-3);
+/// sigma^2 of beam with range r.
+inline double beamVariance(double r, const ScanModelConfig& cfg) {
+  const double s = cfg.rangeStd + cfg.rangeStdRel * r;
+  return s * s;
+}
+
+}  // namespace amr::localization

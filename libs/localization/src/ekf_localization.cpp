@@ -1,0 +1,223 @@
+// EKF localization: Thrun, Burgard, Fox, "Probabilistic Robotics" (2005), Table 7.2 (EKF localization with
+// known correspondences) and Table 7.3 (maximum-likelihood correspondences), with the measurement update
+// iterated (IEKF = Gauss-Newton on the MAP cost, Bell & Cathey 1993):
+//   x_{i+1} = xbar + (Pbar^-1 + H^T R^-1 H)^-1 H^T R^-1 (z - h(x_i) - H (xbar - x_i)),
+// written in information form so that a diagonal R costs O(beams) (3x3 accumulations per beam), and the
+// NIS nu^T (H Pbar H^T + R)^-1 nu evaluated by the Woodbury identity:
+//   nu^T S^-1 nu = nu^T R^-1 nu - b^T (Pbar^-1 + H^T R^-1 H)^-1 b,  b = H^T R^-1 nu.
+#include "amr/localization/ekf_localization.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "amr/localization/consistency.hpp"
+
+namespace amr::localization {
+
+EkfLocalizer::EkfLocalizer(EkfConfig cfg, const RayCaster* caster, const LandmarkMap* landmarks)
+    : cfg_(cfg), rc_(caster), lm_(landmarks) {}
+
+void EkfLocalizer::reset(const Pose2& x, const Eigen::Matrix3d& P) {
+  x_ = x;
+  x_.yaw = wrapAngle(x_.yaw);
+  P_ = 0.5 * (P + P.transpose());
+  aboveCount_ = 0;
+}
+
+void EkfLocalizer::predictOdometry(const Pose2& d) { predict(controlFromOdometry(d)); }
+
+void EkfLocalizer::predict(const UnicycleControl& u) {
+  if (!std::isfinite(u.ds) || !std::isfinite(u.dtheta)) return;
+  P_ = unicycleCovariance(x_, P_, u, cfg_.integration, cfg_.motion);
+  x_ = unicyclePredict(x_, u, cfg_.integration);
+}
+
+namespace {
+Pose2 boxPlus(const Pose2& a, const Eigen::Vector3d& d) { return {a.x + d(0), a.y + d(1), wrapAngle(a.yaw + d(2))}; }
+Eigen::Vector3d boxMinus(const Pose2& a, const Pose2& b) { return {a.x - b.x, a.y - b.y, wrapAngle(a.yaw - b.yaw)}; }
+bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+}  // namespace
+
+void EkfLocalizer::watch(UpdateStats& s) {
+  if (!s.applied || s.dof <= 0 || !std::isfinite(s.nis)) return;
+  s.nisAboveBound = s.nis > chi2Quantile(cfg_.nisBoundProb, s.dof);
+  aboveCount_ = s.nisAboveBound ? aboveCount_ + 1 : 0;
+}
+
+UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
+  UpdateStats st;
+  if (!rc_ || scan.ranges.empty()) return st;
+  const ScanModelConfig& c = cfg_.scan;
+  const std::vector<int> beams = selectBeams(scan, c);
+  const double gate = chi2Quantile(c.gateProb, 1);
+  const Pose2 xbar = x_;
+  const Eigen::Matrix3d Pbar = P_;
+  const Eigen::Matrix3d Pinv = Pbar.inverse();
+  // Measured-range validity does not change between iterations.
+  std::vector<BeamStatus> meas(beams.size());
+  for (size_t i = 0; i < beams.size(); ++i) meas[i] = measuredStatus(scan, beams[i], c);
+
+  Pose2 xi = xbar;
+  Eigen::Matrix3d A = Pinv;
+  const int iters = std::max(1, c.iterations);
+  std::array<int, size_t(BeamStatus::kCount)> counts{};
+  int used = 0;
+  for (int it = 0; it < iters; ++it) {
+    counts.fill(0);
+    used = 0;
+    A = Pinv;
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    double nuRnu = 0;
+    const Eigen::Vector3d dPrior = boxMinus(xbar, xi);  // xbar - x_i
+    for (size_t i = 0; i < beams.size(); ++i) {
+      if (meas[i] != BeamStatus::Used) {
+        ++counts[size_t(meas[i])];
+        continue;
+      }
+      const int k = beams[i];
+      const BeamPrediction bp = predictBeam(*rc_, xi, scan, k, c);
+      if (bp.status != BeamStatus::Used) {
+        ++counts[size_t(bp.status)];
+        continue;
+      }
+      const double z = scan.ranges[size_t(k)];
+      const double R = beamVariance(z, c);
+      // Innovation relative to the prior, linearised at x_i.
+      const double nu = z - bp.predicted - bp.H.dot(dPrior);
+      const double S = bp.H * Pbar * bp.H.transpose() + R;
+      if (!std::isfinite(nu) || nu * nu > gate * S) {
+        ++counts[size_t(BeamStatus::Gated)];
+        continue;
+      }
+      A.noalias() += bp.H.transpose() * bp.H / R;
+      b.noalias() += bp.H.transpose() * (nu / R);
+      nuRnu += nu * nu / R;
+      ++used;
+    }
+    counts[size_t(BeamStatus::Used)] = used;
+    if (used < c.minBeams) break;
+    Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+    if (ldlt.info() != Eigen::Success) break;
+    const Eigen::Vector3d dx = ldlt.solve(b);
+    if (!dx.allFinite()) break;
+    if (it == 0) {
+      st.nis = nuRnu - b.dot(dx);
+      st.dof = used;
+    }
+    const Pose2 xn = boxPlus(xbar, dx);
+    const double change = boxMinus(xn, xi).norm();
+    xi = xn;
+    st.applied = true;
+    st.iterations = it + 1;
+    if (change < 1e-5) break;
+  }
+  st.byStatus = counts;
+  st.used = counts[size_t(BeamStatus::Used)];
+  st.rejected = int(beams.size()) - st.used;
+  if (st.applied && finitePose(xi)) {
+    Eigen::Matrix3d Pn = A.inverse();
+    Pn = 0.5 * (Pn + Pn.transpose());
+    if (Pn.allFinite()) {
+      x_ = xi;
+      P_ = Pn;
+    } else {
+      st.applied = false;
+    }
+  } else {
+    st.applied = false;
+  }
+  watch(st);
+  return st;
+}
+
+UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& obsIn, const Pose2& sensorPose,
+                                          double rangeStd, double bearingStd, std::vector<int>* association) {
+  UpdateStats st;
+  if (!lm_ || obsIn.empty()) return st;
+  const LandmarkModelConfig& c = cfg_.landmarks;
+  std::vector<RangeBearingObs> obs;
+  for (const auto& o : obsIn)
+    if (std::isfinite(o.range) && std::isfinite(o.bearing) && o.range > 0) obs.push_back(o);
+  const double sr = (c.useObservationNoise && rangeStd > 0) ? rangeStd : c.rangeStd;
+  const double sb = (c.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(c.bearingStdDeg);
+  Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
+  R(0, 0) = sr * sr;
+  R(1, 1) = sb * sb;
+
+  AssociationProblem ap{x_, P_, sensorPose, R, lm_, obs, c.gateProb};
+  std::vector<int> assoc(obs.size(), -1);
+  if (c.association == Association::Known) {
+    for (size_t j = 0; j < obs.size(); ++j) assoc[j] = lm_->indexOf(obs[j].id);
+  } else if (c.association == Association::NearestNeighbour) {
+    assoc = associateNearestNeighbour(ap);
+  } else {
+    assoc = associateJcbb(ap);
+  }
+  if (association) {
+    association->assign(obsIn.size(), -1);
+    // Map back (obs filtered only by validity, keep order).
+    size_t j = 0;
+    for (size_t i = 0; i < obsIn.size(); ++i)
+      if (std::isfinite(obsIn[i].range) && std::isfinite(obsIn[i].bearing) && obsIn[i].range > 0)
+        (*association)[i] = assoc[j++];
+  }
+  // Known ids: still gate each pairing individually (a wrong id must not pull the estimate).
+  const double gate = chi2Quantile(c.gateProb, 2);
+  std::vector<size_t> js;
+  for (size_t j = 0; j < obs.size(); ++j) {
+    if (assoc[j] < 0) continue;
+    if (c.association == Association::Known && individualDistance(ap, j, size_t(assoc[j])) > gate) continue;
+    js.push_back(j);
+  }
+  st.used = int(js.size());
+  st.rejected = int(obsIn.size()) - st.used;
+  if (js.empty()) return st;
+
+  const Pose2 xbar = x_;
+  const Eigen::Matrix3d Pinv = P_.inverse();
+  Pose2 xi = xbar;
+  Eigen::Matrix3d A = Pinv;
+  const Eigen::Matrix2d Rinv = R.inverse();
+  for (int it = 0; it < std::max(1, c.iterations); ++it) {
+    A = Pinv;
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    double nuRnu = 0;
+    const Eigen::Vector3d dPrior = boxMinus(xbar, xi);
+    for (size_t j : js) {
+      const Landmark& m = lm_->landmarks[size_t(assoc[j])];
+      Eigen::Matrix<double, 2, 3> H;
+      const Eigen::Vector2d zp = predictRangeBearing(xi, sensorPose, m.x, m.y, &H);
+      Eigen::Vector2d nu = rangeBearingInnovation(obs[j], zp) - H * dPrior;
+      nu(1) = wrapAngle(nu(1));
+      A.noalias() += H.transpose() * Rinv * H;
+      b.noalias() += H.transpose() * Rinv * nu;
+      nuRnu += nu.dot(Rinv * nu);
+    }
+    const Eigen::Vector3d dx = A.ldlt().solve(b);
+    if (!dx.allFinite()) break;
+    if (it == 0) {
+      st.nis = nuRnu - b.dot(dx);
+      st.dof = 2 * int(js.size());
+    }
+    const Pose2 xn = boxPlus(xbar, dx);
+    const double change = boxMinus(xn, xi).norm();
+    xi = xn;
+    st.applied = true;
+    st.iterations = it + 1;
+    if (change < 1e-6) break;
+  }
+  if (st.applied && finitePose(xi)) {
+    Eigen::Matrix3d Pn = A.inverse();
+    Pn = 0.5 * (Pn + Pn.transpose());
+    if (Pn.allFinite()) {
+      x_ = xi;
+      P_ = Pn;
+    } else {
+      st.applied = false;
+    }
+  }
+  watch(st);
+  return st;
+}
+
+}  // namespace amr::localization

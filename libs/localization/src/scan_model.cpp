@@ -1,0 +1,106 @@
+// Range-scan measurement model (Thrun, Burgard, Fox, "Probabilistic Robotics", 2005, ch. 6.2 beam model,
+// used here as a Gaussian about the ray-cast range as in the EKF of ch. 7.4): z_k = h_k(x) + v_k,
+// h_k(x) = range of the ray from the sensor pose x (+) sensorPose along angle theta_s + alpha_k.
+// Jacobian: the hit point q lies on a surface with normal n, n^T (s + r u - q) = 0, so
+//   dr = -(n^T ds + r n^T u_perp dtheta) / (n^T u),  ds/dtheta = (-(s_y - y), s_x - x).
+#include "amr/localization/scan_model.hpp"
+
+#include <cmath>
+
+namespace amr::localization {
+
+const char* beamStatusName(BeamStatus s) {
+  switch (s) {
+    case BeamStatus::Used: return "used";
+    case BeamStatus::Invalid: return "invalid";
+    case BeamStatus::NoReturn: return "no_return";
+    case BeamStatus::PredictedUnknown: return "pred_unknown";
+    case BeamStatus::PredictedOutside: return "pred_outside";
+    case BeamStatus::PredictedMax: return "pred_max";
+    case BeamStatus::Grazing: return "grazing";
+    case BeamStatus::Gated: return "gated";
+    default: return "?";
+  }
+}
+
+std::vector<int> selectBeams(const Scan& scan, const ScanModelConfig& cfg) {
+  std::vector<int> idx;
+  const int n = int(scan.ranges.size());
+  const int step = cfg.beamStep < 1 ? 1 : cfg.beamStep;
+  for (int k = 0; k < n; k += step) idx.push_back(k);
+  if (cfg.maxBeams > 0 && int(idx.size()) > cfg.maxBeams) {
+    std::vector<int> out;
+    const double f = double(idx.size()) / cfg.maxBeams;
+    for (int i = 0; i < cfg.maxBeams; ++i) out.push_back(idx[size_t(i * f)]);
+    idx.swap(out);
+  }
+  return idx;
+}
+
+BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg) {
+  const double z = scan.ranges[size_t(k)];
+  if (!scan.valid.empty() && !scan.valid[size_t(k)]) return BeamStatus::Invalid;
+  if (!std::isfinite(z) || z < cfg.minRange) return BeamStatus::Invalid;
+  if (scan.maxRange > 0 && z >= cfg.noReturnFraction * scan.maxRange) return BeamStatus::NoReturn;
+  return BeamStatus::Used;
+}
+
+namespace {
+void sensorRay(const Pose2& x, const Scan& scan, int k, double& sx, double& sy, double& phi) {
+  x.transformPoint(scan.sensorPose.x, scan.sensorPose.y, sx, sy);
+  phi = x.yaw + scan.sensorPose.yaw + scan.angleStart + k * scan.angleIncrement;
+}
+double castRange(const RayCaster& rc, const Pose2& x, const Scan& scan, int k) {
+  double sx, sy, phi;
+  sensorRay(x, scan, k, sx, sy, phi);
+  return rc.cast(sx, sy, phi, scan.maxRange > 0 ? scan.maxRange : 80.0).range;
+}
+}  // namespace
+
+BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan, int k, const ScanModelConfig& cfg) {
+  BeamPrediction p;
+  double sx, sy, phi;
+  sensorRay(x, scan, k, sx, sy, phi);
+  const double maxR = scan.maxRange > 0 ? scan.maxRange : 80.0;
+  const RayHit h = rc.cast(sx, sy, phi, maxR, true);
+  p.predicted = h.range;
+  switch (h.result) {
+    case RayResult::Unknown: p.status = BeamStatus::PredictedUnknown; return p;
+    case RayResult::OutOfMap: p.status = BeamStatus::PredictedOutside; return p;
+    case RayResult::MaxRange: p.status = BeamStatus::PredictedMax; return p;
+    case RayResult::Hit: break;
+  }
+  if (h.range <= 0) {  // sensor inside an obstacle
+    p.status = BeamStatus::PredictedOutside;
+    return p;
+  }
+  const double ux = std::cos(phi), uy = std::sin(phi);
+  const double nu = h.nx * ux + h.ny * uy;
+  if (std::abs(nu) < cfg.minIncidence) {
+    p.status = BeamStatus::Grazing;
+    return p;
+  }
+  const double r = h.range;
+  p.H(0) = -h.nx / nu;
+  p.H(1) = -h.ny / nu;
+  const double nds = h.nx * (-(sy - x.y)) + h.ny * (sx - x.x);
+  const double nup = h.nx * (-uy) + h.ny * ux;
+  p.H(2) = -(nds + r * nup) / nu;
+  return p;
+}
+
+Eigen::RowVector3d numericBeamJacobian(const RayCaster& rc, const Pose2& x, const Scan& scan, int k,
+                                       const ScanModelConfig&, double h) {
+  Eigen::RowVector3d J;
+  for (int i = 0; i < 3; ++i) {
+    Pose2 a = x, b = x;
+    double* pa = i == 0 ? &a.x : (i == 1 ? &a.y : &a.yaw);
+    double* pb = i == 0 ? &b.x : (i == 1 ? &b.y : &b.yaw);
+    *pa += h;
+    *pb -= h;
+    J(i) = (castRange(rc, a, scan, k) - castRange(rc, b, scan, k)) / (2 * h);
+  }
+  return J;
+}
+
+}  // namespace amr::localization

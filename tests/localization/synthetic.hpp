@@ -1,0 +1,64 @@
+#pragma once
+// Synthetic worlds for the localization tests (seeded).
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "amr/localization/ray_casting.hpp"
+#include "amr/localization/scan_model.hpp"
+#include "amr/maps/occupancy_grid.hpp"
+
+namespace amr::localization::synth {
+
+/// Fills the cells whose centres are inside the polygon-free rectangle [x0,x1]x[y0,y1] with value v.
+inline void fillRect(maps::OccupancyGrid& g, double x0, double y0, double x1, double y1, int8_t v) {
+  for (int r = 0; r < g.height(); ++r)
+    for (int c = 0; c < g.width(); ++c) {
+      double x, y;
+      g.cellCenter(c, r, x, y);
+      if (x >= x0 && x <= x1 && y >= y0 && y <= y1) g.at(c, r) = v;
+    }
+}
+/// A thick segment.
+inline void fillSegment(maps::OccupancyGrid& g, double x0, double y0, double x1, double y1, double halfWidth) {
+  for (int r = 0; r < g.height(); ++r)
+    for (int c = 0; c < g.width(); ++c) {
+      double x, y;
+      g.cellCenter(c, r, x, y);
+      const double dx = x1 - x0, dy = y1 - y0, L2 = dx * dx + dy * dy;
+      double t = ((x - x0) * dx + (y - y0) * dy) / L2;
+      t = std::max(0.0, std::min(1.0, t));
+      if (std::hypot(x - x0 - t * dx, y - y0 - t * dy) <= halfWidth) g.at(c, r) = maps::OccupancyGrid::kOccupied;
+    }
+}
+
+/// A 20 m x 14 m room (5 cm cells, origin (-1,-1)) with walls, boxes, a diagonal wall, unknown outside.
+inline maps::OccupancyGrid roomMap() {
+  maps::OccupancyGrid g(440, 320, 0.05, Pose2{-1, -1, 0}, maps::OccupancyGrid::kUnknown);
+  fillRect(g, -0.2, -0.2, 20.2, 14.2, maps::OccupancyGrid::kOccupied);
+  fillRect(g, 0, 0, 20, 14, maps::OccupancyGrid::kFree);
+  fillRect(g, 4, 3, 5, 5, maps::OccupancyGrid::kOccupied);
+  fillRect(g, 12, 8, 14, 9, maps::OccupancyGrid::kOccupied);
+  fillRect(g, 15, 2, 15.3, 6, maps::OccupancyGrid::kOccupied);
+  fillSegment(g, 7, 10, 10, 12.5, 0.1);
+  fillRect(g, 2, 9, 2.4, 9.4, maps::OccupancyGrid::kOccupied);
+  return g;
+}
+
+/// A scan simulated by our own caster at pose x (sensor at the robot origin), Gaussian noise sigma.
+inline Scan simulateScan(const RayCaster& rc, const Pose2& x, int beams, double fov, double maxRange, double sigma,
+                         std::mt19937& rng) {
+  Scan s;
+  s.angleStart = -fov / 2;
+  s.angleIncrement = fov / (beams - 1);
+  s.maxRange = maxRange;
+  std::normal_distribution<double> n(0, sigma);
+  for (int k = 0; k < beams; ++k) {
+    const RayHit h = rc.cast(x.x, x.y, x.yaw + s.angleStart + k * s.angleIncrement, maxRange);
+    double r = h.result == RayResult::Hit ? h.range + n(rng) : maxRange;
+    s.ranges.push_back(float(std::min(r, maxRange)));
+  }
+  return s;
+}
+
+}  // namespace amr::localization::synth

@@ -1,0 +1,177 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <random>
+
+#include "amr/localization/ray_casting.hpp"
+#include "amr/localization/scan_model.hpp"
+#include "synthetic.hpp"
+
+using namespace amr;
+using namespace amr::localization;
+using amr::maps::OccupancyGrid;
+
+namespace {
+// Reference: march in 1/200-cell steps, first occupied / unknown / outside cell.
+RayHit bruteForce(const OccupancyGrid& g, double x, double y, double a, double maxR) {
+  const double step = g.resolution() / 200;
+  RayHit h;
+  for (double t = 0; t < maxR; t += step) {
+    int c, r;
+    g.worldToCell(x + t * std::cos(a), y + t * std::sin(a), c, r);
+    if (!g.inside(c, r)) return {RayResult::OutOfMap, t};
+    if (g.isOccupied(c, r)) return {RayResult::Hit, t};
+    if (g.isUnknown(c, r)) return {RayResult::Unknown, t};
+  }
+  return {RayResult::MaxRange, maxR};
+}
+}  // namespace
+
+TEST(RayCasting, AxisAlignedWallsExact) {
+  // Free 10 m x 10 m square inside a one-cell wall, 0.1 m cells, origin (0, 0).
+  OccupancyGrid g(100, 100, 0.1, Pose2{}, OccupancyGrid::kOccupied);
+  synth::fillRect(g, 0.1, 0.1, 9.9, 9.9, OccupancyGrid::kFree);
+  RayCaster rc(g);
+  // From (5, 5) the inner wall faces are at x = 0.1, 9.9 and y = 0.1, 9.9.
+  EXPECT_NEAR(rc.cast(5, 5, 0, 20).range, 4.9, 1e-9);
+  EXPECT_NEAR(rc.cast(5, 5, kPi, 20).range, 4.9, 1e-9);
+  EXPECT_NEAR(rc.cast(5, 5, kPi / 2, 20).range, 4.9, 1e-9);
+  EXPECT_NEAR(rc.cast(5.0, 3.0, -kPi / 2, 20).range, 2.9, 1e-9);
+  EXPECT_NEAR(rc.cast(5, 5, kPi / 4, 20).range, 4.9 * std::sqrt(2.0), 1e-9);
+  const RayHit h = rc.cast(5, 5, 0.3, 20, true);
+  EXPECT_EQ(h.result, RayResult::Hit);
+  EXPECT_NEAR(h.range, 4.9 / std::cos(0.3), 1e-9);
+  EXPECT_NEAR(h.nx, -1.0, 1e-6);  // wall at x = 9.9 faces -x
+  EXPECT_NEAR(h.ny, 0.0, 1e-6);
+  EXPECT_EQ(rc.cast(5, 5, 0, 3).result, RayResult::MaxRange);
+  EXPECT_DOUBLE_EQ(rc.cast(5, 5, 0, 3).range, 3.0);
+}
+
+TEST(RayCasting, MatchesBruteForceOnRoom) {
+  const OccupancyGrid g = synth::roomMap();
+  RayCaster rc(g);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> X(0.3, 19.7), Y(0.3, 13.7), A(-kPi, kPi);
+  int n = 0, hits = 0;
+  while (n < 400) {
+    const double x = X(rng), y = Y(rng);
+    int c, r;
+    g.worldToCell(x, y, c, r);
+    if (!g.isFree(c, r)) continue;
+    const double a = A(rng);
+    const RayHit f = rc.cast(x, y, a, 15);
+    const RayHit b = bruteForce(g, x, y, a, 15);
+    ASSERT_EQ(int(f.result), int(b.result)) << x << " " << y << " " << a;
+    EXPECT_NEAR(f.range, b.range, g.resolution() / 100);
+    hits += f.result == RayResult::Hit;
+    ++n;
+  }
+  EXPECT_GT(hits, 300);
+}
+
+TEST(RayCasting, UnknownOutsideAndInsideObstacle) {
+  OccupancyGrid g(50, 50, 0.1, Pose2{}, OccupancyGrid::kFree);
+  synth::fillRect(g, 3.0, 0, 5, 5, OccupancyGrid::kUnknown);
+  RayCaster rc(g);
+  RayHit h = rc.cast(1.05, 2.55, 0, 10);
+  EXPECT_EQ(h.result, RayResult::Unknown);
+  EXPECT_NEAR(h.range, 3.0 - 1.05, 1e-9);
+  h = rc.cast(1.05, 2.55, kPi, 10);
+  EXPECT_EQ(h.result, RayResult::OutOfMap);
+  EXPECT_NEAR(h.range, 1.05, 1e-9);
+  EXPECT_EQ(rc.cast(-3, 2, 0, 10).result, RayResult::OutOfMap);
+  synth::fillRect(g, 1.0, 1.0, 1.2, 1.2, OccupancyGrid::kOccupied);
+  RayCaster rc2(g);
+  h = rc2.cast(1.05, 1.05, 0.5, 10);
+  EXPECT_EQ(h.result, RayResult::Hit);
+  EXPECT_EQ(h.range, 0.0);
+}
+
+TEST(RayCasting, RotatedGridOrigin) {
+  // Same room with the grid rotated by 30 degrees: ranges are invariant when the ray rotates too.
+  OccupancyGrid g(100, 100, 0.1, Pose2{}, OccupancyGrid::kOccupied);
+  synth::fillRect(g, 0.1, 0.1, 9.9, 9.9, OccupancyGrid::kFree);
+  OccupancyGrid gr = g;
+  const Pose2 o{2, -1, deg2rad(30)};
+  gr.setOrigin(o);
+  RayCaster a(g), b(gr);
+  double wx, wy;
+  o.transformPoint(4, 6, wx, wy);
+  for (double ang : {0.0, 0.7, 2.0, -2.5}) EXPECT_NEAR(a.cast(4, 6, ang, 20).range, b.cast(wx, wy, ang + o.yaw, 20).range, 1e-9);
+}
+
+TEST(ScanModel, AnalyticJacobianMatchesNumeric) {
+  // A room whose grid is rotated by 25 degrees: the walls are slanted in the world but exact in the grid,
+  // so the ray-cast range is smooth and central differences are the truth. The sensor is off the origin.
+  OccupancyGrid g(300, 240, 0.05, Pose2{}, OccupancyGrid::kOccupied);
+  synth::fillRect(g, 0.5, 0.5, 14.5, 11.5, OccupancyGrid::kFree);
+  synth::fillRect(g, 6, 4, 8, 6, OccupancyGrid::kOccupied);
+  g.setOrigin(Pose2{1, -2, deg2rad(25)});  // rotate after drawing: the walls stay grid-aligned
+  RayCaster rc(g);
+  Scan s;
+  s.angleStart = -kPi;
+  s.angleIncrement = 2 * kPi / 180;
+  s.maxRange = 30;
+  s.ranges.assign(180, 5.0f);
+  s.sensorPose = {0.2, 0.05, 0.1};
+  ScanModelConfig cfg;
+  cfg.minIncidence = 0.3;
+  int compared = 0, agree = 0;
+  for (const Pose2& gridPose : {Pose2{3, 3, 0.3}, Pose2{10, 9, -2.0}, Pose2{2.5, 9, 1.0}}) {
+    const Pose2 x = g.origin().compose(gridPose);
+    for (int k = 0; k < 180; ++k) {
+      const BeamPrediction p = predictBeam(rc, x, s, k, cfg);
+      if (p.status != BeamStatus::Used) continue;
+      const Eigen::RowVector3d Jn = numericBeamJacobian(rc, x, s, k, cfg, 1e-4);
+      const Eigen::RowVector3d Jn2 = numericBeamJacobian(rc, x, s, k, cfg, 2e-4);
+      if ((Jn - Jn2).norm() > 1e-3 * (1 + Jn.norm())) continue;  // straddles a corner
+      // Within a few cells of a corner the normal (distance-field gradient) blends both faces: count those.
+      agree += (p.H - Jn).norm() < 2e-3 * (1 + Jn.norm());
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 400);
+  EXPECT_GT(double(agree) / compared, 0.95) << agree << " of " << compared;
+}
+
+TEST(ScanModel, NormalOfRasterisedSlantedWall) {
+  // A 0.3 m thick wall at -41 degrees drawn into 5 cm cells: the estimated normal must follow the ideal line.
+  OccupancyGrid g(300, 300, 0.05, Pose2{}, OccupancyGrid::kFree);
+  synth::fillSegment(g, 3, 11, 11, 4, 0.15);
+  RayCaster rc(g);
+  const double tx = 8, ty = -7, L = std::hypot(tx, ty);
+  const double nx = -ty / L, ny = tx / L;  // normal towards the lower-left side where the robot is
+  std::vector<double> err;
+  for (int i = 0; i < 200; ++i) {
+    const double a = deg2rad(10 + 70.0 * i / 199);
+    const RayHit h = rc.cast(4, 4, a, 20, true);
+    if (h.result != RayResult::Hit) continue;
+    const double hx = 4 + h.range * std::cos(a), hy = 4 + h.range * std::sin(a);
+    if (hx < 3.5 || hx > 10.5) continue;  // away from the segment's round ends
+    err.push_back(rad2deg(std::acos(std::min(1.0, -(h.nx * nx + h.ny * ny)))));
+  }
+  ASSERT_GT(err.size(), 100u);
+  std::sort(err.begin(), err.end());
+  std::cout << "normal error median " << err[err.size() / 2] << " deg, 90% " << err[err.size() * 9 / 10] << "\n";
+  EXPECT_LT(err[err.size() / 2], 5.0);  // measured 3.8
+  EXPECT_LT(err[err.size() * 9 / 10], 15.0);  // measured 12.7
+}
+
+TEST(ScanModel, MeasuredBeamValidity) {
+  Scan s;
+  s.maxRange = 10;
+  s.ranges = {1.0f, std::nanf(""), -1.0f, 10.0f, 0.001f, 3.0f};
+  s.valid = {1, 1, 1, 1, 1, 0};
+  ScanModelConfig c;
+  EXPECT_EQ(measuredStatus(s, 0, c), BeamStatus::Used);
+  EXPECT_EQ(measuredStatus(s, 1, c), BeamStatus::Invalid);
+  EXPECT_EQ(measuredStatus(s, 2, c), BeamStatus::Invalid);
+  EXPECT_EQ(measuredStatus(s, 3, c), BeamStatus::NoReturn);
+  EXPECT_EQ(measuredStatus(s, 4, c), BeamStatus::Invalid);
+  EXPECT_EQ(measuredStatus(s, 5, c), BeamStatus::Invalid);
+  c.beamStep = 2;
+  EXPECT_EQ(selectBeams(s, c), (std::vector<int>{0, 2, 4}));
+  c.maxBeams = 2;
+  EXPECT_EQ(selectBeams(s, c).size(), 2u);
+}
