@@ -1,0 +1,97 @@
+#pragma once
+// Simulated datasets: a unicycle touring the free space of a map, with noisy odometry and either
+// ray-cast laser scans or range-bearing landmark observations. Deterministic for a given seed
+// (own Gaussian sampler over std::mt19937_64, so the bytes do not depend on the C++ library).
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "amr/io/rawlog_reader.hpp"
+#include "amr/maps/occupancy_grid.hpp"
+
+namespace amr::io {
+
+/// Seeded normal sampler (Box-Muller over mt19937_64).
+class Rng {
+ public:
+  explicit Rng(uint64_t seed) : gen_(seed) {}
+  double uniform() { return double(gen_() >> 11) * (1.0 / 9007199254740992.0); }  ///< [0, 1)
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  double normal();
+  std::mt19937_64& engine() { return gen_; }
+
+ private:
+  std::mt19937_64 gen_;
+  bool hasSpare_ = false;
+  double spare_ = 0;
+};
+
+struct TourOptions {
+  double dt = 0.2;           ///< s per step
+  double speed = 0.5;        ///< m/s cruise
+  double maxTurnRate = 1.0;  ///< rad/s
+  double clearance = 0.35;   ///< wanted distance to obstacles (reduced on tight maps)
+};
+
+/// `steps + 1` poses (the start and one per step) of a unicycle following shortest paths
+/// (A* over cells with enough clearance, cost favouring the middle of corridors) between
+/// random reachable goals with a pure-pursuit controller. Throws BadInput when the map has no
+/// free space.
+std::vector<Pose2> generateTour(const maps::OccupancyGrid& grid, size_t steps, Rng& rng, const TourOptions& opt = {});
+
+struct OdometryNoise {
+  double stdXY = 0.02;    ///< m per step
+  double stdYaw = 0.0087; ///< rad per step
+};
+
+struct LaserSimOptions {
+  size_t steps = 500;
+  int beams = 361;
+  double fov = kPi;        ///< rad
+  double maxRange = 30;
+  double rangeStd = 0.01;
+  OdometryNoise odo;
+  Pose2 sensorPose;        ///< on the robot
+  uint64_t seed = 1;
+  double t0 = 1700000000.0;
+  TourOptions tour;
+};
+
+struct Landmark {
+  int id = 0;
+  double x = 0, y = 0;
+};
+
+struct LandmarkSimOptions {
+  size_t steps = 500;
+  double maxRange = 6;
+  double fov = kPi;
+  double rangeStd = 0.05;
+  double bearingStd = 0.0175;  ///< rad
+  bool knownIds = true;
+  OdometryNoise odo;
+  Pose2 sensorPose;
+  uint64_t seed = 1;
+  double t0 = 1700000000.0;
+  TourOptions tour;
+};
+
+struct SimulatedLog {
+  std::vector<RawlogStep> steps;
+  std::vector<StampedPose2> truth;     ///< true pose at each step's time
+  std::vector<StampedPose2> odometry;  ///< dead reckoning from the noisy increments
+};
+
+SimulatedLog simulateLaser(const maps::OccupancyGrid& map, const LaserSimOptions& opt);
+/// Tours the rectangle `area` (xmin, xmax, ymin, ymax) among the landmarks.
+SimulatedLog simulateLandmarks(const std::vector<Landmark>& landmarks, const double area[4],
+                               const LandmarkSimOptions& opt);
+
+/// N landmarks uniform in the area, ids 0..N-1.
+std::vector<Landmark> randomLandmarks(size_t n, const double area[4], Rng& rng);
+
+/// Landmark CSV "id,x,y" (header line optional on reading). Errors name file and line.
+std::vector<Landmark> readLandmarksCsv(const std::filesystem::path& file);
+void writeLandmarksCsv(const std::filesystem::path& file, const std::vector<Landmark>& lms);
+
+}  // namespace amr::io

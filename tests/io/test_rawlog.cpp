@@ -1,0 +1,177 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include "amr/core/error.hpp"
+#include "amr/io/rawlog_reader.hpp"
+#include "amr/io/rawlog_writer.hpp"
+
+using namespace amr;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kMrpt = "/usr/share/mrpt/datasets";
+fs::path tmpDir() {
+  auto d = fs::temp_directory_path() / ("amr_io_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+}  // namespace
+
+TEST(RawlogReader, LocalizationDemo) {
+  const auto f = kMrpt / "localization_demo.rawlog";
+  if (!fs::exists(f)) GTEST_SKIP() << "MRPT dataset not found at " << f;
+  const auto steps = io::readRawlog(f);
+  size_t scans = 0, odo = 0;
+  double dist = 0;
+  for (const auto& s : steps) {
+    scans += s.scans.size();
+    if (s.odometry) {
+      ++odo;
+      dist += std::hypot(s.odometry->delta.x, s.odometry->delta.y);
+      ASSERT_TRUE(s.odometry->covariance.has_value());
+    }
+    for (const auto& sc : s.scans) {
+      ASSERT_GT(sc.ranges.size(), 10u);
+      EXPECT_EQ(sc.ranges.size(), sc.valid.size());
+      EXPECT_NEAR(std::abs(sc.angleIncrement) * double(sc.ranges.size() - 1), kPi, 0.05);
+    }
+  }
+  std::cout << "localization_demo: " << steps.size() << " steps, " << scans << " scans, odometry " << dist << " m\n";
+  EXPECT_EQ(steps.size(), 37u);
+  EXPECT_EQ(odo, steps.size());
+  EXPECT_GE(scans, steps.size());
+  EXPECT_NEAR(dist, 13.0, 0.1);
+}
+
+TEST(RawlogReader, KfSlamDemo) {
+  const auto f = kMrpt / "kf-slam_demo.rawlog";
+  if (!fs::exists(f)) GTEST_SKIP() << "MRPT dataset not found at " << f;
+  const auto steps = io::readRawlog(f);
+  size_t obs = 0, withId = 0;
+  for (const auto& s : steps)
+    for (const auto& l : s.landmarks)
+      for (const auto& m : l.items) {
+        ++obs;
+        withId += m.id >= 0;
+        EXPECT_GT(m.range, 0);
+        EXPECT_LE(std::abs(m.bearing), kPi);
+      }
+  std::cout << "kf-slam_demo: " << steps.size() << " steps, " << obs << " range-bearing observations\n";
+  EXPECT_GT(steps.size(), 50u);
+  EXPECT_GT(obs, 100u);
+}
+
+TEST(RawlogReader, MissingFileIsBadInput) {
+  EXPECT_THROW(io::RawlogReader("/nonexistent/x.rawlog"), BadInput);
+}
+
+io::RawlogStep makeStep(int k) {
+  io::RawlogStep s;
+  s.t = 100.0 + k;
+  io::OdometryIncrement inc;
+  inc.delta = {0.1 * k, -0.01 * k, 0.02};
+  Eigen::Matrix3d c = Eigen::Matrix3d::Identity() * 1e-3;
+  c(0, 1) = c(1, 0) = 2e-4;
+  inc.covariance = c;
+  s.odometry = inc;
+  io::RangeScan sc;
+  sc.t = s.t;
+  sc.sensorPose = {0.2, 0.1, 0.3};
+  sc.angleStart = -kPi / 2;
+  sc.angleIncrement = kPi / 180;
+  sc.maxRange = 20;
+  for (int b = 0; b < 181; ++b) {
+    sc.ranges.push_back(float(1 + 0.01 * b + k));
+    sc.valid.push_back(b % 7 ? 1 : 0);
+  }
+  s.scans.push_back(sc);
+  io::RangeBearingScan lb;
+  lb.t = s.t;
+  lb.items = {{3, 2.5, 0.4}, {-1, 4.0, -1.2}};
+  lb.rangeStd = 0.1;
+  lb.bearingStd = 0.01;
+  s.landmarks.push_back(lb);
+  return s;
+}
+
+class RoundTrip : public ::testing::TestWithParam<io::RawlogFormat> {};
+
+TEST_P(RoundTrip, WriteThenRead) {
+  const auto f = tmpDir() / (GetParam() == io::RawlogFormat::SensoryFrames ? "rt_sf.rawlog" : "rt_obs.rawlog");
+  {
+    io::RawlogWriter w(f, GetParam());
+    for (int k = 0; k < 5; ++k) w.write(makeStep(k));
+    w.commit();
+  }
+  const auto steps = io::readRawlog(f);
+  ASSERT_EQ(steps.size(), 5u);
+  for (int k = 0; k < 5; ++k) {
+    const auto ref = makeStep(k);
+    const auto& s = steps[size_t(k)];
+    EXPECT_NEAR(s.t, ref.t, 1e-6);
+    if (GetParam() == io::RawlogFormat::SensoryFrames || k > 0) {
+      ASSERT_TRUE(s.odometry);
+      EXPECT_NEAR(s.odometry->delta.x, ref.odometry->delta.x, 1e-9);
+      EXPECT_NEAR(s.odometry->delta.y, ref.odometry->delta.y, 1e-9);
+      EXPECT_NEAR(s.odometry->delta.yaw, ref.odometry->delta.yaw, 1e-9);
+      if (GetParam() == io::RawlogFormat::SensoryFrames) {
+        ASSERT_TRUE(s.odometry->covariance);
+        EXPECT_NEAR((*s.odometry->covariance - *ref.odometry->covariance).norm(), 0, 1e-12);
+      }
+    }
+    ASSERT_EQ(s.scans.size(), 1u);
+    const auto& a = s.scans[0];
+    const auto& b = ref.scans[0];
+    ASSERT_EQ(a.ranges.size(), b.ranges.size());
+    for (size_t i = 0; i < a.ranges.size(); ++i) {
+      EXPECT_FLOAT_EQ(a.ranges[i], b.ranges[i]);
+      EXPECT_EQ(a.valid[i], b.valid[i]);
+      // Same beam direction in the robot frame.
+      const double ta = a.sensorPose.yaw + a.angleStart + double(i) * a.angleIncrement;
+      const double tb = b.sensorPose.yaw + b.angleStart + double(i) * b.angleIncrement;
+      EXPECT_NEAR(wrapAngle(ta - tb), 0, 1e-6);
+    }
+    ASSERT_EQ(s.landmarks.size(), 1u);
+    ASSERT_EQ(s.landmarks[0].items.size(), 2u);
+    EXPECT_EQ(s.landmarks[0].items[0].id, 3);
+    EXPECT_EQ(s.landmarks[0].items[1].id, -1);
+    EXPECT_NEAR(s.landmarks[0].items[1].bearing, -1.2, 1e-6);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip,
+                         ::testing::Values(io::RawlogFormat::SensoryFrames, io::RawlogFormat::Observations));
+
+TEST(RawlogReader, TruncatedFile) {
+  const auto d = tmpDir();
+  const auto f = d / "full.rawlog";
+  {
+    io::RawlogWriter w(f, io::RawlogFormat::SensoryFrames, 0);  // plain, so we can cut bytes
+    for (int k = 0; k < 10; ++k) w.write(makeStep(k));
+    w.commit();
+  }
+  std::ifstream in(f, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const auto cut = d / "cut.rawlog";
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3);
+  try {
+    io::readRawlog(cut);
+    FAIL() << "expected BadInput";
+  } catch (const BadInput& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.rawlog"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("object #"), std::string::npos) << e.what();
+  }
+  io::RawlogReader r(cut, {true});
+  io::RawlogStep s;
+  size_t n = 0;
+  while (r.next(s)) ++n;
+  EXPECT_TRUE(r.truncated());
+  EXPECT_GE(n, 5u);
+  EXPECT_LT(n, 10u);
+  // Not a rawlog at all.
+  const auto junk = d / "junk.rawlog";
+  std::ofstream(junk) << "hello, this is not a rawlog\n";
+  EXPECT_THROW(io::readRawlog(junk), BadInput);
+}
