@@ -1,0 +1,228 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "amr/localization/consistency.hpp"
+#include "amr/localization/ekf_localization.hpp"
+#include "synthetic.hpp"
+
+using namespace amr;
+using namespace amr::localization;
+using amr::maps::OccupancyGrid;
+
+namespace {
+struct RunResult {
+  double ateRmse = 0, avgNees = 0, maxErr = 0;
+  size_t steps = 0;
+  long rejectedInvalid = 0, rejectedGated = 0;
+  bool finite = true;
+};
+
+// A closed tour through the room; odometry with Gaussian noise; scans with noise, 10% NaN/negative beams,
+// and a "person" (a 0.4 m disc not in the map) walking in front of the robot.
+RunResult runRoom(Integration integ, const Pose2& initOffset, double initSx, double initSyawDeg, unsigned seed,
+                  bool clutter) {
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> N(0, 1);
+  std::uniform_real_distribution<double> U(0, 1);
+  const std::vector<std::pair<double, double>> wps = {{2, 2}, {10, 1.5}, {18, 1.5}, {18, 12}, {11, 6}, {5, 12}, {1.5, 7}, {2, 2}};
+  const double sOdoXY = 0.005, sOdoYaw = deg2rad(0.3), sRange = 0.02;
+  EkfConfig cfg;
+  cfg.integration = integ;
+  cfg.motion.a1 = cfg.motion.a2 = cfg.motion.a3 = cfg.motion.a4 = 0;
+  cfg.motion.floorXY = sOdoXY * sOdoXY;
+  cfg.motion.floorYaw = sOdoYaw * sOdoYaw;
+  cfg.scan.rangeStd = 0.05;  // inflated over 0.02: beams are not independent (rasterised map)
+  cfg.scan.maxBeams = 90;
+  EkfLocalizer ekf(cfg, &rc);
+  Pose2 truth{2, 2, 0};
+  Eigen::Matrix3d P0 = Eigen::Vector3d(initSx * initSx, initSx * initSx, std::pow(deg2rad(initSyawDeg), 2)).asDiagonal();
+  ekf.reset(truth.compose(initOffset), P0);
+  RunResult out;
+  double sumSq = 0, sumNees = 0;
+  size_t wp = 1;
+  for (int k = 0; k < 3000 && wp < wps.size(); ++k) {
+    // Drive toward the next waypoint at 0.1 m per step.
+    const double dx = wps[wp].first - truth.x, dy = wps[wp].second - truth.y;
+    if (std::hypot(dx, dy) < 0.2) {
+      ++wp;
+      continue;
+    }
+    const double turn = std::clamp(wrapAngle(std::atan2(dy, dx) - truth.yaw), -0.2, 0.2);
+    const Pose2 inc = unicyclePredict(Pose2{}, {std::abs(turn) > 0.15 ? 0.02 : 0.1, turn}, Integration::Exact);
+    truth = truth.compose(inc);
+    const Pose2 odo{inc.x + sOdoXY * N(rng), inc.y + sOdoXY * N(rng), inc.yaw + sOdoYaw * N(rng)};
+    ekf.predictOdometry(odo);
+    Scan s = synth::simulateScan(rc, truth, 361, kPi, 12, sRange, rng);
+    if (clutter) {
+      const double px = truth.x + 1.2 * std::cos(truth.yaw), py = truth.y + 1.2 * std::sin(truth.yaw);
+      for (size_t b = 0; b < s.ranges.size(); ++b) {
+        const double a = truth.yaw + s.angleStart + b * s.angleIncrement;
+        // Ray-disc intersection with the person.
+        const double ox = truth.x - px, oy = truth.y - py;
+        const double bb = ox * std::cos(a) + oy * std::sin(a), cc = ox * ox + oy * oy - 0.04;
+        const double disc = bb * bb - cc;
+        if (disc > 0 && -bb - std::sqrt(disc) > 0) s.ranges[b] = std::min<float>(s.ranges[b], float(-bb - std::sqrt(disc)));
+        const double u = U(rng);
+        if (u < 0.05) s.ranges[b] = std::nanf("");
+        else if (u < 0.1) s.ranges[b] = -1.0f;
+      }
+    }
+    const UpdateStats st = ekf.updateScan(s);
+    out.rejectedInvalid += st.byStatus[size_t(BeamStatus::Invalid)];
+    out.rejectedGated += st.byStatus[size_t(BeamStatus::Gated)];
+    const Pose2& e = ekf.pose();
+    if (!std::isfinite(e.x) || !std::isfinite(e.y) || !std::isfinite(e.yaw)) out.finite = false;
+    const double err = std::hypot(e.x - truth.x, e.y - truth.y);
+    if (k >= 20) {  // after convergence from the perturbed start
+      sumSq += err * err;
+      sumNees += nees(truth, e, ekf.covariance());
+      ++out.steps;
+      out.maxErr = std::max(out.maxErr, err);
+    }
+  }
+  out.ateRmse = std::sqrt(sumSq / double(out.steps));
+  out.avgNees = sumNees / double(out.steps);
+  return out;
+}
+}  // namespace
+
+TEST(EkfLocalization, TracksRoomTourAllIntegrations) {
+  for (Integration in : {Integration::Euler, Integration::RK2, Integration::Exact}) {
+    const RunResult r = runRoom(in, Pose2{}, 0.05, 2, 42, false);
+    ASSERT_TRUE(r.finite);
+    EXPECT_GT(r.steps, 500u);
+    EXPECT_LT(r.ateRmse, 0.03) << integrationName(in);
+    EXPECT_LT(r.maxErr, 0.15) << integrationName(in);
+    const auto band = averageChi2Band(r.steps, 3, 0.95);
+    std::cout << integrationName(in) << ": ATE RMSE " << r.ateRmse << " m, avg NEES " << r.avgNees << " (95% band "
+              << band.first << ".." << band.second << ")\n";
+    // Conservative (R inflated), never overconfident by more than the chi-square band allows.
+    EXPECT_LT(r.avgNees, band.second) << integrationName(in);
+  }
+}
+
+TEST(EkfLocalization, ConvergesFromLargeInitialErrorWithClutter) {
+  // 0.3 m / 10 degrees off, a person in front of the robot, 10% NaN / negative beams.
+  const RunResult r = runRoom(Integration::Exact, Pose2{0.25, -0.18, deg2rad(10)}, 0.3, 10, 7, true);
+  ASSERT_TRUE(r.finite);
+  EXPECT_LT(r.ateRmse, 0.05);
+  EXPECT_GT(r.rejectedInvalid, 1000);  // NaN / negative beams are counted, not used
+  EXPECT_GT(r.rejectedGated, 100);     // the person is gated out
+}
+
+TEST(EkfLocalization, InformationFormEqualsBatchEkf) {
+  // One IEKF iteration in information form equals the textbook batch EKF update K = P H^T (H P H^T + R)^-1.
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  std::mt19937 rng(5);
+  const Pose2 truth{6, 6, 0.4};
+  Scan s = synth::simulateScan(rc, truth, 181, kPi, 12, 0.02, rng);
+  EkfConfig cfg;
+  cfg.scan.iterations = 1;
+  cfg.scan.gateProb = 0.999999;
+  EkfLocalizer ekf(cfg, &rc);
+  const Pose2 x0{6.05, 5.97, 0.41};
+  Eigen::Matrix3d P0 = Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal();
+  ekf.reset(x0, P0);
+  const UpdateStats st = ekf.updateScan(s);
+  ASSERT_TRUE(st.applied);
+  // Batch EKF over the same beams.
+  std::vector<Eigen::RowVector3d> Hs;
+  std::vector<double> nus;
+  for (int k : selectBeams(s, cfg.scan)) {
+    if (measuredStatus(s, k, cfg.scan) != BeamStatus::Used) continue;
+    const BeamPrediction p = predictBeam(rc, x0, s, k, cfg.scan);
+    if (p.status != BeamStatus::Used) continue;
+    Hs.push_back(p.H);
+    nus.push_back(s.ranges[size_t(k)] - p.predicted);
+  }
+  ASSERT_EQ(int(Hs.size()), st.used);
+  Eigen::MatrixXd H(Hs.size(), 3);
+  Eigen::VectorXd nu(Hs.size());
+  for (size_t i = 0; i < Hs.size(); ++i) {
+    H.row(Eigen::Index(i)) = Hs[i];
+    nu(Eigen::Index(i)) = nus[i];
+  }
+  const double R = beamVariance(1, cfg.scan);
+  const Eigen::MatrixXd S = H * P0 * H.transpose() + R * Eigen::MatrixXd::Identity(H.rows(), H.rows());
+  const Eigen::MatrixXd K = P0 * H.transpose() * S.inverse();
+  const Eigen::Vector3d dx = K * nu;
+  const Eigen::Matrix3d P1 = (Eigen::Matrix3d::Identity() - K * H) * P0;
+  EXPECT_NEAR(ekf.pose().x, x0.x + dx(0), 1e-9);
+  EXPECT_NEAR(ekf.pose().y, x0.y + dx(1), 1e-9);
+  EXPECT_NEAR(ekf.pose().yaw, x0.yaw + dx(2), 1e-9);
+  EXPECT_LT((ekf.covariance() - P1).norm(), 1e-9);
+  EXPECT_NEAR(st.nis, nu.dot(S.ldlt().solve(nu)), 1e-6 * st.nis);
+  EXPECT_EQ(st.dof, st.used);
+}
+
+TEST(EkfLocalization, BadInputsNeverGiveNaN) {
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  std::mt19937 rng(9);
+  EkfConfig cfg;
+  EkfLocalizer ekf(cfg, &rc);
+  Scan s = synth::simulateScan(rc, Pose2{6, 6, 0}, 181, kPi, 12, 0.02, rng);
+  // Robot outside the map: every beam is rejected, the pose stays as predicted.
+  ekf.reset(Pose2{-50, -50, 0}, Eigen::Matrix3d::Identity() * 0.01);
+  UpdateStats st = ekf.updateScan(s);
+  EXPECT_FALSE(st.applied);
+  EXPECT_EQ(st.used, 0);
+  EXPECT_EQ(st.byStatus[size_t(BeamStatus::PredictedOutside)] + st.byStatus[size_t(BeamStatus::NoReturn)], 181);
+  EXPECT_DOUBLE_EQ(ekf.pose().x, -50);
+  // Inside an obstacle (the box at 4..5 x 3..5).
+  ekf.reset(Pose2{4.5, 4, 0}, Eigen::Matrix3d::Identity() * 1e-4);
+  st = ekf.updateScan(s);
+  EXPECT_FALSE(st.applied);
+  EXPECT_TRUE(std::isfinite(ekf.pose().x));
+  // All beams NaN or negative.
+  Scan bad = s;
+  for (size_t i = 0; i < bad.ranges.size(); ++i) bad.ranges[i] = i % 2 ? std::nanf("") : -3.0f;
+  ekf.reset(Pose2{6, 6, 0}, Eigen::Matrix3d::Identity() * 0.01);
+  st = ekf.updateScan(bad);
+  EXPECT_FALSE(st.applied);
+  EXPECT_EQ(st.byStatus[size_t(BeamStatus::Invalid)], 181);
+  // NaN odometry is ignored.
+  ekf.predictOdometry(Pose2{std::nan(""), 0, 0});
+  EXPECT_DOUBLE_EQ(ekf.pose().x, 6);
+}
+
+TEST(EkfLocalization, DivergenceWatchFires) {
+  // A scan from a different place than the filter believes, with tiny covariance: NIS stays far above
+  // its bound; after divergenceSteps updates the watch fires.
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  std::mt19937 rng(1);
+  EkfConfig cfg;
+  cfg.divergenceSteps = 5;
+  cfg.scan.gateProb = 1 - 1e-12;  // let the wrong beams in
+  EkfLocalizer ekf(cfg, &rc);
+  const Scan s = synth::simulateScan(rc, Pose2{10, 7, 0}, 181, kPi, 12, 0.02, rng);
+  EkfLocalizer e2(cfg, &rc);
+  e2.reset(Pose2{10.15, 6.9, 0.03}, Eigen::Matrix3d::Identity() * 1e-9);
+  int fired = -1;
+  for (int k = 0; k < 6; ++k) {
+    e2.predict(UnicycleControl{0, 0});
+    const UpdateStats st = e2.updateScan(s);
+    EXPECT_TRUE(st.applied);
+    EXPECT_TRUE(st.nisAboveBound) << k << " nis " << st.nis << " dof " << st.dof << " x " << e2.pose().x;
+    if (e2.diverging() && fired < 0) fired = k;
+  }
+  EXPECT_EQ(fired, 4);
+}
+
+TEST(Consistency, ChiSquareGoldenValues) {
+  EXPECT_NEAR(chi2Quantile(0.99, 1), 6.634896601, 1e-6);
+  EXPECT_NEAR(chi2Quantile(0.975, 3), 9.348403604, 1e-6);
+  EXPECT_NEAR(chi2Quantile(0.95, 2), 5.991464547, 1e-6);
+  const auto b = averageChi2Band(100, 3, 0.95);
+  EXPECT_NEAR(b.first, chi2Quantile(0.025, 300) / 100, 1e-12);
+  EXPECT_LT(b.first, 3.0);
+  EXPECT_GT(b.second, 3.0);
+  Eigen::Matrix3d P = Eigen::Vector3d(0.04, 0.01, 0.0025).asDiagonal();
+  EXPECT_NEAR(nees(Pose2{0.2, 0.1, 0.05}, Pose2{}, P), 1 + 1 + 1, 1e-12);
+}
