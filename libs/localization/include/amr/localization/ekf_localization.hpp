@@ -53,6 +53,7 @@ class EkfLocalizer {
   const Pose2& pose() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
   const EkfConfig& config() const { return cfg_; }
+  void setMotionNoise(const MotionNoise& n) { cfg_.motion = n; }
 
   /// Prediction by an odometry increment (robot frame at the previous step).
   void predictOdometry(const Pose2& delta);

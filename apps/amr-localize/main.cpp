@@ -1,0 +1,356 @@
+// amr-localize: EKF localization of an MRPT rawlog against an occupancy grid (range scans) and/or a
+// landmark map (range-bearing), writing the run-log format (trajectory.tum, steps.csv, run.json, PNG).
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <optional>
+
+#include "amr/core/app.hpp"
+#include "amr/core/csv.hpp"
+#include "amr/core/error.hpp"
+#include "amr/core/progress.hpp"
+#include "amr/core/run_log.hpp"
+#include "amr/core/tum.hpp"
+#include "amr/io/rawlog_reader.hpp"
+#include "amr/localization/consistency.hpp"
+#include "amr/localization/ekf_localization.hpp"
+#include "amr/maps/map_canvas.hpp"
+#include "amr/maps/map_io.hpp"
+
+using namespace amr;
+using namespace amr::localization;
+
+namespace {
+
+// Ground-truth pose at time t by linear interpolation (nullopt outside the covered span +- 0.05 s).
+std::optional<Pose2> gtAt(const std::vector<StampedPose2>& gt, double t) {
+  if (gt.empty()) return std::nullopt;
+  if (t < gt.front().t - 0.05 || t > gt.back().t + 0.05) return std::nullopt;
+  auto it = std::lower_bound(gt.begin(), gt.end(), t, [](const StampedPose2& a, double v) { return a.t < v; });
+  if (it == gt.begin()) return it->pose;
+  if (it == gt.end()) return gt.back().pose;
+  const StampedPose2& b = *it;
+  const StampedPose2& a = *(it - 1);
+  const double dt = b.t - a.t;
+  if (dt > 1.0) return std::abs(t - a.t) < std::abs(t - b.t) ? a.pose : b.pose;  // gap: nearest
+  const double f = dt > 0 ? (t - a.t) / dt : 0;
+  return Pose2{a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
+               wrapAngle(a.pose.yaw + f * wrapAngle(b.pose.yaw - a.pose.yaw))};
+}
+
+Scan toScan(const io::RangeScan& r) {
+  Scan s;
+  s.t = r.t;
+  s.sensorPose = r.sensorPose;
+  s.angleStart = r.angleStart;
+  s.angleIncrement = r.angleIncrement;
+  s.maxRange = r.maxRange;
+  s.ranges = r.ranges;
+  s.valid = r.valid;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"EKF localization of a rawlog on an occupancy grid (laser scans) and/or a landmark map"};
+  app::setupApp(app);
+  std::string rawlog, mapFile, outDir, lmFile, initText, initStdText = "0.1,0.1,5", integ = "exact", gtFile;
+  std::string offsetText, alphaText = "0.01,0.0005,0.001,0.01", floorText = "0.02,0.5", association = "known";
+  EkfConfig cfg;
+  cfg.scan.maxBeams = 120;
+  cfg.scan.rangeStd = 0.05;
+  bool useOdoCov = false;
+  int ellipseEvery = 0;
+  app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
+  app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
+  app.add_option("-o,--output", outDir, "Output directory")->required();
+  app.add_option("--landmarks", lmFile, "Landmark map CSV id,x,y for the range-bearing update");
+  app.add_option("--init", initText, "Initial pose x,y,yaw_rad (default: first ground-truth pose)");
+  app.add_option("--init-std", initStdText, "Initial std sx,sy,syaw_deg")->capture_default_str();
+  app.add_option("--init-offset", offsetText, "Perturb the initial pose by dx,dy,dyaw_deg (tests of convergence)");
+  app.add_option("--integration", integ, "Process model discretisation: euler | rk2 | exact")->capture_default_str();
+  app.add_option("--gt", gtFile, "Ground truth TUM file (ATE, NEES)");
+  app.add_option("--odo-alpha", alphaText, "Odometry noise a1,a2,a3,a4: var(ds)=a1 ds^2+a2 dth^2, var(dth)=a3 ds^2+a4 dth^2")
+      ->capture_default_str();
+  app.add_option("--odo-floor", floorText, "Per-step odometry noise floor sxy_m,syaw_deg")->capture_default_str();
+  app.add_flag("--odo-cov", useOdoCov, "Use the rawlog's odometry covariance as the per-step floor when present");
+  app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m)")->capture_default_str();
+  app.add_option("--range-std-rel", cfg.scan.rangeStdRel, "Range noise, fraction of the range")->capture_default_str();
+  app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
+  app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
+  app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
+  app.add_option("--iterations", cfg.scan.iterations, "IEKF iterations per scan")->capture_default_str();
+  app.add_option("--min-incidence", cfg.scan.minIncidence, "Reject beams with |cos(incidence)| below")->capture_default_str();
+  app.add_option("--association", association, "Landmarks: known | nn | jcbb")->capture_default_str();
+  app.add_option("--lm-range-std", cfg.landmarks.rangeStd, "Landmark range sigma (m) if the rawlog has none")
+      ->capture_default_str();
+  app.add_option("--lm-bearing-std-deg", cfg.landmarks.bearingStdDeg, "Landmark bearing sigma (deg) if none")
+      ->capture_default_str();
+  app.add_option("--divergence-steps", cfg.divergenceSteps, "Warn when the NIS stays above its bound this long")
+      ->capture_default_str();
+  app.add_option("--ellipse-every", ellipseEvery, "Covariance ellipse every N steps in the PNG (0 = auto)");
+
+  return app::guardedMain(app, argc, argv, [&]() -> int {
+    cfg.integration = parseIntegration(integ);
+    cfg.landmarks.association = parseAssociation(association);
+    {
+      const auto a = app::parseNumbers(alphaText, 4, "--odo-alpha");
+      const auto f = app::parseNumbers(floorText, 2, "--odo-floor");
+      cfg.motion = {a[0], a[1], a[2], a[3], f[0] * f[0], std::pow(deg2rad(f[1]), 2)};
+      for (double v : a)
+        if (v < 0) throw BadInput("--odo-alpha: values must be >= 0");
+    }
+    if (mapFile.empty() && lmFile.empty()) throw BadInput("give --map (scan update) and/or --landmarks");
+    if (cfg.scan.rangeStd <= 0) throw BadInput("--range-std must be > 0");
+    RunLog run("amr-localize", argc, argv, outDir);
+    run.addInput(rawlog);
+    auto& jc = run.config();
+    jc["integration"] = integ;
+    jc["association"] = association;
+    jc["range_std"] = cfg.scan.rangeStd;
+    jc["beams"] = cfg.scan.maxBeams;
+    jc["iterations"] = cfg.scan.iterations;
+    jc["gate"] = cfg.scan.gateProb;
+    jc["odo_alpha"] = alphaText;
+    jc["odo_floor"] = floorText;
+
+    std::optional<maps::OccupancyGrid> map;
+    std::optional<RayCaster> caster;
+    if (!mapFile.empty()) {
+      run.addInput(mapFile);
+      map = maps::loadMap(mapFile);
+      caster.emplace(*map);
+    }
+    std::optional<LandmarkMap> lms;
+    if (!lmFile.empty()) {
+      run.addInput(lmFile);
+      lms = readLandmarks(lmFile);
+    }
+    std::vector<StampedPose2> gt;
+    if (!gtFile.empty()) {
+      run.addInput(gtFile);
+      gt = readTum(gtFile);
+      if (gt.empty()) throwBadInput(gtFile, "no poses");
+      std::sort(gt.begin(), gt.end(), [](const StampedPose2& a, const StampedPose2& b) { return a.t < b.t; });
+    }
+    const std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
+    if (steps.empty()) throwBadInput(rawlog, "no steps");
+    size_t nScans = 0, nLm = 0;
+    for (const auto& s : steps) {
+      nScans += s.scans.size();
+      nLm += s.landmarks.size();
+    }
+    if (map && nScans == 0) throwBadInput(rawlog, "a map was given but the rawlog has no range scans");
+    if (lms && nLm == 0 && !map) throwBadInput(rawlog, "landmarks were given but the rawlog has no range-bearing observations");
+
+    // Initial pose.
+    Pose2 x0;
+    if (!initText.empty()) {
+      const auto v = app::parseNumbers(initText, 3, "--init");
+      x0 = {v[0], v[1], wrapAngle(v[2])};
+    } else if (!gt.empty()) {
+      auto g = gtAt(gt, steps.front().t);
+      x0 = g ? *g : gt.front().pose;
+    } else {
+      throw BadInput("--init x,y,yaw is required without --gt");
+    }
+    if (!offsetText.empty()) {
+      const auto o = app::parseNumbers(offsetText, 3, "--init-offset");
+      x0 = {x0.x + o[0], x0.y + o[1], wrapAngle(x0.yaw + deg2rad(o[2]))};
+    }
+    const auto sd = app::parseNumbers(initStdText, 3, "--init-std");
+    if (sd[0] <= 0 || sd[1] <= 0 || sd[2] <= 0) throw BadInput("--init-std: values must be > 0");
+    if (map) {
+      const int st = caster->stateAt(x0.x, x0.y);
+      if (st == 3)
+        throw BadInput(mapFile + ": the initial pose (" + std::to_string(x0.x) + ", " + std::to_string(x0.y) +
+                       ") is outside the map");
+      if (st == 1)
+        throw BadInput(mapFile + ": the initial pose (" + std::to_string(x0.x) + ", " + std::to_string(x0.y) +
+                       ") is inside an obstacle");
+    }
+    EkfLocalizer ekf(cfg, caster ? &*caster : nullptr, lms ? &*lms : nullptr);
+    ekf.reset(x0, Eigen::Vector3d(sd[0] * sd[0], sd[1] * sd[1], std::pow(deg2rad(sd[2]), 2)).asDiagonal());
+
+    std::vector<std::string> cols = {"t", "x", "y", "yaw", "cov_xx", "cov_xy", "cov_xyaw", "cov_yy", "cov_yyaw",
+                                     "cov_yawyaw", "nis", "nis_dof", "nis_bound", "beams_used", "beams_rejected"};
+    for (int s = 1; s < int(BeamStatus::kCount); ++s) cols.push_back(std::string("rej_") + beamStatusName(BeamStatus(s)));
+    cols.insert(cols.end(), {"landmarks_used", "landmarks_rejected", "diverging", "gt_err", "nees", "step_ms"});
+    CsvWriter csv(run.path("steps.csv"), cols);
+
+    std::vector<StampedPose2> traj;
+    std::vector<Eigen::Matrix3d> covs;
+    std::vector<Pose2> gtMatched;
+    double sumSq = 0, sumNees = 0, sumMs = 0, maxMs = 0;
+    size_t nGt = 0, nNees = 0, divergenceEpisodes = 0, beamsUsed = 0, beamsRejected = 0, scansUpdated = 0;
+    double lastNisBoundRatio = 0;
+    bool wasDiverging = false;
+    Progress progress("amr-localize", steps.size());
+    Scan scan;
+    for (size_t k = 0; k < steps.size(); ++k) {
+      const io::RawlogStep& s = steps[k];
+      const auto t0 = std::chrono::steady_clock::now();
+      if (s.odometry) {
+        if (useOdoCov && s.odometry->covariance) {
+          MotionNoise n = cfg.motion;
+          const Eigen::Matrix3d& C = *s.odometry->covariance;
+          if (C.allFinite() && C(0, 0) >= 0 && C(1, 1) >= 0 && C(2, 2) > 0) {
+            n.floorXY = std::max(C(0, 0), C(1, 1));
+            n.floorYaw = C(2, 2);
+          }
+          ekf.setMotionNoise(n);
+        }
+        ekf.predictOdometry(s.odometry->delta);
+      }
+      UpdateStats scanSt, lmSt;
+      if (caster)
+        for (const auto& r : s.scans) {
+          scan = toScan(r);
+          const UpdateStats u = ekf.updateScan(scan);
+          if (!scanSt.applied || u.applied) {
+            // Sum beam counts over the step's scans; keep the last applied NIS.
+            for (size_t i = 0; i < u.byStatus.size(); ++i) scanSt.byStatus[i] += u.byStatus[i];
+            scanSt.used += u.used;
+            scanSt.rejected += u.rejected;
+            if (u.applied) {
+              scanSt.applied = true;
+              scanSt.nis = u.nis;
+              scanSt.dof = u.dof;
+            }
+          }
+          scansUpdated += u.applied;
+        }
+      if (lms)
+        for (const auto& o : s.landmarks) {
+          std::vector<RangeBearingObs> obs;
+          for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
+          const UpdateStats u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
+          lmSt.used += u.used;
+          lmSt.rejected += u.rejected;
+          if (u.applied) {
+            lmSt.applied = true;
+            lmSt.nis = u.nis;
+            lmSt.dof = u.dof;
+          }
+        }
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      sumMs += ms;
+      maxMs = std::max(maxMs, ms);
+      beamsUsed += size_t(scanSt.used);
+      beamsRejected += size_t(scanSt.rejected);
+      const Pose2 x = ekf.pose();
+      const Eigen::Matrix3d& P = ekf.covariance();
+      traj.push_back({s.t, x});
+      covs.push_back(P);
+      const bool div = ekf.diverging();
+      if (div && !wasDiverging) {
+        ++divergenceEpisodes;
+        const std::string msg = "t=" + formatNumber(s.t) + " (step " + std::to_string(k) + "): NIS above its " +
+                                formatNumber(cfg.nisBoundProb) + " bound for " + std::to_string(ekf.nisAboveCount()) +
+                                " consecutive updates: the filter may be diverging";
+        std::cerr << "amr-localize: warning: " << msg << "\n";
+        run.warn(msg);
+      }
+      wasDiverging = div;
+      const UpdateStats& main = scanSt.applied ? scanSt : lmSt;
+      const double bound = main.dof > 0 ? chi2Quantile(cfg.nisBoundProb, main.dof) : std::nan("");
+      if (main.dof > 0) lastNisBoundRatio = main.nis / bound;
+      double gtErr = std::nan(""), ne = std::nan("");
+      if (!gt.empty())
+        if (auto g = gtAt(gt, s.t)) {
+          gtErr = std::hypot(x.x - g->x, x.y - g->y);
+          sumSq += gtErr * gtErr;
+          ++nGt;
+          ne = nees(*g, x, P);
+          if (std::isfinite(ne)) {
+            sumNees += ne;
+            ++nNees;
+          }
+          gtMatched.push_back(*g);
+        }
+      std::vector<double> row = {s.t, x.x, x.y, x.yaw, P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2),
+                                 main.nis, double(main.dof), bound, double(scanSt.used), double(scanSt.rejected)};
+      for (int st = 1; st < int(BeamStatus::kCount); ++st) row.push_back(scanSt.byStatus[size_t(st)]);
+      row.insert(row.end(), {double(lmSt.used), double(lmSt.rejected), div ? 1.0 : 0.0, gtErr, ne, ms});
+      csv.row(row);
+      progress.update(k + 1);
+    }
+    progress.finish();
+    (void)lastNisBoundRatio;
+
+    // Outputs.
+    writeTum(run.path("trajectory.tum"), traj);
+    run.addOutput("trajectory.tum");
+    csv.commit();
+    run.addOutput("steps.csv");
+    auto& m = run.metrics();
+    m["steps"] = steps.size();
+    m["scans"] = nScans;
+    m["scans_updated"] = scansUpdated;
+    m["beams_used"] = beamsUsed;
+    m["beams_rejected"] = beamsRejected;
+    m["step_ms_mean"] = sumMs / double(steps.size());
+    m["step_ms_max"] = maxMs;
+    m["divergence_episodes"] = divergenceEpisodes;
+    m["final_pose"] = {traj.back().pose.x, traj.back().pose.y, traj.back().pose.yaw};
+    if (nGt > 0) {
+      const double ate = std::sqrt(sumSq / double(nGt));
+      m["ate_rmse_m"] = ate;
+      m["gt_matched_steps"] = nGt;
+      if (nNees > 0) {
+        const double avg = sumNees / double(nNees);
+        const auto band = averageChi2Band(nNees, 3, 0.95);
+        m["nees_mean"] = avg;
+        m["nees_band95"] = {band.first, band.second};
+        m["nees_in_band"] = avg >= band.first && avg <= band.second;
+      }
+      std::cout << "ATE RMSE " << ate << " m over " << nGt << " steps";
+      if (nNees > 0) std::cout << ", mean NEES " << sumNees / double(nNees);
+      std::cout << "\n";
+    }
+    std::cout << "steps " << steps.size() << ", mean step " << sumMs / double(steps.size()) << " ms, beams used "
+              << beamsUsed << ", rejected " << beamsRejected << "\n";
+
+    // Picture: the map (or a blank canvas around the landmarks and the path).
+    maps::OccupancyGrid canvasGrid;
+    if (map) {
+      canvasGrid = *map;
+    } else {
+      double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+      auto grow = [&](double x, double y) {
+        xmin = std::min(xmin, x), ymin = std::min(ymin, y), xmax = std::max(xmax, x), ymax = std::max(ymax, y);
+      };
+      for (const auto& p : traj) grow(p.pose.x, p.pose.y);
+      for (const auto& g : gt) grow(g.pose.x, g.pose.y);
+      if (lms)
+        for (const auto& l : lms->landmarks) grow(l.x, l.y);
+      const double res = std::max(0.02, std::max(xmax - xmin, ymax - ymin) / 1000.0);
+      canvasGrid = maps::OccupancyGrid(int((xmax - xmin) / res) + 41, int((ymax - ymin) / res) + 41, res,
+                                       Pose2{xmin - 20 * res, ymin - 20 * res, 0}, maps::OccupancyGrid::kFree);
+    }
+    maps::MapCanvas canvas(canvasGrid);
+    if (lms)
+      for (const auto& l : lms->landmarks) canvas.circle(l.x, l.y, 4, maps::MapCanvas::color("blue"));
+    std::vector<cv::Point2d> est, gtp;
+    for (const auto& p : traj) est.push_back({p.pose.x, p.pose.y});
+    for (const auto& g : gt) gtp.push_back({g.pose.x, g.pose.y});
+    if (!gtp.empty()) canvas.polyline(gtp, maps::MapCanvas::color("green"), 2);
+    canvas.polyline(est, maps::MapCanvas::color("red"), 1);
+    const size_t every = ellipseEvery > 0 ? size_t(ellipseEvery) : std::max<size_t>(1, traj.size() / 40);
+    for (size_t i = 0; i < traj.size(); i += every)
+      canvas.ellipse(traj[i].pose.x, traj[i].pose.y, covs[i](0, 0), covs[i](0, 1), covs[i](1, 1), 3,
+                     maps::MapCanvas::color("orange"), 1);
+    std::vector<std::pair<std::string, cv::Scalar>> legend = {{"EKF estimate", maps::MapCanvas::color("red")},
+                                                              {"3-sigma ellipses", maps::MapCanvas::color("orange")}};
+    if (!gtp.empty()) legend.insert(legend.begin(), {"ground truth", maps::MapCanvas::color("green")});
+    if (lms) legend.push_back({"landmarks", maps::MapCanvas::color("blue")});
+    canvas.legend(legend);
+    canvas.save(run.path("localization.png"));
+    run.addOutput("localization.png");
+    run.finish(0);
+    return 0;
+  });
+}
