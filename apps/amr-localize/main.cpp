@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   EkfConfig cfg;
   cfg.scan.maxBeams = 120;
   cfg.scan.rangeStd = 0.05;
-  bool useOdoCov = false;
+  bool useOdoCov = false, gtByIndex = false;
   int ellipseEvery = 0;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--init-offset", offsetText, "Perturb the initial pose by dx,dy,dyaw_deg (tests of convergence)");
   app.add_option("--integration", integ, "Process model discretisation: euler | rk2 | exact")->capture_default_str();
   app.add_option("--gt", gtFile, "Ground truth TUM file (ATE, NEES)");
+  app.add_flag("--gt-by-index", gtByIndex, "Match ground-truth row k to rawlog step k (logs without usable times)");
   app.add_option("--odo-alpha", alphaText, "Odometry noise a1,a2,a3,a4: var(ds)=a1 ds^2+a2 dth^2, var(dth)=a3 ds^2+a4 dth^2")
       ->capture_default_str();
   app.add_option("--odo-floor", floorText, "Per-step odometry noise floor sxy_m,syaw_deg")->capture_default_str();
@@ -134,7 +135,8 @@ int main(int argc, char** argv) {
       run.addInput(gtFile);
       gt = readTum(gtFile);
       if (gt.empty()) throwBadInput(gtFile, "no poses");
-      std::sort(gt.begin(), gt.end(), [](const StampedPose2& a, const StampedPose2& b) { return a.t < b.t; });
+      if (!gtByIndex)
+        std::sort(gt.begin(), gt.end(), [](const StampedPose2& a, const StampedPose2& b) { return a.t < b.t; });
     }
     const std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
     if (steps.empty()) throwBadInput(rawlog, "no steps");
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
       const auto v = app::parseNumbers(initText, 3, "--init");
       x0 = {v[0], v[1], wrapAngle(v[2])};
     } else if (!gt.empty()) {
-      auto g = gtAt(gt, steps.front().t);
+      auto g = gtByIndex ? std::optional<Pose2>(gt.front().pose) : gtAt(gt, steps.front().t);
       x0 = g ? *g : gt.front().pose;
     } else {
       throw BadInput("--init x,y,yaw is required without --gt");
@@ -260,7 +262,7 @@ int main(int argc, char** argv) {
       if (main.dof > 0) lastNisBoundRatio = main.nis / bound;
       double gtErr = std::nan(""), ne = std::nan("");
       if (!gt.empty())
-        if (auto g = gtAt(gt, s.t)) {
+        if (auto g = gtByIndex ? (k < gt.size() ? std::optional<Pose2>(gt[k].pose) : std::nullopt) : gtAt(gt, s.t)) {
           gtErr = std::hypot(x.x - g->x, x.y - g->y);
           sumSq += gtErr * gtErr;
           ++nGt;
@@ -337,6 +339,7 @@ int main(int argc, char** argv) {
     std::vector<cv::Point2d> est, gtp;
     for (const auto& p : traj) est.push_back({p.pose.x, p.pose.y});
     for (const auto& g : gt) gtp.push_back({g.pose.x, g.pose.y});
+    jc["gt_by_index"] = gtByIndex;
     if (!gtp.empty()) canvas.polyline(gtp, maps::MapCanvas::color("green"), 2);
     canvas.polyline(est, maps::MapCanvas::color("red"), 1);
     const size_t every = ellipseEvery > 0 ? size_t(ellipseEvery) : std::max<size_t>(1, traj.size() / 40);

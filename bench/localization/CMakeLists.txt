@@ -1,0 +1,10 @@
+# Localization benchmarks and helpers (MRPT peers): not part of the test suite.
+find_package(mrpt-maps REQUIRED)
+find_package(mrpt-obs REQUIRED)
+add_executable(bench_localization_raycast bench_raycast.cpp)
+target_link_libraries(bench_localization_raycast PRIVATE amr::localization amr::maps mrpt::maps mrpt::obs)
+set_target_properties(bench_localization_raycast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# simplemap -> gridmap with MRPT (for MRPT's localization_demo), written in our formats.
+add_executable(amr-bench-simplemap2grid simplemap_to_grid.cpp)
+target_link_libraries(amr-bench-simplemap2grid PRIVATE amr::maps mrpt::maps mrpt::obs)
+set_target_properties(amr-bench-simplemap2grid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
