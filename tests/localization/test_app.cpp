@@ -1,0 +1,66 @@
+// App-level tests: amr-simulate (io) makes a small rawlog on a synthetic map, amr-localize runs on it.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "amr/maps/map_io.hpp"
+#include "synthetic.hpp"
+
+namespace fs = std::filesystem;
+using namespace amr;
+
+namespace {
+int run(const std::string& cmd) {
+  const int rc = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+struct AppFixture : ::testing::Test {
+  fs::path dir, bin = AMR_BIN_DIR;
+  void SetUp() override {
+    if (!fs::exists(bin / "amr-simulate") || !fs::exists(bin / "amr-localize"))
+      GTEST_SKIP() << "amr-simulate / amr-localize not built in " << bin;
+    dir = fs::temp_directory_path() / "amr_loc_app_test";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    maps::saveMap(localization::synth::roomMap(), dir / "room.yaml");
+  }
+  void TearDown() override {
+    if (!dir.empty()) fs::remove_all(dir);
+  }
+  std::string loc() const { return (bin / "amr-localize").string(); }
+};
+}  // namespace
+
+TEST_F(AppFixture, SimulatedRunAndBadInputs) {
+  ASSERT_EQ(run((bin / "amr-simulate").string() + " laser --map " + (dir / "room.yaml").string() + " -o " +
+                (dir / "sim.rawlog").string() + " --steps 150 --seed 5"),
+            0);
+  const std::string base = loc() + " --rawlog " + (dir / "sim.rawlog").string() + " --map " + (dir / "room.yaml").string();
+  ASSERT_EQ(run(base + " --gt " + (dir / "sim.gt.tum").string() + " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10 -o " +
+                (dir / "out").string()),
+            0);
+  std::ifstream f(dir / "out" / "run.json");
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_LT(j["metrics"]["ate_rmse_m"].get<double>(), 0.05);
+  EXPECT_TRUE(fs::exists(dir / "out" / "trajectory.tum"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "steps.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "localization.png"));
+  // Initial pose inside the box at 4..5 x 3..5, outside the map, and no initial pose at all: exit 2.
+  EXPECT_EQ(run(base + " --init 4.5,4,0 -o " + (dir / "bad1").string()), 2);
+  EXPECT_EQ(run(base + " --init 60,60,0 -o " + (dir / "bad2").string()), 2);
+  EXPECT_EQ(run(base + " -o " + (dir / "bad3").string()), 2);
+  EXPECT_EQ(run(base + " --init 2,2,0 --integration rk4 -o " + (dir / "bad4").string()), 2);
+}
+
+TEST_F(AppFixture, MapButNoScansIsBadInput) {
+  ASSERT_EQ(run((bin / "amr-simulate").string() + " landmarks --random 10 -o " + (dir / "lm.rawlog").string() +
+                " --steps 20 --seed 2"),
+            0);
+  EXPECT_EQ(run(loc() + " --rawlog " + (dir / "lm.rawlog").string() + " --map " + (dir / "room.yaml").string() +
+                " --init 2,2,0 -o " + (dir / "bad").string()),
+            2);
+}
