@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   cfg.scan.rangeStd = 0.05;
   bool useOdoCov = false, gtByIndex = false;
   int ellipseEvery = 0;
+  std::string otherFile, otherLabel = "other";
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
   app.add_option("-o,--output", outDir, "Output directory")->required();
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--divergence-steps", cfg.divergenceSteps, "Warn when the NIS stays above its bound this long")
       ->capture_default_str();
+  app.add_option("--other", otherFile, "Another trajectory (TUM) to draw in the PNG, e.g. pf-localization's");
+  app.add_option("--other-label", otherLabel, "Legend label of --other")->capture_default_str();
   app.add_option("--ellipse-every", ellipseEvery, "Covariance ellipse every N steps in the PNG (0 = auto)");
 
   return app::guardedMain(app, argc, argv, [&]() -> int {
@@ -341,6 +344,11 @@ int main(int argc, char** argv) {
     for (const auto& g : gt) gtp.push_back({g.pose.x, g.pose.y});
     jc["gt_by_index"] = gtByIndex;
     if (!gtp.empty()) canvas.polyline(gtp, maps::MapCanvas::color("green"), 2);
+    std::vector<cv::Point2d> other;
+    if (!otherFile.empty()) {
+      for (const auto& p : readTum(otherFile)) other.push_back({p.pose.x, p.pose.y});
+      canvas.polyline(other, maps::MapCanvas::color("magenta"), 2);
+    }
     canvas.polyline(est, maps::MapCanvas::color("red"), 1);
     const size_t every = ellipseEvery > 0 ? size_t(ellipseEvery) : std::max<size_t>(1, traj.size() / 40);
     for (size_t i = 0; i < traj.size(); i += every)
@@ -350,6 +358,7 @@ int main(int argc, char** argv) {
                                                               {"3-sigma ellipses", maps::MapCanvas::color("orange")}};
     if (!gtp.empty()) legend.insert(legend.begin(), {"ground truth", maps::MapCanvas::color("green")});
     if (lms) legend.push_back({"landmarks", maps::MapCanvas::color("blue")});
+    if (!other.empty()) legend.push_back({otherLabel, maps::MapCanvas::color("magenta")});
     canvas.legend(legend);
     canvas.save(run.path("localization.png"));
     run.addOutput("localization.png");
