@@ -1,0 +1,28 @@
+#pragma once
+// Landmark map accuracy: RMSE of estimated landmark positions against surveyed ones, with id
+// correspondence, or (unknown ids) mutual nearest neighbours within a gate after an ICP-style
+// alignment (nearest neighbours + umeyamaSE2, iterated).
+#include <vector>
+
+#include "amr/eval/trajectory_metrics.hpp"
+#include "amr/io/simulator.hpp"
+
+namespace amr::eval {
+
+struct LandmarkOptions {
+  Alignment align = Alignment::SE2;
+  bool useIds = true;   ///< false: associate by nearest neighbour
+  double gate = 1.0;    ///< m, largest distance of a nearest-neighbour match
+};
+
+struct LandmarkMetrics {
+  size_t matched = 0, missing = 0, spurious = 0;
+  double rmse = 0, mean = 0, max = 0;
+  Pose2 alignment;
+  std::vector<std::pair<size_t, size_t>> pairs;  ///< (estimate index, truth index)
+};
+
+LandmarkMetrics evaluateLandmarks(const std::vector<io::Landmark>& est, const std::vector<io::Landmark>& gt,
+                                  const LandmarkOptions& opt = {});
+
+}  // namespace amr::eval

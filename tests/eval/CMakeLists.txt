@@ -1,0 +1,1 @@
+amr_add_test(test_eval_metrics SOURCES test_metrics.cpp DEPS amr::eval amr::io amr::core)

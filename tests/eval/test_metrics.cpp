@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "amr/core/error.hpp"
+#include "amr/core/tum.hpp"
+#include "amr/eval/consistency.hpp"
+#include "amr/eval/landmark_metrics.hpp"
+#include "amr/eval/trajectory_metrics.hpp"
+#include "amr/io/simulator.hpp"
+
+using namespace amr;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kData = fs::path(AMR_SOURCE_DIR) / "tests/eval/data";
+fs::path tmpDir() {
+  auto d = fs::temp_directory_path() / ("amr_eval_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+int runApp(const std::string& args, std::string* err = nullptr) {
+  const auto e = tmpDir() / "stderr.txt";
+  const int rc = std::system((std::string(AMR_BIN_DIR) + "/amr-eval " + args + " > /dev/null 2> " + e.string()).c_str());
+  if (err) {
+    std::ifstream in(e);
+    *err = {std::istreambuf_iterator<char>(in), {}};
+  }
+  return WEXITSTATUS(rc);
+}
+}  // namespace
+
+// Against the independent pure-Python implementation in make_traj_case.py.
+TEST(TrajectoryMetrics, MatchesIndependentImplementation) {
+  std::ifstream in(kData / "traj_expected.json");
+  ASSERT_TRUE(in) << "missing " << kData;
+  const auto ref = nlohmann::json::parse(in);
+  const auto E = readTum(kData / "traj_est.tum"), G = readTum(kData / "traj_gt.tum");
+  for (const char* mode : {"se2", "none"}) {
+    eval::TrajectoryOptions o;
+    o.align = eval::parseAlignment(mode);
+    o.rpeDelta = 1;
+    o.rpeInFrames = true;
+    const auto m = eval::evaluateTrajectory(E, G, o);
+    const auto& r = ref[mode];
+    EXPECT_EQ(m.matched, r["matched"].get<size_t>());
+    EXPECT_NEAR(m.ateRmse, r["ate_rmse"].get<double>(), 1e-6) << mode;
+    EXPECT_NEAR(m.ateMean, r["ate_mean"].get<double>(), 1e-6) << mode;
+    EXPECT_NEAR(m.ateMedian, r["ate_median"].get<double>(), 1e-6) << mode;
+    EXPECT_NEAR(m.ateMax, r["ate_max"].get<double>(), 1e-6) << mode;
+    EXPECT_NEAR(m.rpeTransRmse, r["rpe_trans_rmse"].get<double>(), 1e-6) << mode;
+    EXPECT_NEAR(m.rpeRotRmseDeg, r["rpe_rot_rmse_deg"].get<double>(), 1e-6) << mode;
+  }
+  // The recovered offset is the one the generator applied (3, -2, 0.7), up to the noise.
+  const auto m = eval::evaluateTrajectory(E, G);
+  EXPECT_NEAR(m.alignment.x, 3.0, 0.02);
+  EXPECT_NEAR(m.alignment.y, -2.0, 0.02);
+  EXPECT_NEAR(m.alignment.yaw, 0.7, 0.005);
+}
+
+TEST(TrajectoryMetrics, ClosedFormRigidOffset) {
+  std::vector<StampedPose2> gt, est;
+  const Pose2 T{1.5, -0.5, 0.4};
+  for (int k = 0; k < 100; ++k) {
+    const Pose2 p{0.1 * k, std::sin(0.1 * k), 0.05 * k};
+    gt.push_back({double(k), p});
+    est.push_back({double(k) + 0.001, T.inverse().compose(p)});
+  }
+  auto m = eval::evaluateTrajectory(est, gt);
+  EXPECT_LT(m.ateRmse, 1e-9);
+  EXPECT_LT(m.rpeTransRmse, 1e-9);
+  // No alignment: every error is |p - T^-1 p|, known in closed form.
+  eval::TrajectoryOptions o;
+  o.align = eval::Alignment::None;
+  m = eval::evaluateTrajectory(est, gt, o);
+  double s = 0;
+  for (int k = 0; k < 100; ++k) {
+    const Pose2 a = est[size_t(k)].pose, b = gt[size_t(k)].pose;
+    s += (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y);
+  }
+  EXPECT_NEAR(m.ateRmse, std::sqrt(s / 100), 1e-12);
+  EXPECT_LT(m.rpeTransRmse, 1e-9);  // RPE is invariant to a rigid offset
+  // Association tolerance.
+  o.maxDt = 0.0001;
+  EXPECT_THROW(eval::evaluateTrajectory(est, gt, o), BadInput);
+}
+
+TEST(Consistency, ChiSquareQuantilesAndBands) {
+  EXPECT_NEAR(eval::chi2Quantile(0.95, 1), 3.841458820694124, 1e-9);
+  EXPECT_NEAR(eval::chi2Quantile(0.975, 2), 7.377758908227871, 1e-9);
+  EXPECT_NEAR(eval::chi2Quantile(0.025, 3), 0.2157952826238981, 1e-9);
+  // Bar-Shalom's example: 50 runs, 2-D state -> band [1.5, 2.6] for the average NEES.
+  const auto [lo, hi] = eval::averageNeesBand(2, 50);
+  EXPECT_NEAR(lo, 1.5, 0.05);
+  EXPECT_NEAR(hi, 2.6, 0.05);
+  // A consistent estimator: errors drawn from the stated covariance.
+  io::Rng rng(11);
+  Eigen::Matrix3d P;
+  P << 0.04, 0.01, 0, 0.01, 0.09, 0.002, 0, 0.002, 0.01;
+  const Eigen::Matrix3d L = P.llt().matrixL();
+  std::vector<double> v, vBad;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d z(rng.normal(), rng.normal(), rng.normal());
+    const Eigen::Vector3d e = L * z;
+    v.push_back(eval::poseNees({e.x(), e.y(), e.z()}, {0, 0, 0}, P));
+    vBad.push_back(eval::nees(Eigen::VectorXd(e), Eigen::MatrixXd(P / 4)));  // overconfident
+  }
+  const auto s = eval::summarizeConsistency(v, 3);
+  EXPECT_TRUE(s.averageInside) << s.meanValue << " not in [" << s.bandLo << ", " << s.bandHi << "]";
+  EXPECT_NEAR(s.fractionInside, 0.95, 0.02);
+  EXPECT_FALSE(eval::summarizeConsistency(vBad, 3).averageInside);
+  EXPECT_THROW(eval::nees(Eigen::Vector2d(1, 1), Eigen::Matrix2d::Zero()), std::invalid_argument);
+}
+
+TEST(LandmarkMetrics, KnownAndUnknownIds) {
+  io::Rng rng(2);
+  const double area[4] = {0, 30, 0, 20};
+  const auto gt = io::randomLandmarks(40, area, rng);
+  const Pose2 T{0.5, 1.0, 0.1};
+  std::vector<io::Landmark> est;
+  for (size_t i = 0; i + 3 < gt.size(); ++i) {  // 3 missing
+    double x, y;
+    T.inverse().transformPoint(gt[i].x, gt[i].y, x, y);
+    est.push_back({gt[i].id, x + 0.05 * rng.normal(), y + 0.05 * rng.normal()});
+  }
+  est.push_back({100, 50, 50});  // spurious
+  eval::LandmarkOptions o;
+  auto m = eval::evaluateLandmarks(est, gt, o);
+  EXPECT_EQ(m.matched, 37u);
+  EXPECT_EQ(m.missing, 3u);
+  EXPECT_EQ(m.spurious, 1u);
+  EXPECT_NEAR(m.rmse, 0.05 * std::sqrt(2.0), 0.02);
+  EXPECT_NEAR(m.alignment.yaw, 0.1, 0.01);
+  // Unknown ids (shuffled): the same pairs are found by nearest neighbour after alignment.
+  auto shuffled = est;
+  for (auto& l : shuffled) l.id = -1;
+  std::swap(shuffled[0], shuffled[20]);
+  o.useIds = false;
+  o.gate = 2.0;
+  const auto u = eval::evaluateLandmarks(shuffled, gt, o);
+  EXPECT_EQ(u.matched, 37u);
+  EXPECT_EQ(u.spurious, 1u);
+  EXPECT_NEAR(u.rmse, m.rmse, 1e-9);
+}
+
+TEST(EvalApp, TrajMetricsJsonAndBadInput) {
+  const auto d = tmpDir();
+  const auto out = d / "traj";
+  ASSERT_EQ(runApp("traj --est " + (kData / "traj_est.tum").string() + " --gt " + (kData / "traj_gt.tum").string() +
+                   " --delta 1 --delta-unit frames -o " + out.string()),
+            0);
+  std::ifstream in(out / "metrics.json");
+  const auto j = nlohmann::json::parse(in);
+  for (const char* k : {"ate_rmse", "ate_mean", "ate_median", "ate_max", "rpe_trans_rmse", "rpe_rot_rmse_deg", "matched"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  std::ifstream rin(kData / "traj_expected.json");
+  EXPECT_NEAR(j["ate_rmse"].get<double>(), nlohmann::json::parse(rin)["se2"]["ate_rmse"].get<double>(), 1e-6);
+  EXPECT_TRUE(fs::exists(out / "trajectory.png"));
+  EXPECT_TRUE(fs::exists(out / "run.json"));
+  // A TUM row with 7 fields: exit 2, file and line named.
+  const auto bad = d / "bad.tum";
+  std::ofstream(bad) << "# header\n1 0 0 0 0 0 1\n";
+  std::string err;
+  EXPECT_EQ(runApp("traj --est " + bad.string() + " --gt " + (kData / "traj_gt.tum").string() + " -o " +
+                       (d / "bad").string(),
+                   &err),
+            2);
+  EXPECT_NE(err.find("bad.tum:2"), std::string::npos) << err;
+  // Landmarks subcommand.
+  io::Rng rng(4);
+  const double area[4] = {0, 10, 0, 10};
+  const auto lms = io::randomLandmarks(10, area, rng);
+  io::writeLandmarksCsv(d / "g.csv", lms);
+  io::writeLandmarksCsv(d / "e.csv", lms);
+  ASSERT_EQ(runApp("landmarks --est " + (d / "e.csv").string() + " --gt " + (d / "g.csv").string() + " -o " +
+                   (d / "lm").string()),
+            0);
+  std::ifstream lin(d / "lm" / "metrics.json");
+  const auto lj = nlohmann::json::parse(lin);
+  EXPECT_NEAR(lj["rmse"].get<double>(), 0, 1e-9);
+  EXPECT_EQ(lj["matched"].get<int>(), 10);
+}
