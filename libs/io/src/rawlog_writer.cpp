@@ -112,6 +112,10 @@ void RawlogWriter::write(const RawlogStep& step) {
     cov.setZero();
     if (step.odometry && step.odometry->covariance) cov = mrpt::math::CMatrixDouble33(*step.odometry->covariance);
     mv.rawOdometryIncrementReading = mean;
+    if (!step.odometry || !step.odometry->covariance) {
+      // No covariance known (e.g. CARMEN logs): MRPT's default Gaussian motion model.
+      mv.computeFromOdometry(mean, CActionRobotMovement2D::TMotionModelOptions());
+    } else {
     // MRPT re-derives poseChange from its motion model when it loads an emOdometry action, so a
     // covariance diag(s^2, s^2, p^2) is stored as the Gaussian model with a1..a4 = 0,
     // minStdXY = s, minStdPHI = p; any other covariance as an explicit Gaussian poseChange.
@@ -124,6 +128,7 @@ void RawlogWriter::write(const RawlogStep& step) {
     } else {
       mv.estimationMethod = CActionRobotMovement2D::emScan2DMatching;
       mv.poseChange = mrpt::poses::CPosePDF::Ptr(new mrpt::poses::CPosePDFGaussian(mean, cov));
+    }
     }
     acts.insert(mv);
     CSensoryFrame sf;

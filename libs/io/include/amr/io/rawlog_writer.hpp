@@ -23,7 +23,8 @@ class RawlogWriter {
   explicit RawlogWriter(const std::filesystem::path& file, RawlogFormat format = RawlogFormat::SensoryFrames,
                         int compression = 6);
   ~RawlogWriter();
-  /// Appends one step. A step without odometry gets a zero increment in the SF layout.
+  /// Appends one step. A step without odometry gets a zero increment in the SF layout; an increment
+  /// without covariance gets the one of MRPT's default Gaussian motion model.
   /// Scans whose beams are not symmetric about the sensor axis are stored with the sensor
   /// yaw rotated so the geometry is preserved (MRPT's scans are symmetric by definition).
   void write(const RawlogStep& step);

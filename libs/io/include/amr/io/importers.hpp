@@ -1,0 +1,45 @@
+#pragma once
+// Importers of public datasets into rawlog steps (see docs/io.md and each dataset's SOURCE.md).
+#include <filesystem>
+#include <vector>
+
+#include "amr/io/rawlog_reader.hpp"
+#include "amr/io/simulator.hpp"
+
+namespace amr::io {
+
+struct ImportedLog {
+  std::vector<RawlogStep> steps;
+  std::vector<StampedPose2> reference;  ///< CARMEN corrected poses / MRCLAM Vicon at step times
+  std::vector<Landmark> landmarks;      ///< surveyed landmarks (MRCLAM)
+  size_t dropped = 0;                   ///< measurements dropped (other robots, unknown barcodes)
+  std::vector<std::string> notes;
+};
+
+struct CarmenOptions {
+  /// Readings >= this are "no return" (invalid). <= 0: auto, 0.999 x the largest reading in the log.
+  double maxRange = 0;
+  /// Beam k at -fov/2 + k * fov/n (n = 180, 360 beams) or fov/(n-1) (181, 361), fov = 180 deg.
+  /// centred = true puts n = 180/360 beams symmetric (-89.5 .. 89.5 deg) instead.
+  bool centredBeams = false;
+};
+
+/// CARMEN log (ODOM/FLASER/RLASER): one step per FLASER with the odometry increment of the ODOM
+/// lines since the previous scan (ODOM lines with timestamp 0 re-base the odometry, no increment).
+ImportedLog importCarmen(const std::filesystem::path& log, const CarmenOptions& opt = {});
+
+struct MrclamOptions {
+  int robot = 1;
+  double maxStepDt = 0.5;  ///< a step at least this often when no measurement arrives (s)
+};
+/// UTIAS MRCLAM: velocity commands integrated into increments, a step per measurement time,
+/// barcodes mapped to landmark subject numbers (robots' barcodes dropped).
+ImportedLog importMrclam(const std::filesystem::path& dir, const MrclamOptions& opt = {});
+
+struct VictoriaParkOptions {
+  double dt = 0.1;  ///< the file has no time: step k gets t = (k + 1) dt
+};
+/// iSAM-style victoria_park text graph: ODOMETRY i j ... / LANDMARK i l x y ...
+ImportedLog importVictoriaPark(const std::filesystem::path& file, const VictoriaParkOptions& opt = {});
+
+}  // namespace amr::io

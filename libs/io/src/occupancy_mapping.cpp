@@ -1,0 +1,161 @@
+// Occupancy grid mapping with known poses: Thrun, Burgard, Fox, "Probabilistic Robotics" (2005),
+// Table 9.1 (log-odds update l += inverse_sensor_model - l0) with the inverse range sensor model of
+// Table 9.2 simplified to "cells crossed by the beam: miss, endpoint cell: hit". The beam's cells
+// are traversed with Bresenham's line algorithm (IBM Systems Journal 4(1), 1965).
+#include "amr/io/occupancy_mapping.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "amr/core/error.hpp"
+
+namespace amr::io {
+
+namespace {
+template <class F>
+void bresenham(int x0, int y0, int x1, int y1, F visit) {  // visits every cell but the last
+  const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
+  const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+  int err = dx + dy;
+  while (x0 != x1 || y0 != y1) {
+    visit(x0, y0);
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      x0 += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      y0 += sy;
+    }
+  }
+}
+double beamMax(const RangeScan& s, double opt) { return opt > 0 ? std::min(opt, double(s.maxRange)) : s.maxRange; }
+}  // namespace
+
+OccupancyMapper::OccupancyMapper(double xmin, double ymin, double xmax, double ymax, const OccupancyMappingOptions& opt)
+    : opt_(opt) {
+  if (!(opt.resolution > 0)) throw BadInput("--resolution must be > 0");
+  xmin -= opt.margin, ymin -= opt.margin, xmax += opt.margin, ymax += opt.margin;
+  const int w = std::max(1, int(std::ceil((xmax - xmin) / opt.resolution)));
+  const int h = std::max(1, int(std::ceil((ymax - ymin) / opt.resolution)));
+  if (double(w) * double(h) > double(maps::OccupancyGrid::kMaxCells))
+    throw BadInput("map of " + std::to_string(w) + " x " + std::to_string(h) + " cells is too large (raise --resolution)");
+  frame_ = maps::OccupancyGrid(w, h, opt.resolution, {xmin, ymin, 0}, maps::OccupancyGrid::kUnknown);
+  logOdds_.assign(frame_.size(), 0.0f);
+  touched_.assign(frame_.size(), 0);
+}
+
+void OccupancyMapper::integrate(const Pose2& robot, const RangeScan& scan) {
+  const Pose2 sensor = robot.compose(scan.sensorPose);
+  int c0, r0;
+  frame_.worldToCell(sensor.x, sensor.y, c0, r0);
+  const double maxR = beamMax(scan, opt_.maxRange);
+  const int w = frame_.width(), h = frame_.height();
+  auto add = [&](int c, int r, double l) {
+    if (c < 0 || r < 0 || c >= w || r >= h) return;
+    const size_t i = size_t(r) * size_t(w) + size_t(c);
+    logOdds_[i] = float(std::clamp(double(logOdds_[i]) + l, opt_.clampMin, opt_.clampMax));
+    touched_[i] = 1;
+  };
+  for (size_t b = 0; b < scan.ranges.size(); ++b) {
+    const double r = scan.ranges[b];
+    if (!scan.valid[b] || !(r > 0) || r >= maxR) continue;
+    const double a = sensor.yaw + scan.angleStart + double(b) * scan.angleIncrement;
+    int c1, r1, cf, rf;
+    const double rFree = std::max(0.0, r - opt_.freeShort);
+    frame_.worldToCell(sensor.x + r * std::cos(a), sensor.y + r * std::sin(a), c1, r1);
+    frame_.worldToCell(sensor.x + rFree * std::cos(a), sensor.y + rFree * std::sin(a), cf, rf);
+    bresenham(c0, r0, cf, rf, [&](int c, int rr) { add(c, rr, opt_.logOddsMiss); });
+    add(c1, r1, opt_.logOddsHit);
+    ++beams_;
+  }
+}
+
+maps::OccupancyGrid OccupancyMapper::grid() const {
+  maps::OccupancyGrid g = frame_;
+  const double lo = std::log(opt_.occupiedProb / (1 - opt_.occupiedProb));
+  const double lf = std::log(opt_.freeProb / (1 - opt_.freeProb));
+  for (size_t i = 0; i < g.size(); ++i) {
+    if (!touched_[i]) continue;
+    const double l = logOdds_[i];
+    if (opt_.trinary)
+      g.cells()[i] = l >= lo ? maps::OccupancyGrid::kOccupied : l <= lf ? maps::OccupancyGrid::kFree
+                                                                         : maps::OccupancyGrid::kUnknown;
+    else
+      g.cells()[i] = int8_t(std::lround(100.0 * (1.0 - 1.0 / (1.0 + std::exp(l)))));
+  }
+  return g;
+}
+
+maps::OccupancyGrid buildOccupancyMap(const std::vector<RawlogStep>& steps, const std::vector<Pose2>& poses,
+                                      const OccupancyMappingOptions& opt, size_t* beamsUsed) {
+  if (steps.size() != poses.size()) throw std::invalid_argument("buildOccupancyMap: steps and poses differ in length");
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  for (size_t k = 0; k < steps.size(); ++k)
+    for (const auto& s : steps[k].scans) {
+      const Pose2 sensor = poses[k].compose(s.sensorPose);
+      xmin = std::min(xmin, sensor.x), xmax = std::max(xmax, sensor.x);
+      ymin = std::min(ymin, sensor.y), ymax = std::max(ymax, sensor.y);
+      const double maxR = beamMax(s, opt.maxRange);
+      for (size_t b = 0; b < s.ranges.size(); ++b) {
+        const double r = s.ranges[b];
+        if (!s.valid[b] || !(r > 0) || r >= maxR) continue;
+        const double a = sensor.yaw + s.angleStart + double(b) * s.angleIncrement;
+        const double x = sensor.x + r * std::cos(a), y = sensor.y + r * std::sin(a);
+        xmin = std::min(xmin, x), xmax = std::max(xmax, x);
+        ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+      }
+    }
+  if (xmin > xmax) throw BadInput("no laser scan with a pose to map");
+  OccupancyMapper m(xmin, ymin, xmax, ymax, opt);
+  for (size_t k = 0; k < steps.size(); ++k)
+    for (const auto& s : steps[k].scans) m.integrate(poses[k], s);
+  if (beamsUsed) *beamsUsed = m.beamsUsed();
+  return m.grid();
+}
+
+std::vector<std::optional<Pose2>> posesAtSteps(const std::vector<RawlogStep>& steps,
+                                               const std::vector<StampedPose2>& traj, double maxDt) {
+  std::vector<std::optional<Pose2>> out(steps.size());
+  if (traj.empty()) return out;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const double t = steps[k].t;
+    auto it = std::lower_bound(traj.begin(), traj.end(), t, [](const StampedPose2& p, double v) { return p.t < v; });
+    const StampedPose2* best = nullptr;
+    double bd = 1e300;
+    for (auto jt : {it, it == traj.begin() ? traj.end() : it - 1})
+      if (jt != traj.end() && std::abs(jt->t - t) < bd) bd = std::abs(jt->t - t), best = &*jt;
+    if (best && bd <= maxDt) {
+      out[k] = best->pose;
+    } else if (it != traj.begin() && it != traj.end()) {
+      const auto &a = *(it - 1), &b = *it;
+      const double u = (t - a.t) / (b.t - a.t);
+      out[k] = Pose2{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
+                     wrapAngle(a.pose.yaw + u * wrapAngle(b.pose.yaw - a.pose.yaw))};
+    }
+  }
+  return out;
+}
+
+double endpointHitRatio(const maps::OccupancyGrid& map, const std::vector<RawlogStep>& steps,
+                        const std::vector<Pose2>& poses, double maxRange) {
+  size_t n = 0, hit = 0;
+  for (size_t k = 0; k < steps.size(); ++k)
+    for (const auto& s : steps[k].scans) {
+      const Pose2 sensor = poses[k].compose(s.sensorPose);
+      const double maxR = beamMax(s, maxRange);
+      for (size_t b = 0; b < s.ranges.size(); ++b) {
+        const double r = s.ranges[b];
+        if (!s.valid[b] || !(r > 0) || r >= maxR) continue;
+        const double a = sensor.yaw + s.angleStart + double(b) * s.angleIncrement;
+        int c, rr;
+        map.worldToCell(sensor.x + r * std::cos(a), sensor.y + r * std::sin(a), c, rr);
+        ++n;
+        hit += map.inside(c, rr) && map.isOccupied(c, rr);
+      }
+    }
+  return n ? double(hit) / double(n) : 0.0;
+}
+
+}  // namespace amr::io

@@ -1,0 +1,71 @@
+#include "amr/io/text_lines.hpp"
+
+#include <zlib.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "amr/core/error.hpp"
+
+namespace amr::io {
+
+TextLines::TextLines(const std::filesystem::path& file) : file_(file.string()) {
+  if (!std::filesystem::is_regular_file(file)) throwBadInput(file_, "no such file");
+  gz_ = gzopen(file_.c_str(), "rb");
+  if (!gz_) throwBadInput(file_, "cannot open");
+  gzbuffer(static_cast<gzFile>(gz_), 1 << 17);
+}
+
+TextLines::~TextLines() {
+  if (gz_) gzclose(static_cast<gzFile>(gz_));
+}
+
+bool TextLines::next(std::string& line) {
+  line.clear();
+  char buf[8192];
+  bool any = false;
+  while (gzgets(static_cast<gzFile>(gz_), buf, sizeof buf)) {
+    any = true;
+    line += buf;
+    if (!line.empty() && line.back() == '\n') break;
+  }
+  if (!any) {
+    int err = 0;
+    const char* msg = gzerror(static_cast<gzFile>(gz_), &err);
+    if (err != Z_OK && err != Z_STREAM_END) throwBadInput(file_, line_ + 1, std::string("read error: ") + msg);
+    return false;
+  }
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+  ++line_;
+  return true;
+}
+
+void TextLines::fail(const std::string& what) const { throwBadInput(file_, line_, what); }
+
+std::vector<std::string> splitFields(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream ss(line);
+  std::string f;
+  while (ss >> f) out.push_back(f);
+  return out;
+}
+
+double parseField(const TextLines& src, const std::string& s, const char* what) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v)) throw 0;
+    return v;
+  } catch (...) {
+    src.fail(std::string("field ") + what + " '" + s + "' is not a number");
+  }
+}
+
+std::filesystem::path existingPlainOrGz(const std::filesystem::path& base) {
+  if (std::filesystem::exists(base)) return base;
+  const std::filesystem::path gz = base.string() + ".gz";
+  if (std::filesystem::exists(gz)) return gz;
+  throwBadInput(base.string(), "missing (neither it nor " + gz.filename().string() + " exists)");
+}
+
+}  // namespace amr::io
