@@ -162,3 +162,36 @@ TEST(SimulateApp, SameSeedSameBytes) {
                                      " 2> /dev/null").c_str())),
             2);
 }
+
+// The bundled datasets are what datasets/README.md says: regenerating one reproduces its bytes.
+TEST(BundledDatasets, ReadBackAndRegenerate) {
+  const fs::path ds = fs::path(AMR_SOURCE_DIR) / "datasets";
+  const auto laser = io::readRawlog(ds / "office_laser.rawlog");
+  const auto gt = readTum(ds / "office_laser.gt.tum");
+  ASSERT_EQ(laser.size(), 600u);
+  ASSERT_EQ(gt.size(), 600u);
+  EXPECT_EQ(laser[10].scans.at(0).ranges.size(), 361u);
+  EXPECT_EQ(io::readRawlog(ds / "office_laser_obs.rawlog").size(), 200u);
+  // The scans agree with the map from the true poses.
+  const auto map = maps::loadMap(ds / "office.yaml");
+  double ss = 0;
+  size_t n = 0;
+  for (size_t k = 0; k < laser.size(); k += 25) {
+    const auto& sc = laser[k].scans[0];
+    const Pose2 s = gt[k].pose.compose(sc.sensorPose);
+    for (size_t b = 0; b < sc.ranges.size(); ++b)
+      if (sc.valid[b]) {
+        const double r = io::castRay(map, s.x, s.y, s.yaw + sc.angleStart + double(b) * sc.angleIncrement, 30);
+        ss += (sc.ranges[b] - r) * (sc.ranges[b] - r);
+        ++n;
+      }
+  }
+  EXPECT_NEAR(std::sqrt(ss / double(n)), 0.01, 0.002);
+  const auto d = tmpDir();
+  const std::string cmd = std::string(AMR_BIN_DIR) + "/amr-simulate landmarks --random 40 --area 0,20,0,14 --steps 600 " +
+                          "--seed 3 -o " + (d / "landmarks.rawlog").string() + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(slurp(d / "landmarks.rawlog"), slurp(ds / "landmarks.rawlog"));
+  EXPECT_EQ(slurp(d / "landmarks.gt.tum"), slurp(ds / "landmarks.gt.tum"));
+  EXPECT_EQ(slurp(d / "landmarks.landmarks.csv"), slurp(ds / "landmarks.landmarks.csv"));
+}
