@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
   cfg.scan.rangeStd = 0.05;
   bool useOdoCov = false, gtByIndex = false;
   int ellipseEvery = 0;
+  double unknownGap = 0;
+  int minBlob = 0;
   std::string otherFile, otherLabel = "other";
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
@@ -81,6 +83,12 @@ int main(int argc, char** argv) {
   app.add_flag("--odo-cov", useOdoCov, "Use the rawlog's odometry covariance as the per-step floor when present");
   app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m)")->capture_default_str();
   app.add_option("--range-std-rel", cfg.scan.rangeStdRel, "Range noise, fraction of the range")->capture_default_str();
+  app.add_option("--hit-offset", cfg.scan.hitOffset, "m added to predicted hits (maps from scans: ~half a cell)")
+      ->capture_default_str();
+  app.add_option("--unknown-gap", unknownGap, "Unknown cells within this many cells of free space count as free (maps from scans)")
+      ->capture_default_str();
+  app.add_option("--min-obstacle-cells", minBlob, "Occupied blobs smaller than this are ignored (people/noise in maps from scans)")
+      ->capture_default_str();
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
   app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
@@ -118,6 +126,9 @@ int main(int argc, char** argv) {
     jc["beams"] = cfg.scan.maxBeams;
     jc["iterations"] = cfg.scan.iterations;
     jc["gate"] = cfg.scan.gateProb;
+    jc["hit_offset"] = cfg.scan.hitOffset;
+    jc["unknown_gap"] = unknownGap;
+    jc["min_obstacle_cells"] = minBlob;
     jc["odo_alpha"] = alphaText;
     jc["odo_floor"] = floorText;
 
@@ -126,7 +137,7 @@ int main(int argc, char** argv) {
     if (!mapFile.empty()) {
       run.addInput(mapFile);
       map = maps::loadMap(mapFile);
-      caster.emplace(*map);
+      caster.emplace(*map, unknownGap, minBlob);
     }
     std::optional<LandmarkMap> lms;
     if (!lmFile.empty()) {
@@ -198,7 +209,8 @@ int main(int argc, char** argv) {
     for (size_t k = 0; k < steps.size(); ++k) {
       const io::RawlogStep& s = steps[k];
       const auto t0 = std::chrono::steady_clock::now();
-      if (s.odometry) {
+      // The initial pose is the pose at the first step's time: that step's increment (motion before it) is not applied.
+      if (s.odometry && k > 0) {
         if (useOdoCov && s.odometry->covariance) {
           MotionNoise n = cfg.motion;
           const Eigen::Matrix3d& C = *s.odometry->covariance;

@@ -8,3 +8,6 @@ set_target_properties(bench_localization_raycast PROPERTIES RUNTIME_OUTPUT_DIREC
 add_executable(amr-bench-simplemap2grid simplemap_to_grid.cpp)
 target_link_libraries(amr-bench-simplemap2grid PRIVATE amr::maps mrpt::maps mrpt::obs)
 set_target_properties(amr-bench-simplemap2grid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(amr-bench-map-from-poses map_from_poses.cpp)
+target_link_libraries(amr-bench-map-from-poses PRIVATE amr::io amr::maps amr::core)
+set_target_properties(amr-bench-map-from-poses PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

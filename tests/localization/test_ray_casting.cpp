@@ -175,3 +175,19 @@ TEST(ScanModel, MeasuredBeamValidity) {
   c.maxBeams = 2;
   EXPECT_EQ(selectBeams(s, c).size(), 2u);
 }
+
+TEST(RayCasting, SpecklesAndUnknownGapsFromScanMaps) {
+  // A map "built from scans": a wall, one occupied speckle (a person) and an unknown speckle in free space.
+  OccupancyGrid g(100, 40, 0.05, Pose2{}, OccupancyGrid::kFree);
+  synth::fillRect(g, 4.0, 0, 4.2, 2, OccupancyGrid::kOccupied);
+  g.at(40, 20) = OccupancyGrid::kOccupied;  // x = 2.0..2.05
+  g.at(60, 20) = OccupancyGrid::kUnknown;   // x = 3.0..3.05
+  RayCaster plain(g);
+  EXPECT_NEAR(plain.cast(0.5, 1.025, 0, 10).range, 1.5, 1e-9);  // stops at the speckle
+  RayCaster clean(g, 1.5, 3);
+  const RayHit h = clean.cast(0.5, 1.025, 0, 10);
+  EXPECT_EQ(h.result, RayResult::Hit);
+  EXPECT_NEAR(h.range, 3.5, 1e-9);  // through both, onto the wall
+  EXPECT_EQ(clean.stateAt(2.02, 1.02), 0);
+  EXPECT_EQ(clean.stateAt(4.1, 1.0), 1);  // the wall stays
+}

@@ -24,7 +24,15 @@ void EkfLocalizer::reset(const Pose2& x, const Eigen::Matrix3d& P) {
   aboveCount_ = 0;
 }
 
-void EkfLocalizer::predictOdometry(const Pose2& d) { predict(controlFromOdometry(d)); }
+void EkfLocalizer::predictOdometry(const Pose2& d) {
+  if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.yaw)) return;
+  if (cfg_.integration == Integration::Exact) {  // exact: SE(2) composition (keeps a lateral component)
+    P_ = composeCovariance(x_, P_, d, cfg_.motion);
+    x_ = composePredict(x_, d);
+    return;
+  }
+  predict(controlFromOdometry(d));
+}
 
 void EkfLocalizer::predict(const UnicycleControl& u) {
   if (!std::isfinite(u.ds) || !std::isfinite(u.dtheta)) return;

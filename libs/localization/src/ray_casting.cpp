@@ -12,14 +12,51 @@
 
 namespace amr::localization {
 
-RayCaster::RayCaster(const maps::OccupancyGrid& grid) : grid_(&grid) {
+RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, int minObstacleCells) : grid_(&grid) {
   state_.resize(grid.size());
   std::vector<uint8_t> seed(grid.size());
   for (size_t i = 0; i < grid.size(); ++i) {
     const int8_t v = grid.cells()[i];
     state_[i] = v < 0 ? 2 : (maps::OccupancyGrid::isOccupiedValue(v) ? 1 : 0);
-    seed[i] = state_[i] != 0;
   }
+  if (unknownGapCells > 0) {
+    std::vector<uint8_t> freeSeed(grid.size());
+    for (size_t i = 0; i < grid.size(); ++i) freeSeed[i] = state_[i] == 0;
+    const maps::DistanceField toFree = maps::euclideanDistanceTransform(freeSeed, grid.width(), grid.height());
+    for (size_t i = 0; i < grid.size(); ++i)
+      if (state_[i] == 2 && toFree.dist[i] <= unknownGapCells) state_[i] = 0;
+  }
+  if (minObstacleCells > 1) {
+    // Remove small occupied blobs (8-connected), by flood fill.
+    const int W = grid.width(), H = grid.height();
+    std::vector<uint8_t> seen(grid.size(), 0);
+    std::vector<size_t> blob, stack;
+    for (size_t i0 = 0; i0 < grid.size(); ++i0) {
+      if (state_[i0] != 1 || seen[i0]) continue;
+      blob.clear();
+      stack.assign(1, i0);
+      seen[i0] = 1;
+      while (!stack.empty() && int(blob.size()) < minObstacleCells) {
+        const size_t i = stack.back();
+        stack.pop_back();
+        blob.push_back(i);
+        const int c = int(i % size_t(W)), r = int(i / size_t(W));
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int cc = c + dc, rr = r + dr;
+            if (cc < 0 || rr < 0 || cc >= W || rr >= H) continue;
+            const size_t j = size_t(rr) * size_t(W) + size_t(cc);
+            if (state_[j] == 1 && !seen[j]) {
+              seen[j] = 1;
+              stack.push_back(j);
+            }
+          }
+      }
+      if (int(blob.size()) < minObstacleCells && stack.empty())
+        for (size_t i : blob) state_[i] = 0;
+    }
+  }
+  for (size_t i = 0; i < grid.size(); ++i) seed[i] = state_[i] != 0;
   df_ = maps::euclideanDistanceTransform(seed, grid.width(), grid.height(), false);
   cosO_ = std::cos(grid.origin().yaw);
   sinO_ = std::sin(grid.origin().yaw);

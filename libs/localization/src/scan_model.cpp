@@ -80,7 +80,8 @@ BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan
     p.status = BeamStatus::Grazing;
     return p;
   }
-  const double r = h.range;
+  const double r = h.range + cfg.hitOffset;
+  p.predicted = r;
   p.H(0) = -h.nx / nu;
   p.H(1) = -h.ny / nu;
   const double nds = h.nx * (-(sy - x.y)) + h.ny * (sx - x.x);

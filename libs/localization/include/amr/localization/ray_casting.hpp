@@ -28,8 +28,12 @@ struct RayHit {
 
 class RayCaster {
  public:
-  /// Precomputes the distance transform of the non-free cells (occupied and unknown).
-  explicit RayCaster(const maps::OccupancyGrid& grid);
+  /// Precomputes the distance transform of the non-free cells (occupied and unknown). Unknown cells within
+  /// `unknownGapCells` of a free cell count as free: maps built from scans leave unknown speckles between
+  /// diverging beams in free space, which must not stop a ray (0 keeps every unknown cell blocking).
+  /// Occupied 8-connected blobs of fewer than `minObstacleCells` cells (people, noise left in a map built
+  /// from scans) are treated as free too.
+  explicit RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells = 0, int minObstacleCells = 0);
   const maps::OccupancyGrid& grid() const { return *grid_; }
 
   /// Casts from world point (x, y) along world angle `angle` up to `maxRange` metres.

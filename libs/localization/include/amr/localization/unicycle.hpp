@@ -46,4 +46,11 @@ void unicycleJacobians(const Pose2& x, const UnicycleControl& u, Integration int
 Eigen::Matrix3d unicycleCovariance(const Pose2& x, const Eigen::Matrix3d& P, const UnicycleControl& u,
                                    Integration integ, const MotionNoise& noise);
 
+/// Odometry increments with a lateral component (robots that report them, or increments between
+/// far-apart scans that are not one arc) are integrated exactly by SE(2) composition x (+) delta, which equals
+/// the exact unicycle arc when delta is one. Noise on delta: var(dx) = var(dy) = a1 d^2 + a2 dth^2,
+/// var(dth) = a3 d^2 + a4 dth^2 (d = |(dx, dy)|), plus the floor.
+Pose2 composePredict(const Pose2& x, const Pose2& delta);
+Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& delta, const MotionNoise& noise);
+
 }  // namespace amr::localization
