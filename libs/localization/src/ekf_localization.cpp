@@ -8,7 +8,9 @@
 #include "amr/localization/ekf_localization.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "amr/localization/consistency.hpp"
 
@@ -65,7 +67,25 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   std::vector<BeamStatus> meas(beams.size());
   for (size_t i = 0; i < beams.size(); ++i) meas[i] = measuredStatus(scan, beams[i], c);
 
+  // MAP cost with a truncated quadratic per beam (a gated or lost beam costs the gate): the iterate is accepted
+  // only if it lowers this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the
+  // discontinuities of a ray-cast range.
+  auto cost = [&](const Pose2& x) {
+    const Eigen::Vector3d d = boxMinus(x, xbar);
+    double J = d.dot(Pinv * d);
+    for (size_t i = 0; i < beams.size(); ++i) {
+      if (meas[i] != BeamStatus::Used) continue;
+      const BeamPrediction bp = predictBeam(*rc_, x, scan, beams[i], c);
+      if (bp.status != BeamStatus::Used) continue;  // beams without a prediction do not count
+      const double z = scan.ranges[size_t(beams[i])];
+      const double e = z - bp.predicted;
+      J += std::min(e * e / (beamVariance(z, c) + bp.H * Pbar * bp.H.transpose()), gate);
+    }
+    return J;
+  };
+
   Pose2 xi = xbar;
+  double Ji = std::numeric_limits<double>::quiet_NaN();
   Eigen::Matrix3d A = Pinv;
   const int iters = std::max(1, c.iterations);
   std::array<int, size_t(BeamStatus::kCount)> counts{};
@@ -73,7 +93,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   for (int it = 0; it < iters; ++it) {
     counts.fill(0);
     used = 0;
-    A = Pinv;
+    Eigen::Matrix3d Ai = Pinv;
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     double nuRnu = 0;
     const Eigen::Vector3d dPrior = boxMinus(xbar, xi);  // xbar - x_i
@@ -97,26 +117,42 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
         ++counts[size_t(BeamStatus::Gated)];
         continue;
       }
-      A.noalias() += bp.H.transpose() * bp.H / R;
+      Ai.noalias() += bp.H.transpose() * bp.H / R;
       b.noalias() += bp.H.transpose() * (nu / R);
       nuRnu += nu * nu / R;
       ++used;
     }
     counts[size_t(BeamStatus::Used)] = used;
     if (used < c.minBeams) break;
-    Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+    Eigen::LDLT<Eigen::Matrix3d> ldlt(Ai);
     if (ldlt.info() != Eigen::Success) break;
     const Eigen::Vector3d dx = ldlt.solve(b);
     if (!dx.allFinite()) break;
     if (it == 0) {
       st.nis = nuRnu - b.dot(dx);
       st.dof = used;
+      Ji = cost(xi);
     }
-    const Pose2 xn = boxPlus(xbar, dx);
-    const double change = boxMinus(xn, xi).norm();
-    xi = xn;
+    // Candidate, with step halving until the cost decreases.
+    const Pose2 xc = boxPlus(xbar, dx);
+    const Eigen::Vector3d step = boxMinus(xc, xi);
+    bool accepted = false;
+    Pose2 xn = xc;
+    for (double f = 1.0; f >= 0.124; f *= 0.5) {
+      xn = boxPlus(xi, f * step);
+      const double Jn = cost(xn);
+      if (Jn <= Ji) {
+        Ji = Jn;
+        accepted = true;
+        break;
+      }
+    }
+    A = Ai;
     st.applied = true;
     st.iterations = it + 1;
+    if (!accepted) break;
+    const double change = boxMinus(xn, xi).norm();
+    xi = xn;
     if (change < 1e-5) break;
   }
   st.byStatus = counts;
