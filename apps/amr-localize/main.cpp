@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--min-obstacle-cells", minBlob, "Occupied blobs smaller than this are ignored (people/noise in maps from scans)")
       ->capture_default_str();
+  app.add_option("--numeric-jacobian", cfg.scan.numericJacobianStep,
+                 "> 0: Jacobians by central differences of the ray cast with this step (m, rad)")
+      ->capture_default_str();
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
   app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
@@ -127,6 +130,7 @@ int main(int argc, char** argv) {
     jc["iterations"] = cfg.scan.iterations;
     jc["gate"] = cfg.scan.gateProb;
     jc["hit_offset"] = cfg.scan.hitOffset;
+    jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
     jc["unknown_gap"] = unknownGap;
     jc["min_obstacle_cells"] = minBlob;
     jc["odo_alpha"] = alphaText;

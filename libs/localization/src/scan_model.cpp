@@ -6,6 +6,7 @@
 #include "amr/localization/scan_model.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace amr::localization {
 
@@ -53,7 +54,8 @@ void sensorRay(const Pose2& x, const Scan& scan, int k, double& sx, double& sy, 
 double castRange(const RayCaster& rc, const Pose2& x, const Scan& scan, int k) {
   double sx, sy, phi;
   sensorRay(x, scan, k, sx, sy, phi);
-  return rc.cast(sx, sy, phi, scan.maxRange > 0 ? scan.maxRange : 80.0).range;
+  const RayHit h = rc.cast(sx, sy, phi, scan.maxRange > 0 ? scan.maxRange : 80.0);
+  return h.result == RayResult::Hit ? h.range : std::numeric_limits<double>::quiet_NaN();
 }
 }  // namespace
 
@@ -82,6 +84,11 @@ BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan
   }
   const double r = h.range + cfg.hitOffset;
   p.predicted = r;
+  if (cfg.numericJacobianStep > 0) {
+    p.H = numericBeamJacobian(rc, x, scan, k, cfg, cfg.numericJacobianStep);
+    if (!p.H.allFinite()) p.status = BeamStatus::Grazing;  // a neighbour ray misses: unstable beam
+    return p;
+  }
   p.H(0) = -h.nx / nu;
   p.H(1) = -h.ny / nu;
   const double nds = h.nx * (-(sy - x.y)) + h.ny * (sx - x.x);

@@ -33,6 +33,8 @@ struct ScanModelConfig {
   double minRange = 0.02;     ///< shorter measured ranges are invalid
   int iterations = 4;         ///< iterated EKF (Gauss-Newton) iterations
   int minBeams = 8;           ///< fewer usable beams: skip the update
+  double numericJacobianStep = 0.0;  ///< > 0: central differences of the ray cast with this step (m, rad)
+                                     ///< instead of the normal-based Jacobian (robust on noisy maps from scans)
   double hitOffset = 0.0;     ///< m added to a predicted hit (maps built from scans put the surface inside the
                               ///< first occupied cell, not on its face: about half a cell)
 };
