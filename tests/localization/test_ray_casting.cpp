@@ -147,7 +147,7 @@ TEST(ScanModel, NormalOfRasterisedSlantedWall) {
     const double a = deg2rad(10 + 70.0 * i / 199);
     const RayHit h = rc.cast(4, 4, a, 20, true);
     if (h.result != RayResult::Hit) continue;
-    const double hx = 4 + h.range * std::cos(a), hy = 4 + h.range * std::sin(a);
+    const double hx = 4 + h.range * std::cos(a);
     if (hx < 3.5 || hx > 10.5) continue;  // away from the segment's round ends
     err.push_back(rad2deg(std::acos(std::min(1.0, -(h.nx * nx + h.ny * ny)))));
   }
