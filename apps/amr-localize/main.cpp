@@ -92,6 +92,8 @@ int main(int argc, char** argv) {
   app.add_option("--numeric-jacobian", cfg.scan.numericJacobianStep,
                  "> 0: Jacobians by central differences of the ray cast with this step (m, rad)")
       ->capture_default_str();
+  app.add_option("--yaw-search", cfg.scan.yawSearch, "Try the prior heading +-1..N sigmas before iterating (0 = off)")
+      ->capture_default_str();
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
   app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
@@ -130,6 +132,7 @@ int main(int argc, char** argv) {
     jc["iterations"] = cfg.scan.iterations;
     jc["gate"] = cfg.scan.gateProb;
     jc["hit_offset"] = cfg.scan.hitOffset;
+    jc["yaw_search"] = cfg.scan.yawSearch;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
     jc["unknown_gap"] = unknownGap;
     jc["min_obstacle_cells"] = minBlob;

@@ -86,6 +86,19 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
 
   Pose2 xi = xbar;
   double Ji = std::numeric_limits<double>::quiet_NaN();
+  if (c.yawSearch > 0) {  // multi-start in heading: keep the start with the lowest cost
+    Ji = cost(xi);
+    const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
+    for (int m = 1; m <= c.yawSearch; ++m)
+      for (int sg : {-1, 1}) {
+        const Pose2 xs{xbar.x, xbar.y, wrapAngle(xbar.yaw + sg * m * sYaw)};
+        const double Js = cost(xs);
+        if (Js < Ji) {
+          Ji = Js;
+          xi = xs;
+        }
+      }
+  }
   Eigen::Matrix3d A = Pinv;
   const int iters = std::max(1, c.iterations);
   std::array<int, size_t(BeamStatus::kCount)> counts{};
@@ -129,9 +142,9 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
     const Eigen::Vector3d dx = ldlt.solve(b);
     if (!dx.allFinite()) break;
     if (it == 0) {
-      st.nis = nuRnu - b.dot(dx);
+      st.nis = nuRnu - b.dot(dx);  // at the prior only when the search kept it
       st.dof = used;
-      Ji = cost(xi);
+      if (!std::isfinite(Ji)) Ji = cost(xi);
     }
     // Candidate, with step halving until the cost decreases.
     const Pose2 xc = boxPlus(xbar, dx);

@@ -35,6 +35,8 @@ struct ScanModelConfig {
   int minBeams = 8;           ///< fewer usable beams: skip the update
   double numericJacobianStep = 0.0;  ///< > 0: central differences of the ray cast with this step (m, rad)
                                      ///< instead of the normal-based Jacobian (robust on noisy maps from scans)
+  int yawSearch = 0;           ///< > 0: before iterating, try the prior yaw +- 1..yawSearch sigmas and start from the
+                               ///< lowest MAP cost (widens the basin when odometry's heading error is large)
   double hitOffset = 0.0;     ///< m added to a predicted hit (maps built from scans put the surface inside the
                               ///< first occupied cell, not on its face: about half a cell)
 };
