@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--yaw-search", cfg.scan.yawSearch, "Try the prior heading +-1..N sigmas before iterating (0 = off)")
       ->capture_default_str();
+  app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y");
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
   app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
@@ -133,6 +134,7 @@ int main(int argc, char** argv) {
     jc["gate"] = cfg.scan.gateProb;
     jc["hit_offset"] = cfg.scan.hitOffset;
     jc["yaw_search"] = cfg.scan.yawSearch;
+    jc["position_search"] = cfg.scan.positionSearch;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
     jc["unknown_gap"] = unknownGap;
     jc["min_obstacle_cells"] = minBlob;

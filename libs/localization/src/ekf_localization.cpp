@@ -89,15 +89,20 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   if (c.yawSearch > 0) {  // multi-start in heading: keep the start with the lowest cost
     Ji = cost(xi);
     const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
+    const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
     for (int m = 1; m <= c.yawSearch; ++m)
-      for (int sg : {-1, 1}) {
-        const Pose2 xs{xbar.x, xbar.y, wrapAngle(xbar.yaw + sg * m * sYaw)};
-        const double Js = cost(xs);
-        if (Js < Ji) {
-          Ji = Js;
-          xi = xs;
+      for (int sg : {-1, 1})
+        for (int axis = 0; axis < (c.positionSearch ? 3 : 1); ++axis) {
+          Pose2 xs = xbar;
+          if (axis == 0) xs.yaw = wrapAngle(xbar.yaw + sg * m * sYaw);
+          if (axis == 1) xs.x += sg * m * sX;
+          if (axis == 2) xs.y += sg * m * sY;
+          const double Js = cost(xs);
+          if (Js < Ji) {
+            Ji = Js;
+            xi = xs;
+          }
         }
-      }
   }
   Eigen::Matrix3d A = Pinv;
   const int iters = std::max(1, c.iterations);
