@@ -11,3 +11,6 @@ set_target_properties(amr-bench-simplemap2grid PROPERTIES RUNTIME_OUTPUT_DIRECTO
 add_executable(amr-bench-map-from-poses map_from_poses.cpp)
 target_link_libraries(amr-bench-map-from-poses PRIVATE amr::io amr::maps amr::core)
 set_target_properties(amr-bench-map-from-poses PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(amr-bench-convert-map convert_map.cpp)
+target_link_libraries(amr-bench-convert-map PRIVATE amr::maps)
+set_target_properties(amr-bench-convert-map PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
