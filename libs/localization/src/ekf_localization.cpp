@@ -5,6 +5,9 @@
 // written in information form so that a diagonal R costs O(beams) (3x3 accumulations per beam), and the
 // NIS nu^T (H Pbar H^T + R)^-1 nu evaluated by the Woodbury identity:
 //   nu^T S^-1 nu = nu^T R^-1 nu - b^T (Pbar^-1 + H^T R^-1 H)^-1 b,  b = H^T R^-1 nu.
+// Safeguards for real maps: an iterate is accepted only if the MAP cost (prior term + per-beam quadratic truncated
+// at the gate) decreases (step halving, as in damped Gauss-Newton), and optionally the iteration starts from the
+// best of a few candidates around the prior (+-1..N sigmas in heading, x, y) to widen the basin of convergence.
 #include "amr/localization/ekf_localization.hpp"
 
 #include <Eigen/Dense>
