@@ -64,6 +64,20 @@ TEST(RawlogReader, KfSlamDemo) {
   EXPECT_GT(obs, 100u);
 }
 
+TEST(RawlogReader, ThreeDActionsGivePlanarOdometry) {
+  const auto f = kMrpt / "kf-slam_6D_demo.rawlog";
+  if (!fs::exists(f)) GTEST_SKIP() << "MRPT dataset not found at " << f;
+  const auto steps = io::readRawlog(f);
+  size_t odo = 0, cov = 0;
+  for (const auto& s : steps) {
+    odo += s.odometry.has_value();
+    cov += s.odometry && s.odometry->covariance;
+  }
+  EXPECT_EQ(steps.size(), 601u);
+  EXPECT_EQ(odo, 600u);
+  EXPECT_EQ(cov, 600u);
+}
+
 TEST(RawlogReader, MissingFileIsBadInput) {
   EXPECT_THROW(io::RawlogReader("/nonexistent/x.rawlog"), BadInput);
 }

@@ -6,10 +6,12 @@
 #include <zlib.h>
 
 #include <iostream>
+#include <set>
 #include <utility>
 #include <mrpt/io/CStream.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CActionRobotMovement3D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/obs/CObservationOdometry.h>
@@ -115,6 +117,7 @@ struct RawlogReader::Impl {
   // Observation-only layout state.
   mrpt::serialization::CSerializable::Ptr pending;
   std::optional<mrpt::poses::CPose2D> lastOdometry;
+  std::set<std::string> labels;  // sensors seen in the open obs-layout group
 
   /// Next object, or nullptr at a clean end. Damage: BadInput, or nullptr + warning if allowed.
   mrpt::serialization::CSerializable::Ptr readObject() {
@@ -130,9 +133,19 @@ struct RawlogReader::Impl {
       ended = true;
       const bool clean = stream->getPosition() == before && stream->error().empty();
       if (clean) return nullptr;
-      std::string what = "damaged or truncated rawlog at object #" + std::to_string(objects) + " (byte " +
+      std::string what = "damaged, truncated or unreadable rawlog object #" + std::to_string(objects) + " (byte " +
                          std::to_string(before) + ")";
-      if (!stream->error().empty()) what += ": " + stream->error();
+      if (!stream->error().empty()) {
+        what += ": " + stream->error();
+      } else {
+        // MRPT's reason (an object cut short, or a class it does not know).
+        std::string m = e.what();
+        const auto msg = m.find("Message:");
+        if (msg != std::string::npos) m = m.substr(msg + 8);
+        m = m.substr(m.find_first_not_of(" \t") == std::string::npos ? 0 : m.find_first_not_of(" \t"));
+        m = m.substr(0, m.find('\n'));
+        what += ": " + m;
+      }
       if (!opt.allowTruncated) throwBadInput(file, what + " (use --allow-truncated to keep what precedes)");
       std::cerr << "warning: " << file << ": " << what << "; keeping the " << steps << " steps before it\n";
       truncated = true;
@@ -168,6 +181,7 @@ bool RawlogReader::next(RawlogStep& step) {
   using namespace mrpt::obs;
   auto& d = *impl_;
   step = RawlogStep{};
+  d.labels.clear();
   bool any = false;
   while (true) {
     auto obj = d.readObject();
@@ -193,6 +207,18 @@ bool RawlogReader::next(RawlogStep& step) {
         }
         step.odometry = inc;
         step.t = toSeconds(mv->timestamp);
+      } else if (auto mv3 = acts->getActionByClass<CActionRobotMovement3D>()) {
+        // A 3-D movement: its planar part (x, y, yaw; covariance rows/cols 0, 1, 3).
+        OdometryIncrement inc;
+        const auto& pdf = mv3->poseChange;
+        inc.delta = toPose2(pdf.mean);
+        Eigen::Matrix3d c;
+        const int idx[3] = {0, 1, 3};
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) c(i, j) = pdf.cov(idx[i], idx[j]);
+        if (c.norm() > 0) inc.covariance = c;
+        step.odometry = inc;
+        step.t = toSeconds(mv3->timestamp);
       }
       // The sensory frame that pairs with the action.
       auto sfObj = d.readObject();
@@ -234,6 +260,11 @@ bool RawlogReader::next(RawlogStep& step) {
       continue;
     }
     if (auto o = std::dynamic_pointer_cast<CObservation>(obj)) {
+      // Without odometry between them, a second observation from the same sensor starts a new step.
+      if (any && !d.labels.insert(o->sensorLabel).second) {
+        d.pending = obj;
+        break;
+      }
       any = true;
       d.addObservation(o, step);
       continue;
