@@ -14,6 +14,7 @@ using namespace amr;
 
 int main(int argc, char** argv) {
   CLI::App app{"Accuracy of trajectories (ATE, RPE) and landmark maps against ground truth"};
+  app.name("amr-eval");
   app::setupApp(app);
   app.require_subcommand(1);
   std::string est, gt, align = "se2", outDir, deltaUnit = "m", ids = "auto";

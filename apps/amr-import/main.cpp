@@ -81,6 +81,7 @@ void drawPaths(const std::vector<std::pair<std::vector<StampedPose2>, std::strin
 
 int main(int argc, char** argv) {
   CLI::App app{"Import public datasets into MRPT rawlogs (+ reference trajectories and landmark maps)"};
+  app.name("amr-import");
   app::setupApp(app);
   app.require_subcommand(1);
   std::string input, out, logDir, format = "sf";

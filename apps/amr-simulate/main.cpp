@@ -52,6 +52,7 @@ void drawPaths(maps::MapCanvas& c, const io::SimulatedLog& log) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Simulated MRPT rawlogs with ground truth: laser scans ray-cast on a map, or landmarks"};
+  app.name("amr-simulate");
   app::setupApp(app);
   app.require_subcommand(1);
   std::string out, logDir, format = "sf", sensorPose = "0,0,0";
