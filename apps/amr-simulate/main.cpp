@@ -27,6 +27,7 @@ void writeAll(const io::SimulatedLog& log, const fs::path& out, io::RawlogFormat
   for (const auto& s : log.steps) w.write(s);
   w.commit();
   writeTum(sibling(out, ".gt.tum"), log.truth);
+  writeTum(sibling(out, ".odo.tum"), log.odometry);  // dead reckoning from the noisy increments
   run.metrics()["steps"] = log.steps.size();
   double len = 0, drift = 0;
   for (size_t i = 1; i < log.truth.size(); ++i)
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
   double odoXY = 0.02, odoYawDeg = 0.5, speed = 0.5, dt = 0.2;
 
   auto common = [&](CLI::App* s) {
-    s->add_option("-o,--output", out, "Output rawlog (OUT.gt.tum is written beside it)")->required();
+    s->add_option("-o,--output", out, "Output rawlog (OUT.gt.tum and OUT.odo.tum are written beside it)")->required();
     s->add_option("--seed", seed, "Random seed")->capture_default_str();
     s->add_option("--odo-std-xy", odoXY, "Odometry noise per step, x and y (m)")->capture_default_str();
     s->add_option("--odo-std-yaw-deg", odoYawDeg, "Odometry noise per step, yaw (deg)")->capture_default_str();
