@@ -34,7 +34,7 @@ void plotTrajectories(const TrajectoryMetrics& m, const std::filesystem::path& p
   while (bar * s > 200) bar /= 10;
   while (bar * s < 20) bar *= 10;
   cv::line(img, {M, H - 20}, {M + int(bar * s), H - 20}, cv::Scalar(0, 0, 0), 3);
-  char buf[64];
+  char buf[160];
   std::snprintf(buf, sizeof buf, "%g m", bar);
   cv::putText(img, buf, {M + int(bar * s) + 8, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1);
   // Error over time.
