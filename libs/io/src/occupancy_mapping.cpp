@@ -52,22 +52,48 @@ void OccupancyMapper::integrate(const Pose2& robot, const RangeScan& scan) {
   frame_.worldToCell(sensor.x, sensor.y, c0, r0);
   const double maxR = beamMax(scan, opt_.maxRange);
   const int w = frame_.width(), h = frame_.height();
-  auto add = [&](int c, int r, double l) {
-    if (c < 0 || r < 0 || c >= w || r >= h) return;
-    const size_t i = size_t(r) * size_t(w) + size_t(c);
-    logOdds_[i] = float(std::clamp(double(logOdds_[i]) + l, opt_.clampMin, opt_.clampMax));
+  const float lo = float(opt_.clampMin), hi = float(opt_.clampMax);
+  const float miss = float(opt_.logOddsMiss), hitL = float(opt_.logOddsHit);
+  auto inside = [&](int c, int r) { return c >= 0 && r >= 0 && c < w && r < h; };
+  auto add = [&](size_t i, float l) {
+    logOdds_[i] = std::min(hi, std::max(lo, logOdds_[i] + l));
     touched_[i] = 1;
   };
+  // Beam directions by rotation of the first one (one sin/cos per scan, not per beam).
+  const double a0 = sensor.yaw + scan.angleStart;
+  const double cInc = std::cos(scan.angleIncrement), sInc = std::sin(scan.angleIncrement);
+  double ca = std::cos(a0), sa = std::sin(a0);
   for (size_t b = 0; b < scan.ranges.size(); ++b) {
+    if (b) {
+      const double nc = ca * cInc - sa * sInc;
+      sa = sa * cInc + ca * sInc;
+      ca = nc;
+    }
     const double r = scan.ranges[b];
     if (!scan.valid[b] || !(r > 0) || r >= maxR) continue;
-    const double a = sensor.yaw + scan.angleStart + double(b) * scan.angleIncrement;
     int c1, r1, cf, rf;
     const double rFree = std::max(0.0, r - opt_.freeShort);
-    frame_.worldToCell(sensor.x + r * std::cos(a), sensor.y + r * std::sin(a), c1, r1);
-    frame_.worldToCell(sensor.x + rFree * std::cos(a), sensor.y + rFree * std::sin(a), cf, rf);
-    bresenham(c0, r0, cf, rf, [&](int c, int rr) { add(c, rr, opt_.logOddsMiss); });
-    add(c1, r1, opt_.logOddsHit);
+    frame_.worldToCell(sensor.x + r * ca, sensor.y + r * sa, c1, r1);
+    frame_.worldToCell(sensor.x + rFree * ca, sensor.y + rFree * sa, cf, rf);
+    if (inside(c0, r0) && inside(cf, rf)) {
+      // Both ends inside the rectangle: so is the whole segment; walk indices unchecked.
+      const int dx = std::abs(cf - c0), dy = -std::abs(rf - r0);
+      const int sx = c0 < cf ? 1 : -1, sy = r0 < rf ? 1 : -1;
+      const ptrdiff_t stepY = ptrdiff_t(sy) * w;
+      int err = dx + dy, x = c0, y = r0;
+      size_t i = size_t(r0) * size_t(w) + size_t(c0);
+      while (x != cf || y != rf) {
+        add(i, miss);
+        const int e2 = 2 * err;
+        if (e2 >= dy) err += dy, x += sx, i += sx;
+        if (e2 <= dx) err += dx, y += sy, i += stepY;
+      }
+    } else {
+      bresenham(c0, r0, cf, rf, [&](int c, int rr) {
+        if (inside(c, rr)) add(size_t(rr) * size_t(w) + size_t(c), miss);
+      });
+    }
+    if (inside(c1, r1)) add(size_t(r1) * size_t(w) + size_t(c1), hitL);
     ++beams_;
   }
 }
