@@ -183,3 +183,42 @@ TEST(EvalApp, TrajMetricsJsonAndBadInput) {
   EXPECT_NEAR(lj["rmse"].get<double>(), 0, 1e-9);
   EXPECT_EQ(lj["matched"].get<int>(), 10);
 }
+
+TEST(EvalApp, NeesFromLoggedCovariances) {
+  const auto d = tmpDir();
+  io::Rng rng(21);
+  Eigen::Matrix3d P;
+  P << 0.01, 0.002, 0, 0.002, 0.02, 0.001, 0, 0.001, 0.004;
+  const Eigen::Matrix3d L = P.llt().matrixL();
+  std::vector<StampedPose2> gt, est;
+  std::ofstream cov(d / "cov.csv");
+  cov << "t,step_ms,cov_xx,cov_xy,cov_xt,cov_yy,cov_yt,cov_tt\n";
+  for (int k = 0; k < 500; ++k) {
+    const double t = 10 + 0.1 * k;
+    const Pose2 g{0.05 * k, std::sin(0.01 * k), 0.002 * k};
+    const Eigen::Vector3d e = L * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+    gt.push_back({t, g});
+    est.push_back({t, {g.x + e.x(), g.y + e.y(), g.yaw + e.z()}});
+    cov << t << ",1," << P(0, 0) << ',' << P(0, 1) << ',' << P(0, 2) << ',' << P(1, 1) << ',' << P(1, 2) << ','
+        << P(2, 2) << '\n';
+  }
+  cov.close();
+  writeTum(d / "gt.tum", gt);
+  writeTum(d / "est.tum", est);
+  ASSERT_EQ(runApp("nees --est " + (d / "est.tum").string() + " --cov " + (d / "cov.csv").string() + " --gt " +
+                   (d / "gt.tum").string() + " -o " + (d / "nees").string()),
+            0);
+  std::ifstream in(d / "nees" / "metrics.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["samples"].get<int>(), 500);
+  EXPECT_TRUE(j["mean_inside_band"].get<bool>()) << j.dump();
+  EXPECT_NEAR(j["fraction_inside_interval"].get<double>(), 0.95, 0.03);
+  // A missing column is bad input naming it.
+  std::ofstream(d / "bad.csv") << "t,cov_xx\n1,2\n";
+  std::string err;
+  EXPECT_EQ(runApp("nees --est " + (d / "est.tum").string() + " --cov " + (d / "bad.csv").string() + " --gt " +
+                       (d / "gt.tum").string() + " -o " + (d / "nees2").string(),
+                   &err),
+            2);
+  EXPECT_NE(err.find("cov_xy"), std::string::npos) << err;
+}
