@@ -91,6 +91,42 @@ TEST(CarmenImport, IntelScansOdometryAndSharpMap) {
   EXPECT_LT(io::endpointHitRatio(map, mirrored, poses), 0.3);
 }
 
+TEST(CarmenImport, SyntheticOdometryResetAndRearLaser) {
+  const auto f = tmpDir() / "synthetic.log";
+  std::ofstream(f) << "# synthetic\n"
+                      "PARAM robot_frontlaser_offset 0.0 nohost 0\n"
+                      "ODOM 0 0 0 0 0 0 1.0 h 1.0\n"
+                      "ODOM 1 0 0 0 0 0 1.5 h 1.5\n"
+                      "FLASER 3 1 2 50 0.9 0.1 0.05 0.9 0.1 0.05 1.5 h 1.5\n"
+                      "ODOM 0.9 0.1 0.05 0 0 0 0 h 0\n"
+                      "ODOM 1.9 0.1 0.05 0 0 0 2.0 h 2.0\n"
+                      "RLASER 3 4 5 6 0 0 0 0 0 0 2.0 h 2.0\n"
+                      "FLASER 4 1 1 1 1 1.95 0.12 0.06 1.95 0.12 0.06 2.1 h 2.1\n";
+  const auto log = io::importCarmen(f);
+  ASSERT_EQ(log.steps.size(), 2u);
+  // Step 0: the ODOM lines before the first scan moved 1 m straight.
+  EXPECT_NEAR(log.steps[0].odometry->delta.x, 1.0, 1e-12);
+  EXPECT_NEAR(log.steps[0].odometry->delta.y, 0.0, 1e-12);
+  // Step 1: from the re-based pose (0.9, 0.1, 0.05) 1 m along world x, i.e. in the robot frame
+  // (cos 0.05, -sin 0.05); the jump of the timestamp-0 line is not motion.
+  EXPECT_NEAR(log.steps[1].odometry->delta.x, std::cos(0.05), 1e-12);
+  EXPECT_NEAR(log.steps[1].odometry->delta.y, -std::sin(0.05), 1e-12);
+  EXPECT_NEAR(log.steps[1].odometry->delta.yaw, 0.0, 1e-12);
+  // Beams: 3 (odd) -> -90, 0, +90 deg; the largest reading (50) is no-return.
+  const auto& s0 = log.steps[0].scans.at(0);
+  EXPECT_NEAR(s0.angleStart, -kPi / 2, 1e-12);
+  EXPECT_NEAR(s0.angleIncrement, kPi / 2, 1e-12);
+  EXPECT_EQ(s0.valid[0], 1);
+  EXPECT_EQ(s0.valid[2], 0);
+  // 4 beams (even) -> step 180/4 deg from -90.
+  ASSERT_EQ(log.steps[1].scans.size(), 2u);
+  EXPECT_NEAR(log.steps[1].scans[0].angleIncrement, kPi / 4, 1e-12);
+  EXPECT_NEAR(log.steps[1].scans[1].sensorPose.yaw, kPi, 1e-12);  // the rear laser
+  ASSERT_EQ(log.reference.size(), 2u);
+  EXPECT_NEAR(log.reference[1].pose.x, 1.95, 1e-12);
+  EXPECT_NEAR(log.reference[1].t, 2.1, 1e-12);
+}
+
 TEST(CarmenImport, BadLinesExitTwoNamingFileAndLine) {
   const auto d = tmpDir();
   const auto bad = d / "bad.log";
