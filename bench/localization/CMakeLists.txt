@@ -1,0 +1,16 @@
+# Localization benchmarks and helpers (MRPT peers): not part of the test suite.
+find_package(mrpt-maps REQUIRED)
+find_package(mrpt-obs REQUIRED)
+add_executable(bench_localization_raycast bench_raycast.cpp)
+target_link_libraries(bench_localization_raycast PRIVATE amr::localization amr::maps mrpt::maps mrpt::obs)
+set_target_properties(bench_localization_raycast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# simplemap -> gridmap with MRPT (for MRPT's localization_demo), written in our formats.
+add_executable(amr-bench-simplemap2grid simplemap_to_grid.cpp)
+target_link_libraries(amr-bench-simplemap2grid PRIVATE amr::maps mrpt::maps mrpt::obs)
+set_target_properties(amr-bench-simplemap2grid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(amr-bench-map-from-poses map_from_poses.cpp)
+target_link_libraries(amr-bench-map-from-poses PRIVATE amr::io amr::maps amr::core)
+set_target_properties(amr-bench-map-from-poses PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(amr-bench-convert-map convert_map.cpp)
+target_link_libraries(amr-bench-convert-map PRIVATE amr::maps)
+set_target_properties(amr-bench-convert-map PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
