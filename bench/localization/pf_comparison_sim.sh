@@ -7,7 +7,7 @@ O=${2:-/tmp/amr-pf-sim}
 MAP=${3:-$(dirname "$0")/../../../shared/datasets/ros-occupancy-maps/warehouse.yaml}
 mkdir -p "$O"
 "$B/amr-simulate" laser --map "$MAP" -o "$O/sim.rawlog" --steps 600 --seed 3 > /dev/null
-"$B/amr-bench-convert-map" "$MAP" "$O/map.gridmap"
+"$B/amr-map" convert "$MAP" "$O/map.gridmap"
 # pf-localization: the demo ini, 40000 particles (KLD), initialised uniformly within +-0.3 m / +-10 deg of the truth.
 python3 - "$O" <<'PY'
 import math, re, sys

@@ -1,10 +1,6 @@
 find_package(mrpt-obs REQUIRED)
 amr_add_test(test_io_rawlog SOURCES test_rawlog.cpp DEPS amr::io amr::maps amr::core)
 amr_add_test(test_io_simulator SOURCES test_simulator.cpp DEPS amr::io amr::maps amr::core)
-# The from-rawlog subcommand of amr-map, driven by a test main (apps/amr-map/main.cpp is the lead's).
-add_executable(amr-map-from-rawlog-test amr_map_from_rawlog_main.cpp ${AMR_SHARE_DIR}/apps/amr-map/from_rawlog.cpp)
-target_link_libraries(amr-map-from-rawlog-test PRIVATE amr::io amr::maps amr::core)
-set_target_properties(amr-map-from-rawlog-test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 amr_add_test(test_io_importers SOURCES test_importers.cpp DEPS amr::io amr::maps amr::core mrpt::obs)
-add_dependencies(test_io_importers amr-map-from-rawlog-test amr-import)
+add_dependencies(test_io_importers amr-map amr-import)
 add_dependencies(test_io_simulator amr-simulate)

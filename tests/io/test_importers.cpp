@@ -70,7 +70,7 @@ TEST(CarmenImport, IntelScansOdometryAndSharpMap) {
   // amr-map from-rawlog with the reference poses: a sharp map. Reprojected beams from the
   // reference poses land on occupied cells for >= 90 % of the valid beams.
   const auto mapFile = d / "intel_map.yaml";
-  ASSERT_EQ(run("amr-map-from-rawlog-test",
+  ASSERT_EQ(run("amr-map",
                 "from-rawlog " + out.string() + " --poses " + (d / "intel.ref.tum").string() + " -o " +
                     mapFile.string() + " --resolution 0.05"),
             0);
@@ -232,18 +232,18 @@ TEST(FromRawlog, TruncatedRawlogNeedsAllowTruncated) {
   std::ofstream(d / "cut.rawlog", std::ios::binary) << bytes.substr(0, bytes.size() / 2 + 7);
   const std::string args = " --poses " + (d / "room.gt.tum").string() + " --resolution 0.05 -o ";
   std::string err;
-  EXPECT_EQ(run("amr-map-from-rawlog-test", "from-rawlog " + (d / "cut.rawlog").string() + args + (d / "m1.yaml").string(),
+  EXPECT_EQ(run("amr-map", "from-rawlog " + (d / "cut.rawlog").string() + args + (d / "m1.yaml").string(),
                 &err),
             2);
   EXPECT_NE(err.find("cut.rawlog"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(d / "m1.yaml"));
-  EXPECT_EQ(run("amr-map-from-rawlog-test", "from-rawlog " + (d / "cut.rawlog").string() + args +
+  EXPECT_EQ(run("amr-map", "from-rawlog " + (d / "cut.rawlog").string() + args +
                                                 (d / "m2.yaml").string() + " --allow-truncated",
                 &err),
             0);
   EXPECT_NE(err.find("warning"), std::string::npos) << err;
   // The full log maps the room's walls where they are.
-  ASSERT_EQ(run("amr-map-from-rawlog-test", "from-rawlog " + (d / "room.rawlog").string() + args + (d / "m3.yaml").string()), 0);
+  ASSERT_EQ(run("amr-map", "from-rawlog " + (d / "room.rawlog").string() + args + (d / "m3.yaml").string()), 0);
   const auto m = maps::loadMap(d / "m3.yaml");
   std::vector<Pose2> poses;
   for (const auto& p : sim.truth) poses.push_back(p.pose);
