@@ -54,7 +54,7 @@ int main() {
   row("read office_laser.rawlog (600 steps x 361 beams)", ours1, mrpt1);
 
   // 2. Simulating 361-beam scans on the office map: castRay vs laserScanSimulator.
-  const auto map = maps::loadMap(ds / "office.yaml");
+  const auto map = maps::loadMap(ds / ".." / "maps" / "office.yaml");
   mrpt::maps::COccupancyGridMap2D mg;
   maps::toMrpt(map, mg);
   const auto gt = readTum(ds / "office_laser.gt.tum");
@@ -72,7 +72,7 @@ int main() {
       sink += sc.getScanRange(0);
     }
   });
-  row("simulate 600 scans x 361 beams on office (20x14 m)", ours2, mrpt2);
+  row("simulate 600 scans x 361 beams on office (20x12 m)", ours2, mrpt2);
 
   // 3. Known-pose mapping of the Intel log (when the shared dataset is present).
   const fs::path intel = fs::path(AMR_SHARED_DATASETS) / "radish-carmen-corrected-logs/intel-corrected.log.gz";

@@ -173,7 +173,7 @@ TEST(BundledDatasets, ReadBackAndRegenerate) {
   EXPECT_EQ(laser[10].scans.at(0).ranges.size(), 361u);
   EXPECT_EQ(io::readRawlog(ds / "office_laser_obs.rawlog").size(), 200u);
   // The scans agree with the map from the true poses.
-  const auto map = maps::loadMap(ds / "office.yaml");
+  const auto map = maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / "office.yaml");
   double ss = 0;
   size_t n = 0;
   for (size_t k = 0; k < laser.size(); k += 25) {

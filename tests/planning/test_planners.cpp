@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <random>
 
 #include "amr/maps/map_io.hpp"
@@ -112,6 +114,40 @@ INSTANTIATE_TEST_SUITE_P(Planning, RosMaps, ::testing::ValuesIn(rosCases()), [](
   std::replace(s.begin(), s.end(), '-', '_');
   return s;
 });
+
+// The bundled maps' queries (maps/queries.csv), 0.1 m robot: every method finds a collision-free path.
+// (The U trap once broke trapezoid: two portals on one side of a cell were joined along its border.)
+TEST(Planning, BundledMapQueriesEveryMethod) {
+  const std::filesystem::path dir = std::filesystem::path(AMR_SOURCE_DIR) / "maps";
+  std::ifstream in(dir / "queries.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  int queries = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string name, v;
+    std::getline(ss, name, ',');
+    double q[4];
+    for (double& x : q) {
+      std::getline(ss, v, ',');
+      x = std::stod(v);
+    }
+    const CSpace cs = buildCSpace(maps::loadMap(dir / (name + ".yaml")), 0.1, false);
+    const Query query{cs.toGrid({q[0], q[1]}), cs.toGrid({q[2], q[3]})};
+    const double optimum = astarGrid(cs, int(query.start.x), int(query.start.y), int(query.goal.x),
+                                     int(query.goal.y)).cost;
+    for (const char* method : {"astar", "retraction", "retraction-exact", "trapezoid", "quadtree"}) {
+      auto planner = makePlanner(method);
+      planner->setup(cs);
+      const Plan plan = planner->solve(query);
+      ASSERT_TRUE(plan.found) << name << " " << method << ": " << plan.reason;
+      EXPECT_EQ(firstCollision(cs, plan.waypoints), -1) << name << " " << method;
+      EXPECT_GE(pathLength(plan.waypoints), optimum * 0.92) << name << " " << method;
+    }
+    ++queries;
+  }
+  EXPECT_EQ(queries, 5);
+}
 
 }  // namespace
 

@@ -21,8 +21,10 @@ struct PortalPath {
 };
 
 /// `cellPortals[c]` lists the portals of cell c. Segments inside a cell are accepted if `segmentOk`.
+/// Two portals on the same side of a convex cell (e.g. both on its left wall) are joined through
+/// `cellCentre[c]` when the straight segment between them runs along the cell's border and fails.
 PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<std::vector<int>>& cellPortals,
-                         int startCell, int goalCell, const Point& start, const Point& goal,
-                         const std::function<bool(const Point&, const Point&)>& segmentOk);
+                         const std::vector<Point>& cellCentre, int startCell, int goalCell, const Point& start,
+                         const Point& goal, const std::function<bool(const Point&, const Point&)>& segmentOk);
 
 }  // namespace amr::planning::detail

@@ -87,6 +87,8 @@ class QuadtreePlanner : public Planner {
     }
     portals_.clear();
     cellPortals_.assign(free_.size(), {});
+    centres_.clear();
+    for (const auto& l : free_) centres_.push_back({l.x + l.size / 2.0, l.y + l.size / 2.0});
     for (size_t i = 0; i < free_.size(); ++i) {
       const auto& l = free_[i];
       // Right side then top side; neighbour squares share one contiguous boundary each.
@@ -154,7 +156,7 @@ class QuadtreePlanner : public Planner {
       plan.reason = std::string("the ") + (ls < 0 ? "start" : "goal") +
                     " lies in a mixed cell at the smallest cell size (--min-cell too coarse)";
     } else {
-      auto pp = detail::searchPortals(portals_, cellPortals_, ls, lg, q.start, q.goal,
+      auto pp = detail::searchPortals(portals_, cellPortals_, centres_, ls, lg, q.start, q.goal,
                                       [&](const Point& a, const Point& b) { return cs.segmentFree(a, b); });
       if (!pp.found) {
         plan.reason = "no channel of free quadtree cells joins the start cell to the goal cell";
@@ -177,6 +179,7 @@ class QuadtreePlanner : public Planner {
   std::vector<int32_t> leafOf_;
   std::vector<detail::Portal> portals_;
   std::vector<std::vector<int>> cellPortals_;
+  std::vector<Point> centres_;  // centre of each free leaf
   double buildMs_ = 0;
 };
 

@@ -256,6 +256,9 @@ class TrapezoidPlanner : public Planner {
       dec_ = decomposeTrapezoids(loops);
     }
     loops_ = loops.size();
+    centres_.clear();
+    for (const auto& t : dec_.cells)
+      centres_.push_back({(t.x0 + t.x1) / 2, (t.yb0 + t.yb1 + t.yt0 + t.yt1) / 4});
     portals_.clear();
     cellPortals_.assign(dec_.cells.size(), {});
     for (const auto& a : dec_.adjacency) {
@@ -303,7 +306,7 @@ class TrapezoidPlanner : public Planner {
         if (world_) return world_->segmentFree(cs.toWorld(a), cs.toWorld(b));
         return cs.segmentFree(a, b);
       };
-      auto pp = detail::searchPortals(portals_, cellPortals_, ls, lg, q.start, q.goal, ok);
+      auto pp = detail::searchPortals(portals_, cellPortals_, centres_, ls, lg, q.start, q.goal, ok);
       if (!pp.found) {
         plan.reason = "no channel of trapezoids joins the start cell to the goal cell";
       } else {
@@ -323,6 +326,7 @@ class TrapezoidPlanner : public Planner {
   TrapezoidalDecomposition dec_;
   std::vector<detail::Portal> portals_;
   std::vector<std::vector<int>> cellPortals_;
+  std::vector<Point> centres_;  // a point inside each trapezoid (midline centre)
   size_t loops_ = 0;
   double buildMs_ = 0;
 };
