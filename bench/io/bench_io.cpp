@@ -12,7 +12,7 @@
 #include "amr/core/tum.hpp"
 #include "amr/io/importers.hpp"
 #include "amr/io/occupancy_mapping.hpp"
-#include "amr/io/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 #include "amr/io/rawlog_writer.hpp"
 #include "amr/maps/map_io.hpp"
 #include "amr/maps/mrpt_conversion.hpp"
@@ -53,15 +53,16 @@ int main() {
   });
   row("read office_laser.rawlog (600 steps x 361 beams)", ours1, mrpt1);
 
-  // 2. Simulating 361-beam scans on the office map: castRay vs laserScanSimulator.
+  // 2. Simulating 361-beam scans on the office map: RayCaster vs laserScanSimulator.
   const auto map = maps::loadMap(ds / ".." / "maps" / "office.yaml");
+  const maps::RayCaster caster(map);
   mrpt::maps::COccupancyGridMap2D mg;
   maps::toMrpt(map, mg);
   const auto gt = readTum(ds / "office_laser.gt.tum");
   double sink = 0;
   const double ours2 = bestMs(3, [&] {
     for (const auto& p : gt)
-      for (int b = 0; b < 361; ++b) sink += io::castRay(map, p.pose.x, p.pose.y, p.pose.yaw - kPi / 2 + b * kPi / 360, 30);
+      for (int b = 0; b < 361; ++b) sink += caster.range(p.pose.x, p.pose.y, p.pose.yaw - kPi / 2 + b * kPi / 360, 30);
   });
   const double mrpt2 = bestMs(3, [&] {
     mrpt::obs::CObservation2DRangeScan sc;

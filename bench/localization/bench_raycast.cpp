@@ -1,4 +1,4 @@
-// Beams per second: amr::localization::RayCaster (sphere tracing on the EDT) against MRPT's
+// Beams per second: amr::maps::RayCaster (sphere tracing on the EDT) against MRPT's
 // COccupancyGridMap2D::laserScanSimulator on the same map and poses.
 // Usage: bench_localization_raycast MAP [poses=2000] [beams=361] [maxRange=30]
 #include <mrpt/maps/COccupancyGridMap2D.h>
@@ -10,7 +10,7 @@
 #include <iostream>
 #include <random>
 
-#include "amr/localization/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 #include "amr/maps/map_io.hpp"
 #include "amr/maps/mrpt_conversion.hpp"
 
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   const auto grid = amr::maps::loadMap(argv[1]);
   const int nPoses = argc > 2 ? std::stoi(argv[2]) : 2000, beams = argc > 3 ? std::stoi(argv[3]) : 361;
   const double maxR = argc > 4 ? std::stod(argv[4]) : 30;
-  amr::localization::RayCaster rc(grid);
+  amr::maps::RayCaster rc(grid);
   mrpt::maps::COccupancyGridMap2D m;
   amr::maps::toMrpt(grid, m);
   // Poses in free cells with clearance.

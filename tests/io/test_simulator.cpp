@@ -6,7 +6,7 @@
 
 #include "amr/core/tum.hpp"
 #include "amr/io/rawlog_reader.hpp"
-#include "amr/io/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 #include "amr/io/simulator.hpp"
 #include "amr/maps/distance_transform.hpp"
 #include "amr/maps/map_io.hpp"
@@ -43,15 +43,17 @@ std::string slurp(const fs::path& f) {
 TEST(RayCasting, AxisAndDiagonal) {
   maps::OccupancyGrid g(100, 100, 0.1, {0, 0, 0}, maps::OccupancyGrid::kFree);
   for (int r = 0; r < 100; ++r) g.at(80, r) = maps::OccupancyGrid::kOccupied;  // wall x in [8, 8.1)
-  EXPECT_NEAR(io::castRay(g, 1.05, 5.0, 0.0, 30), 6.95, 1e-9);
-  EXPECT_NEAR(io::castRay(g, 1.05, 5.0, deg2rad(30), 30), 6.95 / std::cos(deg2rad(30)), 1e-9);
-  EXPECT_NEAR(io::castRay(g, 1.05, 5.0, kPi, 30), 30, 1e-9);  // leaves the grid: no hit
-  EXPECT_NEAR(io::castRay(g, 1.05, 5.0, 0.0, 3), 3, 1e-9);
-  EXPECT_NEAR(io::castRay(g, 8.05, 5.0, 0.0, 3), 0, 1e-9);
+  const maps::RayCaster rc(g);
+  EXPECT_NEAR(rc.range(1.05, 5.0, 0.0, 30), 6.95, 1e-9);
+  EXPECT_NEAR(rc.range(1.05, 5.0, deg2rad(30), 30), 6.95 / std::cos(deg2rad(30)), 1e-9);
+  EXPECT_NEAR(rc.range(1.05, 5.0, kPi, 30), 30, 1e-9);  // leaves the grid: no hit
+  EXPECT_NEAR(rc.range(1.05, 5.0, 0.0, 3), 3, 1e-9);
+  EXPECT_NEAR(rc.range(8.05, 5.0, 0.0, 3), 0, 1e-9);
 }
 
 TEST(Simulator, LaserTourIsCollisionFreeAndSensorsMatchTruth) {
   const auto map = room();
+  const maps::RayCaster caster(map);
   io::LaserSimOptions o;
   o.steps = 400;
   o.seed = 7;
@@ -90,7 +92,7 @@ TEST(Simulator, LaserTourIsCollisionFreeAndSensorsMatchTruth) {
     const Pose2 s = log.truth[i].pose.compose(sc.sensorPose);
     for (size_t b = 0; b < sc.ranges.size(); ++b) {
       if (!sc.valid[b]) continue;
-      const double r = io::castRay(map, s.x, s.y, s.yaw + sc.angleStart + double(b) * sc.angleIncrement, 30);
+      const double r = caster.range(s.x, s.y, s.yaw + sc.angleStart + double(b) * sc.angleIncrement, 30);
       ss += (sc.ranges[b] - r) * (sc.ranges[b] - r);
       ++m;
     }
@@ -174,6 +176,7 @@ TEST(BundledDatasets, ReadBackAndRegenerate) {
   EXPECT_EQ(io::readRawlog(ds / "office_laser_obs.rawlog").size(), 200u);
   // The scans agree with the map from the true poses.
   const auto map = maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / "office.yaml");
+  const maps::RayCaster caster(map);
   double ss = 0;
   size_t n = 0;
   for (size_t k = 0; k < laser.size(); k += 25) {
@@ -181,7 +184,7 @@ TEST(BundledDatasets, ReadBackAndRegenerate) {
     const Pose2 s = gt[k].pose.compose(sc.sensorPose);
     for (size_t b = 0; b < sc.ranges.size(); ++b)
       if (sc.valid[b]) {
-        const double r = io::castRay(map, s.x, s.y, s.yaw + sc.angleStart + double(b) * sc.angleIncrement, 30);
+        const double r = caster.range(s.x, s.y, s.yaw + sc.angleStart + double(b) * sc.angleIncrement, 30);
         ss += (sc.ranges[b] - r) * (sc.ranges[b] - r);
         ++n;
       }

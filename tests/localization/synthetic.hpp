@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "amr/localization/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 #include "amr/localization/scan_model.hpp"
 #include "amr/maps/occupancy_grid.hpp"
 

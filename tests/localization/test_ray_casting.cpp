@@ -4,12 +4,13 @@
 #include <iostream>
 #include <random>
 
-#include "amr/localization/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 #include "amr/localization/scan_model.hpp"
 #include "synthetic.hpp"
 
 using namespace amr;
 using namespace amr::localization;
+using namespace amr::maps;
 using amr::maps::OccupancyGrid;
 
 namespace {

@@ -1,11 +1,11 @@
 // Sensor simulation on a tour: odometry increments with additive Gaussian noise per step
 // (covariance diag(sxy^2, sxy^2, syaw^2), stored in the rawlog), laser beams ray-cast on the map
-// (ray_casting.cpp) with Gaussian range noise, landmarks observed within range and field of view
+// (amr::maps::RayCaster) with Gaussian range noise, landmarks observed within range and field of view
 // with Gaussian range and bearing noise.
 #include <cmath>
 
 #include "amr/core/error.hpp"
-#include "amr/io/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 #include "amr/io/simulator.hpp"
 
 namespace amr::io {
@@ -50,6 +50,7 @@ SimulatedLog simulateLaser(const maps::OccupancyGrid& map, const LaserSimOptions
   Rng rng(opt.seed);
   const auto tour = generateTour(map, opt.steps - 1, rng, opt.tour);
   const double inc = opt.fov / double(opt.beams - 1);
+  const maps::RayCaster caster(map);
   return simulate(tour, opt.t0, opt.tour.dt, opt.odo, rng, [&](const Pose2& robot, RawlogStep& s) {
     RangeScan sc;
     sc.t = s.t;
@@ -62,7 +63,7 @@ SimulatedLog simulateLaser(const maps::OccupancyGrid& map, const LaserSimOptions
     sc.valid.resize(size_t(opt.beams));
     const Pose2 sensor = robot.compose(opt.sensorPose);
     for (int b = 0; b < opt.beams; ++b) {
-      const double r = castRay(map, sensor.x, sensor.y, sensor.yaw + sc.angleStart + b * inc, opt.maxRange);
+      const double r = caster.range(sensor.x, sensor.y, sensor.yaw + sc.angleStart + b * inc, opt.maxRange);
       const double noise = opt.rangeStd * rng.normal();
       const bool valid = r < opt.maxRange;
       sc.ranges[size_t(b)] = valid ? float(std::max(0.0, r + noise)) : float(opt.maxRange);

@@ -11,7 +11,7 @@
 #include "amr/core/pose2.hpp"
 #include "amr/localization/data_association.hpp"
 #include "amr/localization/landmark_model.hpp"
-#include "amr/localization/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 #include "amr/localization/scan_model.hpp"
 #include "amr/localization/unicycle.hpp"
 

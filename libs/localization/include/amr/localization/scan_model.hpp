@@ -8,9 +8,14 @@
 #include <vector>
 
 #include "amr/core/pose2.hpp"
-#include "amr/localization/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 
 namespace amr::localization {
+
+using maps::RayCaster;  // ray casting lives in amr::maps (shared with the simulator)
+using maps::RayHit;
+using maps::RayResult;
+
 
 /// A planar scan: beam k at angle angleStart + k * angleIncrement in the sensor frame.
 struct Scan {

@@ -11,7 +11,7 @@
 #include "amr/maps/distance_transform.hpp"
 #include "amr/maps/occupancy_grid.hpp"
 
-namespace amr::localization {
+namespace amr::maps {
 
 enum class RayResult : uint8_t {
   Hit,       ///< met an occupied cell within range
@@ -39,6 +39,12 @@ class RayCaster {
   /// Casts from world point (x, y) along world angle `angle` up to `maxRange` metres.
   /// `withNormal` also estimates the surface normal from the distance-field gradient at the hit.
   RayHit cast(double x, double y, double angle, double maxRange, bool withNormal = false) const;
+  /// What a range sensor would read (the simulator's ideal beam): the distance to the first occupied or
+  /// unknown cell, or `maxRange` when there is none within range or the ray leaves the map first.
+  double range(double x, double y, double angle, double maxRange) const {
+    const RayHit h = cast(x, y, angle, maxRange);
+    return h.result == RayResult::Hit || h.result == RayResult::Unknown ? h.range : maxRange;
+  }
 
   /// Distance (m) from a world point to the nearest occupied-or-unknown cell centre (0 outside).
   double clearance(double x, double y) const;
@@ -56,4 +62,4 @@ class RayCaster {
   double cosO_ = 1, sinO_ = 0;
 };
 
-}  // namespace amr::localization
+}  // namespace amr::maps

@@ -4,13 +4,13 @@
 // d - sqrt(2) cells from every non-free cell square (both centres are within sqrt(2)/2 of their squares).
 // Closer than that the ray walks cell by cell (Amanatides & Woo 1987), so the hit is exact.
 // Surface normal: normalised gradient of the (bilinear) distance field just in front of the hit.
-#include "amr/localization/ray_casting.hpp"
+#include "amr/maps/ray_casting.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace amr::localization {
+namespace amr::maps {
 
 RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, int minObstacleCells) : grid_(&grid) {
   state_.resize(grid.size());
@@ -194,4 +194,4 @@ RayHit RayCaster::cast(double x, double y, double angle, double maxRange, bool w
   return out;
 }
 
-}  // namespace amr::localization
+}  // namespace amr::maps
