@@ -15,12 +15,6 @@ using namespace amr;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path sibling(const fs::path& out, const std::string& suffix) {
-  fs::path p = out;
-  if (p.extension() == ".gz") p.replace_extension();
-  if (p.extension() == ".rawlog") p.replace_extension();
-  return fs::path(p.string() + suffix);
-}
 
 size_t countObs(const io::ImportedLog& log, size_t& scans) {
   size_t n = 0;
@@ -111,7 +105,7 @@ int main(int argc, char** argv) {
 
   return app::guardedMain(app, argc, argv, [&]() {
     const fs::path outPath(out);
-    RunLog run("amr-import", argc, argv, logDir.empty() ? sibling(outPath, ".run") : fs::path(logDir));
+    RunLog run("amr-import", argc, argv, logDir.empty() ? io::rawlogSibling(outPath, ".run") : fs::path(logDir));
     const auto fmt = io::parseRawlogFormat(format);
     io::ImportedLog log;
     if (carmen->parsed()) {
@@ -119,7 +113,7 @@ int main(int argc, char** argv) {
       log = io::importCarmen(input, co);
       run.config() = {{"mode", "carmen"}, {"max_range", co.maxRange}, {"centred_beams", co.centredBeams}};
       writeRawlog(log, outPath, fmt);
-      writeTum(sibling(outPath, ".ref.tum"), log.reference);
+      writeTum(io::rawlogSibling(outPath, ".ref.tum"), log.reference);
       // Scan overlay: a map from the reference poses with every 50th scan's endpoints on it,
       // to check the beam angle convention by eye (a wrong one smears walls).
       std::vector<Pose2> poses;
@@ -148,8 +142,8 @@ int main(int argc, char** argv) {
       log = io::importMrclam(input, mo);
       run.config() = {{"mode", "mrclam"}, {"robot", mo.robot}, {"max_step_dt", mo.maxStepDt}};
       writeRawlog(log, outPath, fmt);
-      writeTum(sibling(outPath, ".gt.tum"), log.reference);
-      io::writeLandmarksCsv(sibling(outPath, ".landmarks.csv"), log.landmarks);
+      writeTum(io::rawlogSibling(outPath, ".gt.tum"), log.reference);
+      io::writeLandmarksCsv(io::rawlogSibling(outPath, ".landmarks.csv"), log.landmarks);
       const Pose2 start = log.reference.empty() ? Pose2{} : log.reference.front().pose;
       drawPaths({{log.reference, "green"}, {deadReckoning(log, start), "red"}}, log.landmarks, run.path("paths.png"));
       run.addOutput("paths.png");
@@ -159,7 +153,7 @@ int main(int argc, char** argv) {
       run.config() = {{"mode", "victoria-park"}, {"dt", vo.dt}};
       writeRawlog(log, outPath, fmt);
       const auto dr = deadReckoning(log, {});
-      writeTum(sibling(outPath, ".odo.tum"), dr);
+      writeTum(io::rawlogSibling(outPath, ".odo.tum"), dr);
       drawPaths({{dr, "red"}}, {}, run.path("paths.png"));
       run.addOutput("paths.png");
     }

@@ -16,6 +16,7 @@
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/localization/consistency.hpp"
 #include "amr/localization/ekf_localization.hpp"
+#include "amr/localization/rawlog_scan.hpp"
 #include "amr/maps/map_canvas.hpp"
 #include "amr/maps/map_io.hpp"
 
@@ -38,18 +39,6 @@ std::optional<Pose2> gtAt(const std::vector<StampedPose2>& gt, double t) {
   const double f = dt > 0 ? (t - a.t) / dt : 0;
   return Pose2{a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
                wrapAngle(a.pose.yaw + f * wrapAngle(b.pose.yaw - a.pose.yaw))};
-}
-
-Scan toScan(const io::RangeScan& r) {
-  Scan s;
-  s.t = r.t;
-  s.sensorPose = r.sensorPose;
-  s.angleStart = r.angleStart;
-  s.angleIncrement = r.angleIncrement;
-  s.maxRange = r.maxRange;
-  s.ranges = r.ranges;
-  s.valid = r.valid;
-  return s;
 }
 
 }  // namespace
@@ -234,7 +223,7 @@ int main(int argc, char** argv) {
       UpdateStats scanSt, lmSt;
       if (caster)
         for (const auto& r : s.scans) {
-          scan = toScan(r);
+          scan = scanFromRawlog(r);
           const UpdateStats u = ekf.updateScan(scan);
           if (!scanSt.applied || u.applied) {
             // Sum beam counts over the step's scans; keep the last applied NIS.

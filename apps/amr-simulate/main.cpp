@@ -14,20 +14,13 @@ using namespace amr;
 namespace fs = std::filesystem;
 
 namespace {
-/// OUT.rawlog -> OUT<suffix>
-fs::path sibling(const fs::path& out, const std::string& suffix) {
-  fs::path p = out;
-  if (p.extension() == ".gz") p.replace_extension();
-  if (p.extension() == ".rawlog") p.replace_extension();
-  return fs::path(p.string() + suffix);
-}
 
 void writeAll(const io::SimulatedLog& log, const fs::path& out, io::RawlogFormat fmt, RunLog& run) {
   io::RawlogWriter w(out, fmt);
   for (const auto& s : log.steps) w.write(s);
   w.commit();
-  writeTum(sibling(out, ".gt.tum"), log.truth);
-  writeTum(sibling(out, ".odo.tum"), log.odometry);  // dead reckoning from the noisy increments
+  writeTum(io::rawlogSibling(out, ".gt.tum"), log.truth);
+  writeTum(io::rawlogSibling(out, ".odo.tum"), log.odometry);  // dead reckoning from the noisy increments
   run.metrics()["steps"] = log.steps.size();
   double len = 0, drift = 0;
   for (size_t i = 1; i < log.truth.size(); ++i)
@@ -103,7 +96,7 @@ int main(int argc, char** argv) {
 
   return app::guardedMain(app, argc, argv, [&]() {
     const fs::path outPath(out);
-    RunLog run("amr-simulate", argc, argv, logDir.empty() ? sibling(outPath, ".run") : fs::path(logDir));
+    RunLog run("amr-simulate", argc, argv, logDir.empty() ? io::rawlogSibling(outPath, ".run") : fs::path(logDir));
     const auto fmt = io::parseRawlogFormat(format);
     const auto sp = app::parseNumbers(sensorPose, 3, "--sensor-pose");
     const Pose2 sensor{sp[0], sp[1], deg2rad(sp[2])};
@@ -162,7 +155,7 @@ int main(int argc, char** argv) {
                       {"bearing_std_deg", bearingStdDeg}, {"ids", ids}, {"seed", seed}, {"format", format}};
       const auto log = io::simulateLandmarks(lms, a, ko);
       writeAll(log, outPath, fmt, run);
-      io::writeLandmarksCsv(sibling(outPath, ".landmarks.csv"), lms);
+      io::writeLandmarksCsv(io::rawlogSibling(outPath, ".landmarks.csv"), lms);
       size_t nObs = 0;
       for (const auto& s : log.steps)
         for (const auto& l : s.landmarks) nObs += l.items.size();

@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the test suites (included through amr_add_test).
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -10,9 +11,10 @@
 
 namespace amr::test {
 
-/// A fresh, empty folder under the system temp directory, named after the test.
+/// A fresh, empty folder under the system temp directory, named after the test and the process
+/// (ctest -j runs the tests of one binary as concurrent processes).
 inline std::filesystem::path tempDir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("amr_test_" + name);
+  const auto d = std::filesystem::temp_directory_path() / ("amr_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "amr/maps/map_io.hpp"
+#include "amr_test_util.hpp"
 #include "synthetic.hpp"
 
 namespace fs = std::filesystem;
@@ -22,9 +23,7 @@ struct AppFixture : ::testing::Test {
   void SetUp() override {
     if (!fs::exists(bin / "amr-simulate") || !fs::exists(bin / "amr-localize"))
       GTEST_SKIP() << "amr-simulate / amr-localize not built in " << bin;
-    dir = fs::temp_directory_path() / "amr_loc_app_test";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = amr::test::tempDir(std::string("loc_app_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     maps::saveMap(localization::synth::roomMap(), dir / "room.yaml");
   }
   void TearDown() override {

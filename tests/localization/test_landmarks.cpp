@@ -5,6 +5,7 @@
 #include <random>
 
 #include "amr/core/error.hpp"
+#include "amr_test_util.hpp"
 #include "amr/localization/ekf_localization.hpp"
 
 using namespace amr;
@@ -121,8 +122,7 @@ TEST(DataAssociation, JcbbResolvesAmbiguityNnDoesNot) {
 }
 
 TEST(LandmarkMapFile, ReadsCsvAndRejectsGarbage) {
-  const auto dir = std::filesystem::temp_directory_path() / "amr_loc_lm_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = amr::test::tempDir("loc_lm");
   {
     std::ofstream f(dir / "ok.csv");
     f << "id,x,y\n# comment\n1,2.5,3\n7, -1, 0.5\n";

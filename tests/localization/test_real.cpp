@@ -8,6 +8,7 @@
 #include "amr/io/importers.hpp"
 #include "amr/io/occupancy_mapping.hpp"
 #include "amr/localization/ekf_localization.hpp"
+#include "amr/localization/rawlog_scan.hpp"
 
 using namespace amr;
 using namespace amr::localization;
@@ -39,14 +40,7 @@ TEST(RealCarmen, AcesTracksWithinTenCentimetres) {
     const auto& s = imp.steps[k];
     if (k > 0 && s.odometry) ekf.predictOdometry(s.odometry->delta);
     for (const auto& r : s.scans) {
-      Scan sc;
-      sc.sensorPose = r.sensorPose;
-      sc.angleStart = r.angleStart;
-      sc.angleIncrement = r.angleIncrement;
-      sc.maxRange = r.maxRange;
-      sc.ranges = r.ranges;
-      sc.valid = r.valid;
-      ekf.updateScan(sc);
+      ekf.updateScan(scanFromRawlog(r));
     }
     const Pose2& e = ekf.pose();
     ASSERT_TRUE(std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.yaw));

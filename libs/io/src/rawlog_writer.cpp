@@ -16,6 +16,13 @@
 
 namespace amr::io {
 
+std::filesystem::path rawlogSibling(const std::filesystem::path& rawlog, const std::string& suffix) {
+  std::filesystem::path p = rawlog;
+  if (p.extension() == ".gz") p.replace_extension();
+  if (p.extension() == ".rawlog") p.replace_extension();
+  return std::filesystem::path(p.string() + suffix);
+}
+
 RawlogFormat parseRawlogFormat(const std::string& s) {
   if (s == "sf") return RawlogFormat::SensoryFrames;
   if (s == "obs") return RawlogFormat::Observations;

@@ -14,6 +14,9 @@ namespace amr::io {
 
 enum class RawlogFormat { SensoryFrames, Observations };
 
+/// The companion file of a rawlog: OUT.rawlog[.gz] -> OUT<suffix> (e.g. ".gt.tum", ".landmarks.csv").
+std::filesystem::path rawlogSibling(const std::filesystem::path& rawlog, const std::string& suffix);
+
 /// "sf" | "obs" -> format; throws BadInput otherwise.
 RawlogFormat parseRawlogFormat(const std::string& s);
 
