@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   lmk->add_option("--gate", lo.gate, "Largest nearest-neighbour match distance (m)")->capture_default_str();
   lmk->add_option("-o,--output", outDir, "Output directory (metrics.json, run.json)");
 
-  std::string covFile, covCols = "cov_xx,cov_xy,cov_xt,cov_yy,cov_yt,cov_tt";
+  std::string covFile, covCols = "cov_xx,cov_xy,cov_xyaw,cov_yy,cov_yyaw,cov_yawyaw";
   double alpha = 0.05;
   auto* nees = app.add_subcommand("nees", "NEES of a pose estimate with logged covariances, with chi-square bounds");
   nees->add_option("--est", est, "Estimated trajectory (TUM)")->required();

@@ -192,7 +192,7 @@ TEST(EvalApp, NeesFromLoggedCovariances) {
   const Eigen::Matrix3d L = P.llt().matrixL();
   std::vector<StampedPose2> gt, est;
   std::ofstream cov(d / "cov.csv");
-  cov << "t,step_ms,cov_xx,cov_xy,cov_xt,cov_yy,cov_yt,cov_tt\n";
+  cov << "t,step_ms,cov_xx,cov_xy,cov_xyaw,cov_yy,cov_yyaw,cov_yawyaw\n";
   for (int k = 0; k < 500; ++k) {
     const double t = 10 + 0.1 * k;
     const Pose2 g{0.05 * k, std::sin(0.01 * k), 0.002 * k};
@@ -221,4 +221,22 @@ TEST(EvalApp, NeesFromLoggedCovariances) {
                    &err),
             2);
   EXPECT_NE(err.find("cov_xy"), std::string::npos) << err;
+}
+
+// amr-eval nees reads amr-localize's steps.csv as it is written: the same mean NEES as the run's own.
+TEST(EvalApp, NeesOfAnAmrLocalizeRun) {
+  const fs::path src = AMR_SOURCE_DIR, bin = AMR_BIN_DIR, d = tmpDir() / "loc";
+  const std::string cmd = (bin / "amr-localize").string() + " --rawlog " + (src / "datasets/office_laser_obs.rawlog").string() +
+                          " --map " + (src / "maps/office.yaml").string() + " --gt " +
+                          (src / "datasets/office_laser_obs.gt.tum").string() + " -o " + d.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream runJson(d / "run.json");
+  const double own = nlohmann::json::parse(runJson)["metrics"]["nees_mean"].get<double>();
+  ASSERT_EQ(runApp("nees --est " + (d / "trajectory.tum").string() + " --cov " + (d / "steps.csv").string() + " --gt " +
+                   (src / "datasets/office_laser_obs.gt.tum").string() + " -o " + (d / "nees").string()),
+            0);
+  std::ifstream in(d / "nees" / "metrics.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["samples"].get<int>(), 200);
+  EXPECT_NEAR(j["nees_mean"].get<double>(), own, 1e-6 * own);
 }
