@@ -1,16 +1,17 @@
 // Exact cell decomposition by vertical trapezoids (Latombe, "Robot Motion Planning", 1991, sec. 5.1;
 // de Berg et al., "Computational Geometry", 3rd ed., ch. 6): a vertical line sweeps the v boundary vertices
-// in x order (O(v log v) sort); the sweep status is the y-ordered list of the non-vertical edges it crosses
-// (binary searched, O(log v) per vertex). At each event x the trapezoids whose vertical extent contains a vertex
+// in x order (O(v log v) sort); the sweep status is the y-ordered set of the non-vertical edges it crosses,
+// a balanced search tree with order statistics (O(log v) search, insert, erase and rank per vertex). At each event x the trapezoids whose vertical extent contains a vertex
 // at x are closed and new ones opened; trapezoids closed and opened at the same x that share a boundary of
 // positive length are adjacent (the connectivity graph). The channel from the start cell to the goal cell and
 // the path through the midpoints of the common boundaries come from a Dijkstra over those midpoints.
-// Note: the status is a sorted array, so a splice moves memory (O(v) worst case per event, cheap in practice).
 #include "amr/planning/trapezoidal_decomposition.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ext/pb_ds/assoc_container.hpp>
+#include <ext/pb_ds/tree_policy.hpp>
 #include <unordered_map>
 
 #include "portal_search.hpp"
@@ -101,6 +102,40 @@ struct Edge {
   double slope() const { return (q.y - p.y) / (q.x - p.x); }
 };
 
+// Order of the sweep status at the current sweep x. Edges never cross, so the order of the edges in
+// the status does not change while the line moves. Ids < 0 are search keys at height `qy`:
+// kBelow sorts just below qy (after every edge with y < qy), kAbove just above (after y <= qy).
+constexpr int kBelow = -1, kAbove = -2;
+struct SweepState {
+  const std::vector<Edge>* edges = nullptr;
+  double x = 0, qy = 0;
+};
+struct StatusLess {
+  const SweepState* st;
+  bool operator()(int a, int b) const {
+    const auto& E = *st->edges;
+    if (a < 0 || b < 0) {
+      if (a < 0 && b < 0) return false;
+      const bool keyFirst = a < 0;
+      const int key = keyFirst ? a : b;
+      const double ye = E[size_t(keyFirst ? b : a)].yAt(st->x);
+      // edge < key ?
+      const bool edgeLess = key == kBelow ? ye < st->qy : ye <= st->qy;
+      return keyFirst ? !edgeLess : edgeLess;
+    }
+    const Edge& A = E[size_t(a)];
+    const Edge& B = E[size_t(b)];
+    const double ya = A.yAt(st->x), yb = B.yAt(st->x);
+    if (std::abs(ya - yb) > 1e-9) return ya < yb;
+    const double sa = A.slope(), sb = B.slope();
+    if (std::abs(sa - sb) > 1e-12) return sa < sb;
+    if (A.freeAbove != B.freeAbove) return !A.freeAbove && B.freeAbove;
+    return a < b;
+  }
+};
+using Status = __gnu_pbds::tree<int, __gnu_pbds::null_type, StatusLess, __gnu_pbds::rb_tree_tag,
+                                __gnu_pbds::tree_order_statistics_node_update>;
+
 }  // namespace
 
 TrapezoidalDecomposition decomposeTrapezoids(const Loops& loops) {
@@ -125,7 +160,10 @@ TrapezoidalDecomposition decomposeTrapezoids(const Loops& loops) {
   for (size_t i = 0; i < edges.size(); ++i) byStart[i] = i;
   std::sort(byStart.begin(), byStart.end(), [&](size_t a, size_t b) { return edges[a].p.x < edges[b].p.x; });
   std::sort(verts.begin(), verts.end(), [](const Point& a, const Point& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  std::vector<int> status;  // edge ids sorted by y in the current slab
+  SweepState sweep;
+  sweep.edges = &edges;
+  Status status(StatusLess{&sweep});  // edge ids ordered by y in the current slab
+  auto at = [&](int i) { return *status.find_by_order(size_t(i)); };
   struct Open {
     double x0;
     int bottom, top, cell;
@@ -134,25 +172,16 @@ TrapezoidalDecomposition decomposeTrapezoids(const Loops& loops) {
   size_t vi = 0, si = 0;
   while (vi < verts.size()) {
     const double X = verts[vi].x;
+    sweep.x = X;
     std::vector<double> ys;
     while (vi < verts.size() && verts[vi].x == X) ys.push_back(verts[vi++].y);
     auto below = [&](double y) {  // last index with yAt(X) < y - eps
-      int lo = -1, hi = int(status.size()) - 1;
-      while (lo < hi) {
-        const int mid = (lo + hi + 1) / 2;
-        if (edges[size_t(status[size_t(mid)])].yAt(X) < y - eps) lo = mid;
-        else hi = mid - 1;
-      }
-      return lo;
+      sweep.qy = y - eps;
+      return int(status.order_of_key(kBelow)) - 1;
     };
     auto above = [&](double y) {  // first index with yAt(X) > y + eps
-      int lo = 0, hi = int(status.size());
-      while (lo < hi) {
-        const int mid = (lo + hi) / 2;
-        if (edges[size_t(status[size_t(mid)])].yAt(X) > y + eps) hi = mid;
-        else lo = mid + 1;
-      }
-      return lo;
+      sweep.qy = y + eps;
+      return int(status.order_of_key(kAbove));
     };
     // Ranges of status positions touched by each vertex: (last edge below, first edge above).
     std::vector<std::pair<int, int>> ranges;
@@ -186,7 +215,7 @@ TrapezoidalDecomposition decomposeTrapezoids(const Loops& loops) {
       std::vector<Side> closed, opened;
       // Close the open trapezoids of the intervals lo .. hi-1.
       for (int i = std::max(lo, 0); i < hi && i + 1 < n; ++i) {
-        auto o = open.find(status[size_t(i)]);
+        auto o = open.find(at(i));
         if (o == open.end()) continue;
         Trapezoid& t = out.cells[size_t(o->second.cell)];
         const Edge& eb = edges[size_t(o->second.bottom)];
@@ -200,27 +229,22 @@ TrapezoidalDecomposition decomposeTrapezoids(const Loops& loops) {
         closed.push_back({o->second.cell, t.yb1, t.yt1});
         open.erase(o);
       }
-      // New middle: surviving edges plus the ones starting here, sorted just right of X.
-      std::vector<int> mid;
-      for (int i = lo + 1; i < hi; ++i)
-        if (edges[size_t(status[size_t(i)])].q.x > X) mid.push_back(status[size_t(i)]);
-      for (int e : starting[size_t(k)]) mid.push_back(e);
-      std::sort(mid.begin(), mid.end(), [&](int a, int b) {
-        const Edge& A = edges[size_t(a)];
-        const Edge& B = edges[size_t(b)];
-        const double ya = A.yAt(X), yb = B.yAt(X);
-        if (std::abs(ya - yb) > eps) return ya < yb;
-        const double sa = A.slope(), sb = B.slope();
-        if (std::abs(sa - sb) > 1e-12) return sa < sb;
-        return !A.freeAbove && B.freeAbove;
-      });
-      status.erase(status.begin() + (lo + 1), status.begin() + hi);
-      status.insert(status.begin() + (lo + 1), mid.begin(), mid.end());
+      // New middle: the edges ending at X leave, the ones starting here enter (ordered just right of X;
+      // edges passing through a vertex stay).
+      // Erase by position, top down: edges meeting at a vertex tie at X, so a search by key could not tell
+      // them apart.
+      int kept = 0;
+      for (int i = hi - 1; i > lo; --i) {
+        const auto it = status.find_by_order(size_t(i));
+        if (edges[size_t(*it)].q.x > X) ++kept;
+        else status.erase(it);
+      }
+      for (int e : starting[size_t(k)]) status.insert(e);
       // Open trapezoids for the free intervals of the new range.
-      const int newHi = lo + 1 + int(mid.size());
+      const int newHi = lo + 1 + kept + int(starting[size_t(k)].size());
       const int n2 = int(status.size());
       for (int i = std::max(lo, 0); i < newHi && i + 1 < n2; ++i) {
-        const int b = status[size_t(i)], t = status[size_t(i + 1)];
+        const int b = at(i), t = at(i + 1);
         if (!edges[size_t(b)].freeAbove || open.count(b)) continue;
         const int id = int(out.cells.size());
         out.cells.push_back({});
