@@ -51,6 +51,18 @@ Eigen::Vector3d boxMinus(const Pose2& a, const Pose2& b) { return {a.x - b.x, a.
 bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 }  // namespace
 
+// Adopts the iterate and the covariance A^-1 (symmetrised) of an information-form update, when both
+// are finite; otherwise keeps the prior (never a NaN pose).
+bool EkfLocalizer::adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A) {
+  if (!finitePose(xi)) return false;
+  Eigen::Matrix3d Pn = A.inverse();
+  Pn = 0.5 * (Pn + Pn.transpose());
+  if (!Pn.allFinite()) return false;
+  x_ = xi;
+  P_ = Pn;
+  return true;
+}
+
 void EkfLocalizer::watch(UpdateStats& s) {
   if (!s.applied || s.dof <= 0 || !std::isfinite(s.nis)) return;
   s.nisAboveBound = s.nis > chi2Quantile(cfg_.nisBoundProb, s.dof);
@@ -179,18 +191,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   st.byStatus = counts;
   st.used = counts[size_t(BeamStatus::Used)];
   st.rejected = int(beams.size()) - st.used;
-  if (st.applied && finitePose(xi)) {
-    Eigen::Matrix3d Pn = A.inverse();
-    Pn = 0.5 * (Pn + Pn.transpose());
-    if (Pn.allFinite()) {
-      x_ = xi;
-      P_ = Pn;
-    } else {
-      st.applied = false;
-    }
-  } else {
-    st.applied = false;
-  }
+  st.applied = st.applied && adoptPosterior(xi, A);
   watch(st);
   return st;
 }
@@ -271,16 +272,7 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
     st.iterations = it + 1;
     if (change < 1e-6) break;
   }
-  if (st.applied && finitePose(xi)) {
-    Eigen::Matrix3d Pn = A.inverse();
-    Pn = 0.5 * (Pn + Pn.transpose());
-    if (Pn.allFinite()) {
-      x_ = xi;
-      P_ = Pn;
-    } else {
-      st.applied = false;
-    }
-  }
+  st.applied = st.applied && adoptPosterior(xi, A);
   watch(st);
   return st;
 }

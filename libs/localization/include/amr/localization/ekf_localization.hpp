@@ -72,6 +72,7 @@ class EkfLocalizer {
 
  private:
   void watch(UpdateStats& s);
+  bool adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A);
   EkfConfig cfg_;
   const RayCaster* rc_;
   const LandmarkMap* lm_;
