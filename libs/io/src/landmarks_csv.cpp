@@ -1,3 +1,4 @@
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -30,9 +31,10 @@ std::vector<Landmark> readLandmarksCsv(const std::filesystem::path& file) {
       if (f[0].find_first_not_of(" \t", u1) != std::string::npos || f[1].find_first_not_of(" \t", u2) != std::string::npos ||
           f[2].find_first_not_of(" \t", u3) != std::string::npos)
         throw 0;
+      if (!std::isfinite(lm.x) || !std::isfinite(lm.y)) throw 0;
       out.push_back(lm);
     } catch (...) {
-      throwBadInput(file.string(), n, "not a number in id,x,y");
+      throwBadInput(file.string(), n, "not a finite number in id,x,y");
     }
   }
   return out;

@@ -4,8 +4,6 @@
 #include "amr/localization/landmark_model.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "amr/core/error.hpp"
 
@@ -18,26 +16,10 @@ int LandmarkMap::indexOf(int id) const {
 }
 
 LandmarkMap readLandmarks(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throwBadInput(file.string(), "cannot open landmark file");
   LandmarkMap m;
-  std::string line;
-  long no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    for (char& c : line)
-      if (c == ',' || c == ';' || c == '\t') c = ' ';
-    const auto first = line.find_first_not_of(' ');
-    if (first == std::string::npos || line[first] == '#' || line[first] == '%') continue;
-    std::istringstream ss(line);
-    double id, x, y;
-    if (!(ss >> id >> x >> y)) {
-      if (m.landmarks.empty() && std::isalpha(static_cast<unsigned char>(line[first]))) continue;  // header
-      throwBadInput(file.string(), no, "expected 'id,x,y'");
-    }
-    if (!std::isfinite(x) || !std::isfinite(y)) throwBadInput(file.string(), no, "non-finite coordinate");
-    if (m.indexOf(int(id)) >= 0) throwBadInput(file.string(), no, "duplicate landmark id " + std::to_string(int(id)));
-    m.landmarks.push_back({int(id), x, y});
+  for (const Landmark& l : io::readLandmarksCsv(file)) {
+    if (m.indexOf(l.id) >= 0) throwBadInput(file.string(), "duplicate landmark id " + std::to_string(l.id));
+    m.landmarks.push_back(l);
   }
   if (m.landmarks.empty()) throwBadInput(file.string(), "no landmarks");
   return m;

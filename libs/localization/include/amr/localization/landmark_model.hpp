@@ -6,13 +6,11 @@
 #include <vector>
 
 #include "amr/core/pose2.hpp"
+#include "amr/io/simulator.hpp"
 
 namespace amr::localization {
 
-struct Landmark {
-  int id = -1;
-  double x = 0, y = 0;
-};
+using io::Landmark;  // the project's one landmark type and CSV format (amr/io)
 
 struct LandmarkMap {
   std::vector<Landmark> landmarks;
@@ -20,8 +18,8 @@ struct LandmarkMap {
   int indexOf(int id) const;
 };
 
-/// Reads "id,x,y" rows (a header line and '#' comments allowed; ',' or whitespace separated).
-/// Throws BadInput naming the file and line.
+/// Reads a landmark CSV with io::readLandmarksCsv ("id,x,y", optional header, '#' comments) and
+/// also rejects an empty map and duplicate ids. Throws BadInput naming the file (and line).
 LandmarkMap readLandmarks(const std::filesystem::path& file);
 
 /// One range-bearing observation in the sensor frame; id -1 when unknown.
