@@ -11,7 +11,7 @@
 #include "amr/core/run_log.hpp"
 #include "amr/core/tum.hpp"
 #include "amr/core/csv.hpp"
-#include "amr/eval/consistency.hpp"
+#include "amr/core/consistency.hpp"
 #include "amr/eval/landmark_metrics.hpp"
 #include "amr/eval/trajectory_metrics.hpp"
 
@@ -144,15 +144,15 @@ int main(int argc, char** argv) {
           --it;
         }
         if (std::abs(it->first - E[e].t) > to.maxDt) continue;
-        const double v = eval::poseNees(E[e].pose, G[g].pose, it->second);
+        const double v = amr::poseNees(E[e].pose, G[g].pose, it->second);
         values.push_back(v);
         out.row({E[e].t, v});
       }
       out.commit();
       run.addOutput("nees.csv");
       if (values.empty()) throw BadInput("no estimate has both a ground-truth pose and a covariance row");
-      const auto s = eval::summarizeConsistency(values, 3, alpha);
-      const auto [lo1, hi1] = eval::chi2Interval(3, alpha);
+      const auto s = amr::summarizeConsistency(values, 3, alpha);
+      const auto [lo1, hi1] = amr::chi2Interval(3, alpha);
       metrics = {{"nees_mean", s.meanValue}, {"band_lo", s.bandLo}, {"band_hi", s.bandHi},
                  {"mean_inside_band", s.averageInside}, {"fraction_inside_interval", s.fractionInside},
                  {"interval_lo", lo1}, {"interval_hi", hi1}, {"samples", s.samples}, {"dof", 3}};

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "amr/core/app.hpp"
 #include "amr/core/csv.hpp"
@@ -14,7 +15,7 @@
 #include "amr/core/run_log.hpp"
 #include "amr/core/tum.hpp"
 #include "amr/io/rawlog_reader.hpp"
-#include "amr/localization/consistency.hpp"
+#include "amr/core/consistency.hpp"
 #include "amr/localization/ekf_localization.hpp"
 #include "amr/localization/rawlog_scan.hpp"
 #include "amr/maps/map_canvas.hpp"
@@ -279,7 +280,10 @@ int main(int argc, char** argv) {
           gtErr = std::hypot(x.x - g->x, x.y - g->y);
           sumSq += gtErr * gtErr;
           ++nGt;
-          ne = nees(*g, x, P);
+          try {
+            ne = poseNees(x, *g, P);
+          } catch (const std::invalid_argument&) {  // a covariance that is not SPD has no NEES
+          }
           if (std::isfinite(ne)) {
             sumNees += ne;
             ++nNees;
@@ -317,7 +321,7 @@ int main(int argc, char** argv) {
       m["gt_matched_steps"] = nGt;
       if (nNees > 0) {
         const double avg = sumNees / double(nNees);
-        const auto band = averageChi2Band(nNees, 3, 0.95);
+        const auto band = averageNeesBand(3, nNees, 0.05);
         m["nees_mean"] = avg;
         m["nees_band95"] = {band.first, band.second};
         m["nees_in_band"] = avg >= band.first && avg <= band.second;

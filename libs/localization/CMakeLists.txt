@@ -1,6 +1,4 @@
-find_package(Boost REQUIRED)
 amr_add_library(localization
   SOURCES src/unicycle.cpp src/scan_model.cpp src/ekf_localization.cpp
-          src/landmark_model.cpp src/data_association.cpp src/consistency.cpp
-  PUBLIC_DEPS amr::core amr::maps amr::io Eigen3::Eigen
-  PRIVATE_DEPS Boost::boost)
+          src/landmark_model.cpp src/data_association.cpp
+  PUBLIC_DEPS amr::core amr::maps amr::io Eigen3::Eigen)

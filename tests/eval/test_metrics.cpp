@@ -7,7 +7,6 @@
 
 #include "amr/core/error.hpp"
 #include "amr/core/tum.hpp"
-#include "amr/eval/consistency.hpp"
 #include "amr/eval/landmark_metrics.hpp"
 #include "amr/eval/trajectory_metrics.hpp"
 #include "amr/io/simulator.hpp"
@@ -86,33 +85,6 @@ TEST(TrajectoryMetrics, ClosedFormRigidOffset) {
   // Association tolerance.
   o.maxDt = 0.0001;
   EXPECT_THROW(eval::evaluateTrajectory(est, gt, o), BadInput);
-}
-
-TEST(Consistency, ChiSquareQuantilesAndBands) {
-  EXPECT_NEAR(eval::chi2Quantile(0.95, 1), 3.841458820694124, 1e-9);
-  EXPECT_NEAR(eval::chi2Quantile(0.975, 2), 7.377758908227871, 1e-9);
-  EXPECT_NEAR(eval::chi2Quantile(0.025, 3), 0.2157952826238981, 1e-9);
-  // Bar-Shalom's example: 50 runs, 2-D state -> band [1.5, 2.6] for the average NEES.
-  const auto [lo, hi] = eval::averageNeesBand(2, 50);
-  EXPECT_NEAR(lo, 1.5, 0.05);
-  EXPECT_NEAR(hi, 2.6, 0.05);
-  // A consistent estimator: errors drawn from the stated covariance.
-  io::Rng rng(11);
-  Eigen::Matrix3d P;
-  P << 0.04, 0.01, 0, 0.01, 0.09, 0.002, 0, 0.002, 0.01;
-  const Eigen::Matrix3d L = P.llt().matrixL();
-  std::vector<double> v, vBad;
-  for (int i = 0; i < 2000; ++i) {
-    const Eigen::Vector3d z(rng.normal(), rng.normal(), rng.normal());
-    const Eigen::Vector3d e = L * z;
-    v.push_back(eval::poseNees({e.x(), e.y(), e.z()}, {0, 0, 0}, P));
-    vBad.push_back(eval::nees(Eigen::VectorXd(e), Eigen::MatrixXd(P / 4)));  // overconfident
-  }
-  const auto s = eval::summarizeConsistency(v, 3);
-  EXPECT_TRUE(s.averageInside) << s.meanValue << " not in [" << s.bandLo << ", " << s.bandHi << "]";
-  EXPECT_NEAR(s.fractionInside, 0.95, 0.02);
-  EXPECT_FALSE(eval::summarizeConsistency(vBad, 3).averageInside);
-  EXPECT_THROW(eval::nees(Eigen::Vector2d(1, 1), Eigen::Matrix2d::Zero()), std::invalid_argument);
 }
 
 TEST(LandmarkMetrics, KnownAndUnknownIds) {

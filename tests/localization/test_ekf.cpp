@@ -3,7 +3,7 @@
 #include <Eigen/Dense>
 #include <random>
 
-#include "amr/localization/consistency.hpp"
+#include "amr/core/consistency.hpp"
 #include "amr/localization/ekf_localization.hpp"
 #include "synthetic.hpp"
 
@@ -79,7 +79,7 @@ RunResult runRoom(Integration integ, const Pose2& initOffset, double initSx, dou
     const double err = std::hypot(e.x - truth.x, e.y - truth.y);
     if (k >= 20) {  // after convergence from the perturbed start
       sumSq += err * err;
-      sumNees += nees(truth, e, ekf.covariance());
+      sumNees += poseNees(e, truth, ekf.covariance());
       ++out.steps;
       out.maxErr = std::max(out.maxErr, err);
     }
@@ -97,7 +97,7 @@ TEST(EkfLocalization, TracksRoomTourAllIntegrations) {
     EXPECT_GT(r.steps, 500u);
     EXPECT_LT(r.ateRmse, 0.03) << integrationName(in);
     EXPECT_LT(r.maxErr, 0.15) << integrationName(in);
-    const auto band = averageChi2Band(r.steps, 3, 0.95);
+    const auto band = averageNeesBand(3, r.steps, 0.05);
     std::cout << integrationName(in) << ": ATE RMSE " << r.ateRmse << " m, avg NEES " << r.avgNees << " (95% band "
               << band.first << ".." << band.second << ")\n";
     // Conservative (R inflated), never overconfident by more than the chi-square band allows.
@@ -215,14 +215,3 @@ TEST(EkfLocalization, DivergenceWatchFires) {
   EXPECT_EQ(fired, 4);
 }
 
-TEST(Consistency, ChiSquareGoldenValues) {
-  EXPECT_NEAR(chi2Quantile(0.99, 1), 6.634896601, 1e-6);
-  EXPECT_NEAR(chi2Quantile(0.975, 3), 9.348403604, 1e-6);
-  EXPECT_NEAR(chi2Quantile(0.95, 2), 5.991464547, 1e-6);
-  const auto b = averageChi2Band(100, 3, 0.95);
-  EXPECT_NEAR(b.first, chi2Quantile(0.025, 300) / 100, 1e-12);
-  EXPECT_LT(b.first, 3.0);
-  EXPECT_GT(b.second, 3.0);
-  Eigen::Matrix3d P = Eigen::Vector3d(0.04, 0.01, 0.0025).asDiagonal();
-  EXPECT_NEAR(nees(Pose2{0.2, 0.1, 0.05}, Pose2{}, P), 1 + 1 + 1, 1e-12);
-}

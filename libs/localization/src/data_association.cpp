@@ -14,7 +14,7 @@
 #include <numeric>
 
 #include "amr/core/error.hpp"
-#include "amr/localization/consistency.hpp"
+#include "amr/core/consistency.hpp"
 
 namespace amr::localization {
 

@@ -15,7 +15,7 @@
 #include <cmath>
 #include <limits>
 
-#include "amr/localization/consistency.hpp"
+#include "amr/core/consistency.hpp"
 
 namespace amr::localization {
 

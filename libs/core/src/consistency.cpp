@@ -1,12 +1,12 @@
 // NEES / NIS and chi-square bounds (Bar-Shalom, Li, Kirubarajan 2001, sec. 5.4.2: the average of N
 // independent chi2(n) values times N is chi2(N n)). Quantiles from Boost.Math.
-#include "amr/eval/consistency.hpp"
+#include "amr/core/consistency.hpp"
 
 #include <Eigen/Cholesky>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <stdexcept>
 
-namespace amr::eval {
+namespace amr {
 
 double chi2Quantile(double p, double dof) {
   if (!(dof > 0) || !(p > 0 && p < 1)) throw std::invalid_argument("chi2Quantile: need dof > 0 and 0 < p < 1");
@@ -52,4 +52,4 @@ ConsistencySummary summarizeConsistency(const std::vector<double>& values, doubl
   return s;
 }
 
-}  // namespace amr::eval
+}  // namespace amr

@@ -1,14 +1,14 @@
 #pragma once
 // Filter consistency checks (Bar-Shalom, Li, Kirubarajan, "Estimation with Applications to Tracking
 // and Navigation", 2001, sec. 5.4): NEES e' P^-1 e of the state error, NIS nu' S^-1 nu of the
-// innovation, and their chi-square acceptance bounds.
+// innovation, and their chi-square acceptance bounds. Used by the filters (gates, divergence watch) and by eval.
 #include <Eigen/Core>
 #include <utility>
 #include <vector>
 
 #include "amr/core/pose2.hpp"
 
-namespace amr::eval {
+namespace amr {
 
 /// The p-quantile of the chi-square distribution with `dof` degrees of freedom (dof > 0, 0 < p < 1).
 double chi2Quantile(double p, double dof);
@@ -39,4 +39,4 @@ struct ConsistencySummary {
 /// Summary of a series of NEES (or NIS) values, each of dimension `dof`.
 ConsistencySummary summarizeConsistency(const std::vector<double>& values, double dof, double alpha = 0.05);
 
-}  // namespace amr::eval
+}  // namespace amr

@@ -1,0 +1,50 @@
+// amr/core/consistency: chi-square quantiles, NEES / NIS and the bands of their averages.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <random>
+#include <stdexcept>
+
+#include "amr/core/consistency.hpp"
+
+using namespace amr;
+
+TEST(Consistency, ChiSquareGoldenValues) {
+  EXPECT_NEAR(chi2Quantile(0.99, 1), 6.634896601, 1e-6);
+  EXPECT_NEAR(chi2Quantile(0.975, 3), 9.348403604, 1e-6);
+  EXPECT_NEAR(chi2Quantile(0.95, 2), 5.991464547, 1e-6);
+  const auto b = averageNeesBand(3, 100, 0.05);
+  EXPECT_NEAR(b.first, chi2Quantile(0.025, 300) / 100, 1e-12);
+  EXPECT_LT(b.first, 3.0);
+  EXPECT_GT(b.second, 3.0);
+  Eigen::Matrix3d P = Eigen::Vector3d(0.04, 0.01, 0.0025).asDiagonal();
+  EXPECT_NEAR(poseNees(Pose2{}, Pose2{0.2, 0.1, 0.05}, P), 1 + 1 + 1, 1e-12);
+}
+
+TEST(Consistency, ChiSquareQuantilesAndBands) {
+  EXPECT_NEAR(amr::chi2Quantile(0.95, 1), 3.841458820694124, 1e-9);
+  EXPECT_NEAR(amr::chi2Quantile(0.975, 2), 7.377758908227871, 1e-9);
+  EXPECT_NEAR(amr::chi2Quantile(0.025, 3), 0.2157952826238981, 1e-9);
+  // Bar-Shalom's example: 50 runs, 2-D state -> band [1.5, 2.6] for the average NEES.
+  const auto [lo, hi] = amr::averageNeesBand(2, 50);
+  EXPECT_NEAR(lo, 1.5, 0.05);
+  EXPECT_NEAR(hi, 2.6, 0.05);
+  // A consistent estimator: errors drawn from the stated covariance.
+  std::mt19937 gen(11);
+  std::normal_distribution<double> normal;
+  Eigen::Matrix3d P;
+  P << 0.04, 0.01, 0, 0.01, 0.09, 0.002, 0, 0.002, 0.01;
+  const Eigen::Matrix3d L = P.llt().matrixL();
+  std::vector<double> v, vBad;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d z(normal(gen), normal(gen), normal(gen));
+    const Eigen::Vector3d e = L * z;
+    v.push_back(amr::poseNees({e.x(), e.y(), e.z()}, {0, 0, 0}, P));
+    vBad.push_back(amr::nees(Eigen::VectorXd(e), Eigen::MatrixXd(P / 4)));  // overconfident
+  }
+  const auto s = amr::summarizeConsistency(v, 3);
+  EXPECT_TRUE(s.averageInside) << s.meanValue << " not in [" << s.bandLo << ", " << s.bandHi << "]";
+  EXPECT_NEAR(s.fractionInside, 0.95, 0.02);
+  EXPECT_FALSE(amr::summarizeConsistency(vBad, 3).averageInside);
+  EXPECT_THROW(amr::nees(Eigen::Vector2d(1, 1), Eigen::Matrix2d::Zero()), std::invalid_argument);
+}
