@@ -172,7 +172,9 @@ TEST(EkfLocalization, BadInputsNeverGiveNaN) {
   UpdateStats st = ekf.updateScan(s);
   EXPECT_FALSE(st.applied);
   EXPECT_EQ(st.used, 0);
-  EXPECT_EQ(st.byStatus[size_t(BeamStatus::PredictedOutside)] + st.byStatus[size_t(BeamStatus::NoReturn)], 181);
+  EXPECT_EQ(st.byStatus[size_t(BeamStatus::PredictedOutside)] + st.byStatus[size_t(BeamStatus::NoReturn)] +
+                st.byStatus[size_t(BeamStatus::DepthEdge)],
+            181);
   EXPECT_DOUBLE_EQ(ekf.pose().x, -50);
   // Inside an obstacle (the box at 4..5 x 3..5).
   ekf.reset(Pose2{4.5, 4, 0}, Eigen::Matrix3d::Identity() * 1e-4);
@@ -189,6 +191,56 @@ TEST(EkfLocalization, BadInputsNeverGiveNaN) {
   // NaN odometry is ignored.
   ekf.predictOdometry(Pose2{std::nan(""), 0, 0});
   EXPECT_DOUBLE_EQ(ekf.pose().x, 6);
+}
+
+TEST(EkfLocalization, PriorInsideAWallIsPulledOut) {
+  // The prior lies 0.3 m inside the box at 4..5 x 3..5 (no beam can be predicted from there); the robot is in
+  // front of it. The multi-start must not keep the prior for lack of evidence: a pose inside an obstacle costs
+  // the gate per measured beam, so a start in free space wins and the update converges to the truth.
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  std::mt19937 rng(5);
+  EkfConfig cfg;
+  cfg.scan.yawSearch = 2;
+  cfg.scan.positionSearch = true;
+  cfg.scan.rangeStd = 0.02;
+  const Pose2 truth{3.7, 4.0, 0.1};
+  const Scan s = synth::simulateScan(rc, truth, 181, kPi, 12, 0.02, rng);
+  EkfLocalizer ekf(cfg, &rc);
+  ekf.reset(Pose2{4.3, 4.0, 0.1}, Eigen::Vector3d(0.09, 0.09, 0.001).asDiagonal());
+  ASSERT_EQ(rc.stateAt(4.3, 4.0), 1);
+  UpdateStats st;
+  for (int k = 0; k < 3; ++k) st = ekf.updateScan(s);
+  EXPECT_TRUE(st.applied);
+  EXPECT_NEAR(ekf.pose().x, truth.x, 0.02);
+  EXPECT_NEAR(ekf.pose().y, truth.y, 0.02);
+  EXPECT_NEAR(ekf.pose().yaw, truth.yaw, 0.01);
+}
+
+TEST(ScanModel, BeamsOnASilhouetteAreRejectedAsDepthEdges) {
+  // A scan of the room from (6, 6) facing the box at 4..5 x 3..5 (behind it the wall at x = 0): the beams next to
+  // the box's silhouette see a jump of metres to their neighbours and are rejected; beams on the box face are not.
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  std::mt19937 rng(3);
+  const Scan s = synth::simulateScan(rc, Pose2{6, 4, kPi}, 361, kPi, 12, 0.01, rng);
+  ScanModelConfig c;
+  int edges = 0, onBox = 0;
+  for (int k = 0; k < int(s.ranges.size()); ++k) {
+    const BeamStatus b = measuredStatus(s, k, c);
+    edges += b == BeamStatus::DepthEdge;
+    // Beams that hit the box face x = 5 (range 1 / cos) well inside its extent |dy| < 0.8.
+    const double a = s.angleStart + k * s.angleIncrement;  // relative to heading pi
+    if (std::abs(std::tan(a)) < 0.8) {
+      ++onBox;
+      EXPECT_EQ(b, BeamStatus::Used) << "beam " << k;
+    }
+  }
+  EXPECT_GE(edges, 2);   // both silhouettes of the box
+  EXPECT_LE(edges, 12);  // and not much else (the room is otherwise smooth at this range)
+  EXPECT_GT(onBox, 100);
+  c.rejectDepthEdges = false;
+  for (int k = 0; k < int(s.ranges.size()); ++k) EXPECT_NE(measuredStatus(s, k, c), BeamStatus::DepthEdge);
 }
 
 TEST(EkfLocalization, DivergenceWatchFires) {

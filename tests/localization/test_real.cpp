@@ -1,5 +1,6 @@
-// Real data (skipped when ../shared/datasets is absent): the ACES CARMEN log imported with libs/io, map built
-// from the reference poses, EKF from a start perturbed by 0.3 m / 10 degrees, 60 beams per scan.
+// Real data (skipped when ../shared/datasets is absent): the Intel, ACES and FR079 CARMEN logs imported with
+// libs/io, map built from the reference poses, EKF (the flags of docs/localization.md) from a start perturbed by
+// 0.3 m / 10 degrees. Acceptance of issue 4: ATE against the reference <= 0.10 m on each.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -13,9 +14,18 @@
 using namespace amr;
 using namespace amr::localization;
 
-TEST(RealCarmen, AcesTracksWithinTenCentimetres) {
-  const std::filesystem::path log =
-      std::filesystem::path(AMR_SHARED_DATASETS) / "radish-carmen-corrected-logs" / "aces-corrected.log.gz";
+struct RealLog {
+  const char* file;
+  int beams;
+  double ateBound;  // m
+};
+void PrintTo(const RealLog& l, std::ostream* os) { *os << l.file; }
+
+class RealCarmen : public ::testing::TestWithParam<RealLog> {};
+
+TEST_P(RealCarmen, TracksWithinTenCentimetres) {
+  const RealLog& L = GetParam();
+  const std::filesystem::path log = std::filesystem::path(AMR_SHARED_DATASETS) / "radish-carmen-corrected-logs" / L.file;
   if (!std::filesystem::exists(log)) GTEST_SKIP() << "dataset radish-carmen-corrected-logs not found at " << log;
   const io::ImportedLog imp = io::importCarmen(log);
   ASSERT_EQ(imp.steps.size(), imp.reference.size());
@@ -25,7 +35,7 @@ TEST(RealCarmen, AcesTracksWithinTenCentimetres) {
   RayCaster rc(map, 1.5, 3);
   EkfConfig cfg;
   cfg.motion = {0, 0, 0, 0, 0.07 * 0.07, std::pow(deg2rad(4), 2)};
-  cfg.scan.maxBeams = 60;
+  cfg.scan.maxBeams = L.beams;
   cfg.scan.rangeStd = 0.1;
   cfg.scan.hitOffset = 0.025;
   cfg.scan.iterations = 8;
@@ -47,6 +57,16 @@ TEST(RealCarmen, AcesTracksWithinTenCentimetres) {
     sumSq += std::pow(e.x - poses[k].x, 2) + std::pow(e.y - poses[k].y, 2);
   }
   const double ate = std::sqrt(sumSq / double(imp.steps.size()));
-  std::cout << "ACES ATE RMSE " << ate << " m over " << imp.steps.size() << " steps\n";
-  EXPECT_LT(ate, 0.10);
+  std::cout << L.file << ": ATE RMSE " << ate << " m over " << imp.steps.size() << " steps\n";
+  EXPECT_LT(ate, L.ateBound);
 }
+
+// Measured with the app (120 beams): Intel 0.053 m, ACES 0.070 m, FR079 0.062 m. ACES runs with 60 beams (faster);
+// FR079 needs 120 (with 60 it loses track in a corridor).
+INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
+                         ::testing::Values(RealLog{"intel-corrected.log.gz", 120, 0.10},
+                                           RealLog{"aces-corrected.log.gz", 60, 0.10},
+                                           RealLog{"freiburg-079-corrected.log.gz", 120, 0.10}),
+                         [](const ::testing::TestParamInfo<RealLog>& i) {
+                           return std::string(i.param.file).substr(0, std::string(i.param.file).find('-'));
+                         });

@@ -91,7 +91,10 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
       const BeamPrediction bp = predictBeam(*rc_, x, scan, beams[i], c);
-      if (bp.status != BeamStatus::Used) continue;  // beams without a prediction do not count
+      // Beams without a prediction do not count, except when x puts the sensor inside an obstacle or off the map:
+      // those cost the gate, so that such a pose (where no beam can be predicted) is never the cheapest.
+      if (bp.status == BeamStatus::PredictedOutside) J += gate;
+      if (bp.status != BeamStatus::Used) continue;
       const double z = scan.ranges[size_t(beams[i])];
       const double e = z - bp.predicted;
       J += std::min(e * e / (beamVariance(z, c) + bp.H * Pbar * bp.H.transpose()), gate);

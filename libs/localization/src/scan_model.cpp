@@ -5,6 +5,7 @@
 //   dr = -(n^T ds + r n^T u_perp dtheta) / (n^T u),  ds/dtheta = (-(s_y - y), s_x - x).
 #include "amr/localization/scan_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -19,6 +20,7 @@ const char* beamStatusName(BeamStatus s) {
     case BeamStatus::PredictedOutside: return "pred_outside";
     case BeamStatus::PredictedMax: return "pred_max";
     case BeamStatus::Grazing: return "grazing";
+    case BeamStatus::DepthEdge: return "depth_edge";
     case BeamStatus::Gated: return "gated";
     default: return "?";
   }
@@ -42,7 +44,21 @@ BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg) {
   const double z = scan.ranges[size_t(k)];
   if (!scan.valid.empty() && !scan.valid[size_t(k)]) return BeamStatus::Invalid;
   if (!std::isfinite(z) || z < cfg.minRange) return BeamStatus::Invalid;
-  if (scan.maxRange > 0 && z >= cfg.noReturnFraction * scan.maxRange) return BeamStatus::NoReturn;
+  const auto noReturn = [&](double r) { return scan.maxRange > 0 && r >= cfg.noReturnFraction * scan.maxRange; };
+  if (noReturn(z)) return BeamStatus::NoReturn;
+  if (cfg.rejectDepthEdges && scan.angleIncrement != 0) {
+    // On a smooth surface seen at incidence cos(i) >= minIncidence, neighbouring ranges differ by at most
+    // r * dalpha * tan(i) (plus noise); a larger jump (or a neighbour without return) marks a silhouette, where a
+    // tiny pose change switches the beam between two surfaces and the linearised model does not hold.
+    const double c = std::clamp(cfg.minIncidence, 0.05, 1.0);
+    const double tol = z * std::abs(scan.angleIncrement) * std::sqrt(1 - c * c) / c + 3 * std::sqrt(2.0 * beamVariance(z, cfg));
+    for (int j : {k - 1, k + 1}) {
+      if (j < 0 || j >= int(scan.ranges.size())) continue;
+      const double zj = scan.ranges[size_t(j)];
+      if (!std::isfinite(zj) || zj < cfg.minRange || (!scan.valid.empty() && !scan.valid[size_t(j)])) continue;
+      if (noReturn(zj) || std::abs(zj - z) > tol) return BeamStatus::DepthEdge;
+    }
+  }
   return BeamStatus::Used;
 }
 

@@ -36,6 +36,7 @@ struct ScanModelConfig {
   double minIncidence = 0.2;  ///< |cos| of the angle between ray and surface normal
   double noReturnFraction = 0.99;  ///< ranges >= this * maxRange carry no return
   double minRange = 0.02;     ///< shorter measured ranges are invalid
+  bool rejectDepthEdges = true;  ///< reject beams at a depth discontinuity of the measured scan (see DepthEdge)
   int iterations = 4;         ///< iterated EKF (Gauss-Newton) iterations
   int minBeams = 8;           ///< fewer usable beams: skip the update
   double numericJacobianStep = 0.0;  ///< > 0: central differences of the ray cast with this step (m, rad)
@@ -55,6 +56,8 @@ enum class BeamStatus : uint8_t {
   PredictedOutside,  ///< predicted ray leaves the map (or the sensor is outside / in an obstacle)
   PredictedMax,      ///< predicted ray meets nothing within range
   Grazing,           ///< ray nearly parallel to the surface
+  DepthEdge,         ///< a neighbouring measured beam jumps by more than a surface seen at the grazing limit
+                     ///< allows: the beam lies on an object's silhouette, where the range is not differentiable
   Gated,             ///< innovation fails the chi-square gate
   kCount
 };
