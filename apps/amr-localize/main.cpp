@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   app.add_option("--odo-alpha", alphaText, "Odometry noise a1,a2,a3,a4: var(ds)=a1 ds^2+a2 dth^2, var(dth)=a3 ds^2+a4 dth^2")
       ->capture_default_str();
   app.add_option("--odo-floor", floorText, "Per-step odometry noise floor sxy_m,syaw_deg")->capture_default_str();
-  app.add_flag("--odo-cov", useOdoCov, "Use the rawlog's odometry covariance as the per-step floor when present");
+  app.add_flag("--odo-cov", useOdoCov, "Motion noise from the rawlog's odometry covariance (instead of --odo-alpha/--odo-floor) where present");
   app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m)")->capture_default_str();
   app.add_option("--range-std-rel", cfg.scan.rangeStdRel, "Range noise, fraction of the range")->capture_default_str();
   app.add_option("--hit-offset", cfg.scan.hitOffset, "m added to predicted hits (maps from scans: ~half a cell)")
@@ -200,6 +200,7 @@ int main(int argc, char** argv) {
     std::vector<Eigen::Matrix3d> covs;
     std::vector<Pose2> gtMatched;
     double sumSq = 0, sumNees = 0, sumMs = 0, maxMs = 0;
+    size_t odoCovSteps = 0;
     size_t nGt = 0, nNees = 0, divergenceEpisodes = 0, beamsUsed = 0, beamsRejected = 0, scansUpdated = 0;
     double lastNisBoundRatio = 0;
     bool wasDiverging = false;
@@ -210,16 +211,13 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       // The initial pose is the pose at the first step's time: that step's increment (motion before it) is not applied.
       if (s.odometry && k > 0) {
+        const Eigen::Matrix3d* C = nullptr;
         if (useOdoCov && s.odometry->covariance) {
-          MotionNoise n = cfg.motion;
-          const Eigen::Matrix3d& C = *s.odometry->covariance;
-          if (C.allFinite() && C(0, 0) >= 0 && C(1, 1) >= 0 && C(2, 2) > 0) {
-            n.floorXY = std::max(C(0, 0), C(1, 1));
-            n.floorYaw = C(2, 2);
-          }
-          ekf.setMotionNoise(n);
+          const Eigen::Matrix3d& c = *s.odometry->covariance;
+          if (c.allFinite() && c(0, 0) >= 0 && c(1, 1) >= 0 && c(2, 2) > 0) C = &c;
         }
-        ekf.predictOdometry(s.odometry->delta);
+        odoCovSteps += C != nullptr;
+        ekf.predictOdometry(s.odometry->delta, C);
       }
       UpdateStats scanSt, lmSt;
       if (caster)
@@ -267,8 +265,7 @@ int main(int argc, char** argv) {
         const std::string msg = "t=" + formatNumber(s.t) + " (step " + std::to_string(k) + "): NIS above its " +
                                 formatNumber(cfg.nisBoundProb) + " bound for " + std::to_string(ekf.nisAboveCount()) +
                                 " consecutive updates: the filter may be diverging";
-        std::cerr << "amr-localize: warning: " << msg << "\n";
-        run.warn(msg);
+        run.warn(msg);  // also to stderr
       }
       wasDiverging = div;
       const UpdateStats& main = scanSt.applied ? scanSt : lmSt;
@@ -314,6 +311,10 @@ int main(int argc, char** argv) {
     m["step_ms_mean"] = sumMs / double(steps.size());
     m["step_ms_max"] = maxMs;
     m["divergence_episodes"] = divergenceEpisodes;
+    if (useOdoCov) {
+      m["odometry_covariance_steps"] = odoCovSteps;
+      if (odoCovSteps == 0) run.warn("--odo-cov: the rawlog carries no odometry covariance; --odo-alpha/--odo-floor were used");
+    }
     m["final_pose"] = {traj.back().pose.x, traj.back().pose.y, traj.back().pose.yaw};
     if (nGt > 0) {
       const double ate = std::sqrt(sumSq / double(nGt));

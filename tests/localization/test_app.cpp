@@ -63,3 +63,27 @@ TEST_F(AppFixture, MapButNoScansIsBadInput) {
                 " --init 2,2,0 -o " + (dir / "bad").string()),
             2);
 }
+
+TEST_F(AppFixture, OdometryCovarianceFromTheRawlog) {
+  // Odometry 2.5x noisier than the default motion model (0.05 m, 2 deg per step; the simulator stores that
+  // covariance in each CActionRobotMovement2D) and only 20 beams: with the default model the filter is
+  // overconfident and loses track; with --odo-cov it uses the stored covariance and tracks.
+  ASSERT_EQ(run((bin / "amr-simulate").string() + " laser --map " + (dir / "room.yaml").string() + " -o " +
+                (dir / "noisy.rawlog").string() + " --steps 300 --seed 4 --odo-std-xy 0.05 --odo-std-yaw-deg 2"),
+            0);
+  const std::string base = loc() + " --rawlog " + (dir / "noisy.rawlog").string() + " --map " +
+                           (dir / "room.yaml").string() + " --gt " + (dir / "noisy.gt.tum").string() +
+                           " --beams 20 --range-std 0.012";
+  ASSERT_EQ(run(base + " -o " + (dir / "model").string()), 0);
+  ASSERT_EQ(run(base + " --odo-cov -o " + (dir / "cov").string()), 0);
+  auto metrics = [&](const char* sub) {
+    std::ifstream f(dir / sub / "run.json");
+    return nlohmann::json::parse(f)["metrics"];
+  };
+  const auto m = metrics("model"), c = metrics("cov");
+  EXPECT_EQ(c["odometry_covariance_steps"].get<int>(), 299);  // every step but the first (not applied)
+  EXPECT_LT(c["ate_rmse_m"].get<double>(), 0.03);
+  EXPECT_LT(c["nees_mean"].get<double>(), m["nees_mean"].get<double>());
+  std::cout << "ATE default model " << m["ate_rmse_m"] << " m (NEES " << m["nees_mean"] << "), --odo-cov "
+            << c["ate_rmse_m"] << " m (NEES " << c["nees_mean"] << ")\n";
+}

@@ -29,8 +29,23 @@ void EkfLocalizer::reset(const Pose2& x, const Eigen::Matrix3d& P) {
   aboveCount_ = 0;
 }
 
-void EkfLocalizer::predictOdometry(const Pose2& d) {
+void EkfLocalizer::predictOdometry(const Pose2& d, const Eigen::Matrix3d* C) {
   if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.yaw)) return;
+  if (C && C->allFinite()) {  // the increment's own covariance: first order, P' = F P F^T + R C R^T
+    if (cfg_.integration == Integration::Exact) {
+      P_ = composeCovariance(x_, P_, d, *C);
+      x_ = composePredict(x_, d);
+    } else {
+      const UnicycleControl u = controlFromOdometry(d);
+      Eigen::Matrix3d Rt = Eigen::Matrix3d::Identity();  // robot frame at the previous step -> world
+      Rt.topLeftCorner<2, 2>() << std::cos(x_.yaw), -std::sin(x_.yaw), std::sin(x_.yaw), std::cos(x_.yaw);
+      const Eigen::Matrix3d Pn = unicycleCovariance(x_, P_, u, cfg_.integration, MotionNoise{0, 0, 0, 0, 0, 0}) +
+                                 Rt * *C * Rt.transpose();
+      P_ = 0.5 * (Pn + Pn.transpose());
+      x_ = unicyclePredict(x_, u, cfg_.integration);
+    }
+    return;
+  }
   if (cfg_.integration == Integration::Exact) {  // exact: SE(2) composition (keeps a lateral component)
     P_ = composeCovariance(x_, P_, d, cfg_.motion);
     x_ = composePredict(x_, d);

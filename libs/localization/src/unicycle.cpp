@@ -133,19 +133,23 @@ Eigen::Matrix3d unicycleCovariance(const Pose2& x, const Eigen::Matrix3d& P, con
 
 Pose2 composePredict(const Pose2& x, const Pose2& d) { return x.compose(d); }
 
-Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& d, const MotionNoise& n) {
+Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& d, const Eigen::Matrix3d& M) {
   const double c = std::cos(x.yaw), s = std::sin(x.yaw);
   Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
   F(0, 2) = -s * d.x - c * d.y;
   F(1, 2) = c * d.x - s * d.y;
   Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
   G(0, 0) = c, G(0, 1) = -s, G(1, 0) = s, G(1, 1) = c;
+  Eigen::Matrix3d Pn = F * P * F.transpose() + G * M * G.transpose();
+  return 0.5 * (Pn + Pn.transpose());
+}
+
+Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& d, const MotionNoise& n) {
   const double d2 = d.x * d.x + d.y * d.y, t2 = d.yaw * d.yaw;
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   M(0, 0) = M(1, 1) = n.a1 * d2 + n.a2 * t2 + n.floorXY;
   M(2, 2) = n.a3 * d2 + n.a4 * t2 + n.floorYaw;
-  Eigen::Matrix3d Pn = F * P * F.transpose() + G * M * G.transpose();
-  return 0.5 * (Pn + Pn.transpose());
+  return composeCovariance(x, P, d, M);
 }
 
 }  // namespace amr::localization

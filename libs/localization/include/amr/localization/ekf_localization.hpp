@@ -55,8 +55,10 @@ class EkfLocalizer {
   const EkfConfig& config() const { return cfg_; }
   void setMotionNoise(const MotionNoise& n) { cfg_.motion = n; }
 
-  /// Prediction by an odometry increment (robot frame at the previous step).
-  void predictOdometry(const Pose2& delta);
+  /// Prediction by an odometry increment (robot frame at the previous step). With `incrementCov` (the
+  /// increment's covariance in the robot frame, as a rawlog stores it) that is the step's motion noise,
+  /// instead of the configured MotionNoise; the mean still follows the configured integration.
+  void predictOdometry(const Pose2& delta, const Eigen::Matrix3d* incrementCov = nullptr);
   void predict(const UnicycleControl& u);
 
   /// Scan update; beams failing the gates are rejected and counted, never applied.

@@ -52,5 +52,9 @@ Eigen::Matrix3d unicycleCovariance(const Pose2& x, const Eigen::Matrix3d& P, con
 /// var(dth) = a3 d^2 + a4 dth^2 (d = |(dx, dy)|), plus the floor.
 Pose2 composePredict(const Pose2& x, const Pose2& delta);
 Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& delta, const MotionNoise& noise);
+/// The same with the increment's own covariance C (robot frame, x y yaw; e.g. as stored in a rawlog):
+/// P' = F P F^T + R(theta) C R(theta)^T.
+Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& delta,
+                                  const Eigen::Matrix3d& incrementCov);
 
 }  // namespace amr::localization
