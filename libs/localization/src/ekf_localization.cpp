@@ -100,12 +100,17 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   // MAP cost with a truncated quadratic per beam (a gated or lost beam costs the gate): the iterate is accepted
   // only if it lowers this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the
   // discontinuities of a ray-cast range.
+  // The predictions of the last pose whose cost was taken are kept: an accepted iterate is the next
+  // linearisation point, so its beams are not cast twice.
+  std::vector<BeamPrediction> cached(beams.size());
+  Pose2 cachedAt{std::numeric_limits<double>::quiet_NaN(), 0, 0};
   auto cost = [&](const Pose2& x) {
     const Eigen::Vector3d d = boxMinus(x, xbar);
     double J = d.dot(Pinv * d);
+    cachedAt = x;
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
-      const BeamPrediction bp = predictBeam(*rc_, x, scan, beams[i], c);
+      const BeamPrediction& bp = cached[i] = predictBeam(*rc_, x, scan, beams[i], c);
       // Beams without a prediction do not count, except when x puts the sensor inside an obstacle or off the map:
       // those cost the gate, so that such a pose (where no beam can be predicted) is never the cheapest.
       if (bp.status == BeamStatus::PredictedOutside) J += gate;
@@ -148,13 +153,14 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     double nuRnu = 0;
     const Eigen::Vector3d dPrior = boxMinus(xbar, xi);  // xbar - x_i
+    const bool useCache = cachedAt.x == xi.x && cachedAt.y == xi.y && cachedAt.yaw == xi.yaw;
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) {
         ++counts[size_t(meas[i])];
         continue;
       }
       const int k = beams[i];
-      const BeamPrediction bp = predictBeam(*rc_, xi, scan, k, c);
+      const BeamPrediction bp = useCache ? cached[i] : predictBeam(*rc_, xi, scan, k, c);
       if (bp.status != BeamStatus::Used) {
         ++counts[size_t(bp.status)];
         continue;
