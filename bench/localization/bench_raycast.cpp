@@ -1,6 +1,6 @@
 // Beams per second: amr::maps::RayCaster (sphere tracing on the EDT) against MRPT's
 // COccupancyGridMap2D::laserScanSimulator on the same map and poses, doing the same work.
-// Usage: bench_localization_raycast MAP [poses=2000] [beams=361] [maxRange=30] [repeats=5] [only=both|amr|mrpt]
+// Usage: bench_localization_raycast MAP [poses=2000] [beams=361] [maxRange=30] [repeats=5] [only=both|amr|mrpt] [modes=ab|a|b]
 //
 // Both casters get the same three-valued grid (occupied >= 50, free, unknown), the same sensor poses and
 // the same beam angles. Two modes:
@@ -14,8 +14,8 @@
 // MRPT steps RAYTRACE_STEP_SIZE_IN_CELL_UNITS (0.8) cells per sample and stops after round(maxRange / res)
 // samples, i.e. at 0.8 maxRange: it is given maxRange / 0.8 so that both trace rays of the same length.
 // Timing: best of `repeats` runs of each (the machine may be shared). For instruction counts run e.g.
-//   valgrind --tool=callgrind --toggle-collect='castAllAmr*' bench_localization_raycast MAP 200 361 30 1 amr
-// (or --toggle-collect='castAllMrpt*' ... mrpt) and divide Ir by the beams printed for the mode.
+//   valgrind --tool=callgrind --toggle-collect='*castAllAmr*' bench_localization_raycast MAP 200 361 30 1 amr a
+// (or --toggle-collect='*castAllMrpt*' ... mrpt a) and divide Ir by the beams printed.
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/poses/CPose2D.h>
@@ -116,8 +116,8 @@ void runMode(const char* name, const OccupancyGrid& grid, const Setup& s, int re
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: bench_localization_raycast MAP [poses=2000] [beams=361] [maxRange=30] [repeats=5] "
-                 "[only=both|amr|mrpt]\n";
+      std::cerr << "usage: bench_localization_raycast MAP [poses=2000] [beams=361] [maxRange=30] [repeats=5] "
+                 "[only=both|amr|mrpt] [modes=ab|a|b]\n";
     return 2;
   }
   const OccupancyGrid loaded = amr::maps::loadMap(argv[1]);
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   s.beams = argc > 3 ? std::stoi(argv[3]) : 361;
   s.maxR = argc > 4 ? std::stod(argv[4]) : 30;
   const int repeats = argc > 5 ? std::stoi(argv[5]) : 5;
-  const std::string only = argc > 6 ? argv[6] : "both";
+  const std::string only = argc > 6 ? argv[6] : "both", modes = argc > 7 ? argv[7] : "ab";
   // One three-valued grid for both (MRPT's log-odds would otherwise round intermediate values differently).
   OccupancyGrid grid = loaded, open = loaded;
   size_t unknown = 0;
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
   std::printf("map %s (%dx%d @ %g m, %.1f%% unknown), %d poses x %d beams over %g deg, max range %g m, best of %d\n",
               argv[1], grid.width(), grid.height(), grid.resolution(), 100.0 * unknown / double(grid.size()), nPoses,
               s.beams, s.fov * 180 / M_PI, s.maxR, repeats);
-  runMode("a: localization, unknown cells stop rays", grid, s, repeats, only);
-  runMode("b: unknown cells made free for both", open, s, repeats, only);
+  if (modes.find('a') != std::string::npos) runMode("a: localization, unknown cells stop rays", grid, s, repeats, only);
+  if (modes.find('b') != std::string::npos) runMode("b: unknown cells made free for both", open, s, repeats, only);
   return 0;
 }
