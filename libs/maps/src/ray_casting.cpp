@@ -1,8 +1,12 @@
-// Ray casting by sphere tracing on the Euclidean distance transform: J. C. Hart, "Sphere tracing: a
-// geometric method for the antialiased ray tracing of implicit surfaces", The Visual Computer 12(10), 1996.
-// Safe step: a point p in a cell whose centre is d cells from the nearest non-free cell centre is at least
-// d - sqrt(2) cells from every non-free cell square (both centres are within sqrt(2)/2 of their squares).
-// Closer than that the ray walks cell by cell (Amanatides & Woo 1987), so the hit is exact.
+// Ray casting by sphere tracing on a distance transform: J. C. Hart, "Sphere tracing: a geometric method
+// for the antialiased ray tracing of implicit surfaces", The Visual Computer 12(10), 1996.
+// Safe step: every free cell stores the exact distance from its square to the nearest non-free cell's
+// square, i.e. sqrt(max(|di| - 1, 0)^2 + max(|dj| - 1, 0)^2) over the non-free cells at offset (di, dj):
+// the Euclidean distance transform of the non-free cells dilated by one cell (3 x 3). From any point of
+// the cell the ray can advance that far without touching a non-free cell. Where that is short the ray
+// walks cell by cell instead (J. Amanatides, A. Woo, "A fast voxel traversal algorithm for ray tracing",
+// Eurographics 1987), so the hit is the exact entry point of the first occupied cell: the parameter of
+// the cell border crossed, computed from the border's index (not accumulated along the walk).
 // Surface normal: normalised gradient of the (bilinear) distance field just in front of the hit.
 #include "amr/maps/ray_casting.hpp"
 
@@ -13,7 +17,7 @@
 namespace amr::maps {
 
 RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, int minObstacleCells) : grid_(&grid) {
-  state_.resize(grid.size());
+  std::vector<uint8_t> state_(grid.size());  // 0 free, 1 occupied, 2 unknown
   std::vector<uint8_t> seed(grid.size());
   for (size_t i = 0; i < grid.size(); ++i) {
     const int8_t v = grid.cells()[i];
@@ -58,6 +62,19 @@ RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, in
   }
   for (size_t i = 0; i < grid.size(); ++i) seed[i] = state_[i] != 0;
   df_ = maps::euclideanDistanceTransform(seed, grid.width(), grid.height(), false);
+  // Square-to-square distances: the transform of the non-free cells dilated by one cell.
+  const int W = grid.width(), H = grid.height();
+  std::vector<uint8_t> dilated(grid.size(), 0);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      if (!seed[size_t(r) * size_t(W) + size_t(c)]) continue;
+      for (int rr = std::max(0, r - 1); rr <= std::min(H - 1, r + 1); ++rr)
+        for (int cc = std::max(0, c - 1); cc <= std::min(W - 1, c + 1); ++cc) dilated[size_t(rr) * size_t(W) + size_t(cc)] = 1;
+    }
+  const maps::DistanceField sq = maps::euclideanDistanceTransform(dilated, W, H, false);
+  clear_.resize(grid.size());
+  for (size_t i = 0; i < grid.size(); ++i)
+    clear_[i] = state_[i] == 1 ? kOccupiedCell : (state_[i] == 2 ? kUnknownCell : sq.dist[i]);
   cosO_ = std::cos(grid.origin().yaw);
   sinO_ = std::sin(grid.origin().yaw);
 }
@@ -66,7 +83,8 @@ int RayCaster::stateAt(double x, double y) const {
   int c, r;
   grid_->worldToCell(x, y, c, r);
   if (!grid_->inside(c, r)) return 3;
-  return state_[grid_->index(c, r)];
+  const float v = clear_[grid_->index(c, r)];
+  return v == kOccupiedCell ? 1 : (v == kUnknownCell ? 2 : 0);
 }
 
 double RayCaster::clearance(double x, double y) const {
@@ -103,71 +121,74 @@ RayHit RayCaster::cast(double x, double y, double angle, double maxRange, bool w
   const double dx = cosO_ * ca + sinO_ * sa, dy = -sinO_ * ca + cosO_ * sa;
   const double tMax = maxRange / res;
   const int W = grid_->width(), H = grid_->height();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // The next vertical border of column c is x = c + 1 moving right, x = c moving left: the ray meets it at
+  // t = (c + borderX) / dx. Likewise for rows.
+  const bool movesX = std::abs(dx) > 1e-12, movesY = std::abs(dy) > 1e-12;
   const int stepX = dx > 0 ? 1 : -1, stepY = dy > 0 ? 1 : -1;
-  const double invX = std::abs(dx) > 1e-12 ? 1.0 / std::abs(dx) : std::numeric_limits<double>::infinity();
-  const double invY = std::abs(dy) > 1e-12 ? 1.0 / std::abs(dy) : std::numeric_limits<double>::infinity();
-  constexpr double kSafe = 1.41421356237 + 1e-6;
+  const double invX = movesX ? 1.0 / dx : 0.0, invY = movesY ? 1.0 / dy : 0.0;
+  const double borderX = (dx > 0 ? 1.0 : 0.0) - gx, borderY = (dy > 0 ? 1.0 : 0.0) - gy;
+  // A jump advances by the cell's clearance shrunk by a relative 1e-5 (the float distances round).
+  constexpr double kShrink = 1 - 1e-5;
+  // Jump when the clearance exceeds this (cells); closer, walk (a step advances ~0.8 cells on average).
+  constexpr float kJump = 1.0f;
 
-  double t = 0;
-  int c = int(std::floor(gx)), r = int(std::floor(gy));
+  const bool startInside = gx >= 0 && gy >= 0 && gx < W && gy < H;
+  // Where the ray leaves the grid (0 when it starts outside); the walk ends at tEnd.
+  double tExit = kInf;
+  if (movesX) tExit = std::min(tExit, ((dx > 0 ? W : 0) - gx) / dx);
+  if (movesY) tExit = std::min(tExit, ((dy > 0 ? H : 0) - gy) / dy);
+  tExit = startInside ? std::max(0.0, tExit) : 0.0;
+  const double tEnd = std::min(tMax, tExit);
+
+  double t = 0, tX = kInf, tY = kInf;
+  bool walking = false;  // tX, tY are the next borders of cell (c, r)
   uint64_t n = 0;
-  for (;;) {
-    ++n;
-    if (c < 0 || r < 0 || c >= W || r >= H) {
-      out.result = RayResult::OutOfMap;
-      break;
+  if (startInside) {
+    int c = int(gx), r = int(gy);
+    for (;;) {
+      ++n;
+      const float s = clear_[size_t(r) * size_t(W) + size_t(c)];
+      if (s < 0) {
+        out.result = s == kOccupiedCell ? RayResult::Hit : RayResult::Unknown;
+        break;
+      }
+      if (s > kJump) {  // sphere tracing: jump
+        t += double(s) * kShrink;
+        if (t >= tEnd) break;
+        const double px = gx + t * dx, py = gy + t * dy;
+        if (!(px >= 0 && py >= 0 && px < W && py < H)) break;  // (rounding at the border)
+        c = int(px);  // non-negative: truncation is floor
+        r = int(py);
+        walking = false;
+        continue;
+      }
+      // Cell step: cross the nearer of the next vertical / horizontal border.
+      if (!walking) {
+        tX = movesX ? (c + borderX) * invX : kInf;
+        tY = movesY ? (r + borderY) * invY : kInf;
+        walking = true;
+      }
+      if (tX < tY) {
+        t = tX;
+        c += stepX;
+        tX = (c + borderX) * invX;
+      } else {
+        t = tY;
+        r += stepY;
+        tY = (r + borderY) * invY;
+      }
+      if (t >= tEnd || c < 0 || r < 0 || c >= W || r >= H) break;
     }
-    const size_t i = size_t(r) * size_t(W) + size_t(c);
-    const uint8_t s = state_[i];
-    if (s == 1) {
-      out.result = RayResult::Hit;
-      break;
-    }
-    if (s == 2) {
-      out.result = RayResult::Unknown;
-      break;
-    }
-    const float d = df_.dist[i];
-    const double jump = double(d) - kSafe;
-    if (jump > 1.0) {
-      t += jump;
-      if (t >= tMax) break;
-      c = int(std::floor(gx + t * dx));
-      r = int(std::floor(gy + t * dy));
-      continue;
-    }
-    // Cell step: advance to the nearer of the next vertical / horizontal cell border.
-    const double px = gx + t * dx, py = gy + t * dy;
-    const double bx = std::max(0.0, stepX > 0 ? (c + 1 - px) : (px - c));
-    const double by = std::max(0.0, stepY > 0 ? (r + 1 - py) : (py - r));
-    const double tx = std::isfinite(invX) ? bx * invX : invX, ty = std::isfinite(invY) ? by * invY : invY;
-    if (tx < ty) {
-      t += tx;
-      c += stepX;
-    } else {
-      t += ty;
-      r += stepY;
-    }
-    if (t >= tMax) break;
   }
   samples += n;
-  if (out.result == RayResult::MaxRange || t >= tMax) {
-    out.result = RayResult::MaxRange;
-    out.range = maxRange;
-    return out;
-  }
-  if (out.result == RayResult::OutOfMap) {
-    // Exact exit through the grid border (0 when the ray starts outside).
-    double tExit = std::numeric_limits<double>::infinity();
-    if (std::abs(dx) > 1e-12) tExit = std::min(tExit, ((dx > 0 ? W : 0) - gx) / dx);
-    if (std::abs(dy) > 1e-12) tExit = std::min(tExit, ((dy > 0 ? H : 0) - gy) / dy);
-    const bool startInside = gx >= 0 && gy >= 0 && gx < W && gy < H;
-    t = startInside ? std::max(0.0, std::min(t, tExit)) : 0.0;
-    if (t >= tMax) {
-      out.result = RayResult::MaxRange;
+  if (out.result == RayResult::MaxRange) {  // no hit before tEnd: left the grid first, or out of range
+    if (tExit >= tMax) {
       out.range = maxRange;
       return out;
     }
+    out.result = RayResult::OutOfMap;
+    t = tExit;
   }
   out.range = t * res;
   if (withNormal && out.result == RayResult::Hit) {

@@ -55,10 +55,14 @@ class RayCaster {
   mutable uint64_t samples = 0;
 
  private:
+  static constexpr float kOccupiedCell = -1, kUnknownCell = -2;
   double fieldAt(double gx, double gy) const;  // bilinear, in cells
   const maps::OccupancyGrid* grid_;
-  std::vector<uint8_t> state_;  // 0 free, 1 occupied, 2 unknown
-  maps::DistanceField df_;
+  // Per cell, what the cast loop reads (one load per sample): kOccupiedCell / kUnknownCell for non-free
+  // cells; for a free cell, the smallest distance (cells) from any point of its square to any non-free
+  // cell's square (0 next to one, +inf when there is none).
+  std::vector<float> clear_;
+  maps::DistanceField df_;  // centre-to-centre distance to the non-free cells: clearance() and normals
   double cosO_ = 1, sinO_ = 0;
 };
 
