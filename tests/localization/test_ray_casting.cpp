@@ -14,11 +14,11 @@ using namespace amr::maps;
 using amr::maps::OccupancyGrid;
 
 namespace {
-// Reference: march in 1/200-cell steps, first occupied / unknown / outside cell.
-RayHit bruteForce(const OccupancyGrid& g, double x, double y, double a, double maxR) {
-  const double step = g.resolution() / 200;
-  RayHit h;
-  for (double t = 0; t < maxR; t += step) {
+// Reference: march in 1/200-cell steps (from t0), first occupied / unknown / outside cell.
+RayHit bruteForce(const OccupancyGrid& g, double x, double y, double a, double maxR, double t0 = 0,
+                  double step = 0) {
+  if (step <= 0) step = g.resolution() / 200;
+  for (double t = t0; t < maxR; t += step) {
     int c, r;
     g.worldToCell(x + t * std::cos(a), y + t * std::sin(a), c, r);
     if (!g.inside(c, r)) return {RayResult::OutOfMap, t};
@@ -69,6 +69,41 @@ TEST(RayCasting, MatchesBruteForceOnRoom) {
     ++n;
   }
   EXPECT_GT(hits, 300);
+}
+
+TEST(RayCasting, MatchesBruteForceWithOpenBordersAndUnknownCells) {
+  // No outer wall: rays leave the map (OutOfMap, or MaxRange when the border is beyond range), meet
+  // unknown patches and one-cell speckles; starts anywhere in free space, also next to obstacles.
+  OccupancyGrid g(160, 100, 0.05, Pose2{-2, 1, 0}, OccupancyGrid::kFree);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> Cc(0, g.width() - 1), Rr(0, g.height() - 1), L(1, 12);
+  for (int k = 0; k < 40; ++k) {
+    const int c0 = Cc(rng), r0 = Rr(rng), w = L(rng), h = k % 4 == 0 ? 1 : L(rng);
+    const int8_t v = k % 5 == 0 ? OccupancyGrid::kUnknown : OccupancyGrid::kOccupied;
+    for (int r = r0; r < std::min(g.height(), r0 + h); ++r)
+      for (int c = c0; c < std::min(g.width(), c0 + w); ++c) g.at(c, r) = v;
+  }
+  RayCaster rc(g);
+  std::uniform_real_distribution<double> X(-2, 6), Y(1, 6), A(-kPi, kPi), M(0.5, 9);
+  int n = 0, counts[4] = {0, 0, 0, 0};
+  while (n < 3000) {
+    const double x = X(rng), y = Y(rng);
+    int c, r;
+    g.worldToCell(x, y, c, r);
+    if (!g.isFree(c, r)) continue;
+    const double a = A(rng), maxR = M(rng);
+    const RayHit f = rc.cast(x, y, a, maxR);
+    RayHit b = bruteForce(g, x, y, a, maxR);
+    // The march can step over the corner of a cell the ray clips by less than its step: look again there
+    // with 1/200000-cell steps.
+    if (b.result != f.result && std::abs(b.range - f.range) < g.resolution() / 50)
+      b = bruteForce(g, x, y, a, maxR, std::max(0.0, f.range - g.resolution() / 100), g.resolution() / 2e5);
+    ASSERT_EQ(int(f.result), int(b.result)) << x << " " << y << " " << a << " " << maxR << ": " << f.range << " vs " << b.range;
+    EXPECT_NEAR(f.range, b.range, g.resolution() / 100) << x << " " << y << " " << a << " " << maxR;
+    ++counts[int(f.result)];
+    ++n;
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(counts[k], 100) << "result " << k;  // every outcome is exercised
 }
 
 TEST(RayCasting, UnknownOutsideAndInsideObstacle) {
