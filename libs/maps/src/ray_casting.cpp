@@ -1,34 +1,59 @@
 // Ray casting by sphere tracing on a distance transform: J. C. Hart, "Sphere tracing: a geometric method
 // for the antialiased ray tracing of implicit surfaces", The Visual Computer 12(10), 1996.
-// Safe step: every free cell stores the exact distance from its square to the nearest non-free cell's
-// square, i.e. sqrt(max(|di| - 1, 0)^2 + max(|dj| - 1, 0)^2) over the non-free cells at offset (di, dj):
-// the Euclidean distance transform of the non-free cells dilated by one cell (3 x 3). From any point of
-// the cell the ray can advance that far without touching a non-free cell. Where that is short the ray
-// walks cell by cell instead (J. Amanatides, A. Woo, "A fast voxel traversal algorithm for ray tracing",
-// Eurographics 1987), so the hit is the exact entry point of the first occupied cell: the parameter of
-// the cell border crossed, computed from the border's index (not accumulated along the walk).
+// Safe step: every free cell holds the distance from its square to the nearest non-free cell's square,
+// sqrt(max(|di| - 1, 0)^2 + max(|dj| - 1, 0)^2) over the non-free cells at offset (di, dj), i.e. the
+// Euclidean distance transform of the non-free cells dilated by one cell (3 x 3), rounded down to one of
+// 253 values (1/8 cell steps up to 16 cells, then 3 % steps) so that it fits in a byte. From any point of
+// the cell the ray can advance that far without touching a non-free cell. The grid is padded by a ring of
+// "outside" cells, which count as non-free: no step ever leaves the padded grid.
+// Where the clearance is short the ray walks cell by cell instead (J. Amanatides, A. Woo, "A fast voxel
+// traversal algorithm for ray tracing", Eurographics 1987), so the hit is the exact entry point of the
+// first occupied (or unknown, or outside) cell: the parameter of the cell border crossed, computed from the
+// border's index.
 // Surface normal: normalised gradient of the (bilinear) distance field just in front of the hit.
 #include "amr/maps/ray_casting.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace amr::maps {
+namespace {
+
+// Cell codes: three non-free ones, then free cells by clearance.
+constexpr uint8_t kOccupiedCode = 0, kUnknownCode = 1, kOutsideCode = 2, kFirstFreeCode = 3;
+
+// Code -> clearance in cells: negative for the non-free codes, then 1/8 cell steps below 16 cells and
+// steps of 3 % above (up to ~630 cells).
+const std::array<double, 256> kCodeClearance = [] {
+  std::array<double, 256> c{};
+  c[kOccupiedCode] = -1;
+  c[kUnknownCode] = -2;
+  c[kOutsideCode] = -3;
+  for (int q = kFirstFreeCode; q < 256; ++q) {
+    const int k = q - kFirstFreeCode;
+    c[size_t(q)] = k < 128 ? k / 8.0 : 16 * std::pow(1.03, k - 127);
+  }
+  return c;
+}();
+
+}  // namespace
 
 RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, int minObstacleCells) : grid_(&grid) {
-  std::vector<uint8_t> state_(grid.size());  // 0 free, 1 occupied, 2 unknown
+  std::vector<uint8_t> state(grid.size());  // 0 free, 1 occupied, 2 unknown
   std::vector<uint8_t> seed(grid.size());
   for (size_t i = 0; i < grid.size(); ++i) {
     const int8_t v = grid.cells()[i];
-    state_[i] = v < 0 ? 2 : (maps::OccupancyGrid::isOccupiedValue(v) ? 1 : 0);
+    state[i] = v < 0 ? 2 : (maps::OccupancyGrid::isOccupiedValue(v) ? 1 : 0);
   }
   if (unknownGapCells > 0) {
     std::vector<uint8_t> freeSeed(grid.size());
-    for (size_t i = 0; i < grid.size(); ++i) freeSeed[i] = state_[i] == 0;
+    for (size_t i = 0; i < grid.size(); ++i) freeSeed[i] = state[i] == 0;
     const maps::DistanceField toFree = maps::euclideanDistanceTransform(freeSeed, grid.width(), grid.height());
     for (size_t i = 0; i < grid.size(); ++i)
-      if (state_[i] == 2 && toFree.dist[i] <= unknownGapCells) state_[i] = 0;
+      if (state[i] == 2 && toFree.dist[i] <= unknownGapCells) state[i] = 0;
   }
   if (minObstacleCells > 1) {
     // Remove small occupied blobs (8-connected), by flood fill.
@@ -36,7 +61,7 @@ RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, in
     std::vector<uint8_t> seen(grid.size(), 0);
     std::vector<size_t> blob, stack;
     for (size_t i0 = 0; i0 < grid.size(); ++i0) {
-      if (state_[i0] != 1 || seen[i0]) continue;
+      if (state[i0] != 1 || seen[i0]) continue;
       blob.clear();
       stack.assign(1, i0);
       seen[i0] = 1;
@@ -50,41 +75,57 @@ RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, in
             const int cc = c + dc, rr = r + dr;
             if (cc < 0 || rr < 0 || cc >= W || rr >= H) continue;
             const size_t j = size_t(rr) * size_t(W) + size_t(cc);
-            if (state_[j] == 1 && !seen[j]) {
+            if (state[j] == 1 && !seen[j]) {
               seen[j] = 1;
               stack.push_back(j);
             }
           }
       }
       if (int(blob.size()) < minObstacleCells && stack.empty())
-        for (size_t i : blob) state_[i] = 0;
+        for (size_t i : blob) state[i] = 0;
     }
   }
-  for (size_t i = 0; i < grid.size(); ++i) seed[i] = state_[i] != 0;
+  for (size_t i = 0; i < grid.size(); ++i) seed[i] = state[i] != 0;
   df_ = maps::euclideanDistanceTransform(seed, grid.width(), grid.height(), false);
-  // Square-to-square distances: the transform of the non-free cells dilated by one cell.
-  const int W = grid.width(), H = grid.height();
-  std::vector<uint8_t> dilated(grid.size(), 0);
+  // Square-to-square clearance on the padded grid: the transform of the non-free and outside cells dilated
+  // by one cell.
+  const int W = grid.width(), H = grid.height(), SW = W + 2, SH = H + 2;
+  stride_ = SW;
+  auto padded = [SW](int c, int r) { return size_t(r + 1) * size_t(SW) + size_t(c + 1); };
+  std::vector<uint8_t> dilated(size_t(SW) * size_t(SH), 0);
+  for (int r = -1; r <= H; ++r)
+    for (int c = -1; c <= W; ++c) {
+      const bool inside = c >= 0 && r >= 0 && c < W && r < H;
+      if (inside && !seed[size_t(r) * size_t(W) + size_t(c)]) continue;
+      for (int rr = std::max(-1, r - 1); rr <= std::min(H, r + 1); ++rr)
+        for (int cc = std::max(-1, c - 1); cc <= std::min(W, c + 1); ++cc) dilated[padded(cc, rr)] = 1;
+    }
+  const maps::DistanceField sq = maps::euclideanDistanceTransform(dilated, SW, SH, false);
+  code_.assign(size_t(SW) * size_t(SH), kOutsideCode);
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
-      if (!seed[size_t(r) * size_t(W) + size_t(c)]) continue;
-      for (int rr = std::max(0, r - 1); rr <= std::min(H - 1, r + 1); ++rr)
-        for (int cc = std::max(0, c - 1); cc <= std::min(W - 1, c + 1); ++cc) dilated[size_t(rr) * size_t(W) + size_t(cc)] = 1;
+      const size_t i = padded(c, r);
+      const uint8_t st = state[size_t(r) * size_t(W) + size_t(c)];
+      if (st != 0) {
+        code_[i] = st == 1 ? kOccupiedCode : kUnknownCode;
+        continue;
+      }
+      // The largest code not above the clearance, less a relative 1e-5 for the float rounding of the EDT.
+      const double d = double(sq.dist[i]) * (1 - 1e-5);
+      code_[i] = uint8_t(std::upper_bound(kCodeClearance.begin() + kFirstFreeCode, kCodeClearance.end(), d) -
+                         kCodeClearance.begin() - 1);
     }
-  const maps::DistanceField sq = maps::euclideanDistanceTransform(dilated, W, H, false);
-  clear_.resize(grid.size());
-  for (size_t i = 0; i < grid.size(); ++i)
-    clear_[i] = state_[i] == 1 ? kOccupiedCell : (state_[i] == 2 ? kUnknownCell : sq.dist[i]);
   cosO_ = std::cos(grid.origin().yaw);
   sinO_ = std::sin(grid.origin().yaw);
+  invRes_ = 1.0 / grid.resolution();
 }
 
 int RayCaster::stateAt(double x, double y) const {
   int c, r;
   grid_->worldToCell(x, y, c, r);
   if (!grid_->inside(c, r)) return 3;
-  const float v = clear_[grid_->index(c, r)];
-  return v == kOccupiedCell ? 1 : (v == kUnknownCell ? 2 : 0);
+  const uint8_t q = code_[size_t(r + 1) * size_t(stride_) + size_t(c + 1)];
+  return q == kOccupiedCode ? 1 : (q == kUnknownCode ? 2 : 0);
 }
 
 double RayCaster::clearance(double x, double y) const {
@@ -113,83 +154,73 @@ double RayCaster::fieldAt(double gx, double gy) const {
 
 RayHit RayCaster::cast(double x, double y, double angle, double maxRange, bool withNormal) const {
   RayHit out;
-  const double res = grid_->resolution();
-  double gx, gy;
-  grid_->worldToGrid(x, y, gx, gy);
-  // Direction in grid coordinates (the grid may be rotated by its origin yaw).
+  // Start and direction in grid coordinates (cells; the grid may be rotated by its origin yaw).
+  const double ox = x - grid_->origin().x, oy = y - grid_->origin().y;
+  const double gx = (cosO_ * ox + sinO_ * oy) * invRes_, gy = (-sinO_ * ox + cosO_ * oy) * invRes_;
   const double ca = std::cos(angle), sa = std::sin(angle);
   const double dx = cosO_ * ca + sinO_ * sa, dy = -sinO_ * ca + cosO_ * sa;
-  const double tMax = maxRange / res;
+  const double tMax = maxRange * invRes_;
   const int W = grid_->width(), H = grid_->height();
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  // The next vertical border of column c is x = c + 1 moving right, x = c moving left: the ray meets it at
-  // t = (c + borderX) / dx. Likewise for rows.
+  if (!(gx >= 0 && gy >= 0 && gx < W && gy < H)) {
+    out.result = RayResult::OutOfMap;  // starts outside: range 0
+    return out;
+  }
+  // Cell walk: the ray meets the next vertical border of column c (x = c + 1 moving right, x = c moving
+  // left) at t = (c + borderX) / dx, and the following ones every 1 / |dx|. Likewise for rows.
+  constexpr double kNever = 1e300;  // border parameter along an axis the ray does not move on
   const bool movesX = std::abs(dx) > 1e-12, movesY = std::abs(dy) > 1e-12;
   const int stepX = dx > 0 ? 1 : -1, stepY = dy > 0 ? 1 : -1;
+  const std::ptrdiff_t stepRow = stepY * std::ptrdiff_t(stride_);
   const double invX = movesX ? 1.0 / dx : 0.0, invY = movesY ? 1.0 / dy : 0.0;
+  const double deltaX = movesX ? std::abs(invX) : 0.0, deltaY = movesY ? std::abs(invY) : 0.0;
   const double borderX = (dx > 0 ? 1.0 : 0.0) - gx, borderY = (dy > 0 ? 1.0 : 0.0) - gy;
-  // A jump advances by the cell's clearance shrunk by a relative 1e-5 (the float distances round).
-  constexpr double kShrink = 1 - 1e-5;
   // Jump when the clearance exceeds this (cells); closer, walk (a step advances ~0.8 cells on average).
-  constexpr float kJump = 1.0f;
+  constexpr double kJump = 1.0;
 
-  const bool startInside = gx >= 0 && gy >= 0 && gx < W && gy < H;
-  // Where the ray leaves the grid (0 when it starts outside); the walk ends at tEnd.
-  double tExit = kInf;
-  if (movesX) tExit = std::min(tExit, ((dx > 0 ? W : 0) - gx) / dx);
-  if (movesY) tExit = std::min(tExit, ((dy > 0 ? H : 0) - gy) / dy);
-  tExit = startInside ? std::max(0.0, tExit) : 0.0;
-  const double tEnd = std::min(tMax, tExit);
-
-  double t = 0, tX = kInf, tY = kInf;
-  bool walking = false;  // tX, tY are the next borders of cell (c, r)
+  const uint8_t* base = code_.data() + stride_ + 1;  // cell (0, 0) of the padded grid
+  int c = int(gx), r = int(gy);  // non-negative: truncation is floor
+  const uint8_t* cell = base + std::ptrdiff_t(r) * stride_ + c;
+  double t = 0, s, px = gx, py = gy;
+  double tX = movesX ? (c + borderX) * invX : kNever, tY = movesY ? (r + borderY) * invY : kNever;
+  bool lastX = false;  // the last cell step crossed a vertical border
   uint64_t n = 0;
-  if (startInside) {
-    int c = int(gx), r = int(gy);
-    for (;;) {
-      ++n;
-      const float s = clear_[size_t(r) * size_t(W) + size_t(c)];
-      if (s < 0) {
-        out.result = s == kOccupiedCell ? RayResult::Hit : RayResult::Unknown;
-        break;
-      }
-      if (s > kJump) {  // sphere tracing: jump
-        t += double(s) * kShrink;
-        if (t >= tEnd) break;
-        const double px = gx + t * dx, py = gy + t * dy;
-        if (!(px >= 0 && py >= 0 && px < W && py < H)) break;  // (rounding at the border)
-        c = int(px);  // non-negative: truncation is floor
-        r = int(py);
-        walking = false;
-        continue;
-      }
-      // Cell step: cross the nearer of the next vertical / horizontal border.
-      if (!walking) {
-        tX = movesX ? (c + borderX) * invX : kInf;
-        tY = movesY ? (r + borderY) * invY : kInf;
-        walking = true;
-      }
-      if (tX < tY) {
-        t = tX;
-        c += stepX;
-        tX = (c + borderX) * invX;
-      } else {
-        t = tY;
-        r += stepY;
-        tY = (r + borderY) * invY;
-      }
-      if (t >= tEnd || c < 0 || r < 0 || c >= W || r >= H) break;
+  for (;;) {
+    ++n;
+    s = kCodeClearance[*cell];
+    if (s > kJump) {  // sphere tracing: jump
+      t += s;
+      if (t >= tMax) break;
+      px += s * dx;
+      py += s * dy;
+      c = int(px);  // inside the grid (the outside ring is non-free): truncation is floor
+      r = int(py);
+      cell = base + std::ptrdiff_t(r) * stride_ + c;
+      tX = movesX ? (c + borderX) * invX : kNever;
+      tY = movesY ? (r + borderY) * invY : kNever;
+      continue;
     }
+    if (s < 0) break;  // occupied, unknown or outside
+    // Cell step across the nearer border, without branches (the x / y pattern is irregular).
+    lastX = tX < tY;
+    t = lastX ? tX : tY;
+    tX += lastX ? deltaX : 0.0;
+    tY += lastX ? 0.0 : deltaY;
+    c += lastX ? stepX : 0;
+    r += lastX ? 0 : stepY;
+    cell += lastX ? stepX : stepRow;
+    px = gx + t * dx;
+    py = gy + t * dy;
+    if (t >= tMax) break;
   }
   samples += n;
-  if (out.result == RayResult::MaxRange) {  // no hit before tEnd: left the grid first, or out of range
-    if (tExit >= tMax) {
-      out.range = maxRange;
-      return out;
-    }
-    out.result = RayResult::OutOfMap;
-    t = tExit;
+  if (t >= tMax) {
+    out.range = maxRange;
+    return out;
   }
+  // Exact entry: the parameter of the border crossed by the last step (0 when the start cell is non-free).
+  if (t > 0) t = lastX ? (c - stepX + borderX) * invX : (r - stepY + borderY) * invY;
+  out.result = *cell == kOccupiedCode ? RayResult::Hit : (*cell == kUnknownCode ? RayResult::Unknown : RayResult::OutOfMap);
+  const double res = grid_->resolution();
   out.range = t * res;
   if (withNormal && out.result == RayResult::Hit) {
     // Gradient of the distance field a few cells in front of the hit (central differences, 2 cells apart,

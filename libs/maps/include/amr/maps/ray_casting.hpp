@@ -1,7 +1,7 @@
 #pragma once
 // Ray casting on an occupancy grid by sphere tracing on its Euclidean distance transform
 // (J. C. Hart, "Sphere tracing", The Visual Computer 12, 1996): in open space the ray jumps by
-// the distance to the nearest non-free cell; near obstacles it walks cell by cell
+// the distance from its cell to the nearest non-free cell; near obstacles it walks cell by cell
 // (J. Amanatides, A. Woo, "A fast voxel traversal algorithm", Eurographics 1987), so the hit is the
 // exact entry point of the first occupied cell the ray meets.
 #include <cstdint>
@@ -55,15 +55,14 @@ class RayCaster {
   mutable uint64_t samples = 0;
 
  private:
-  static constexpr float kOccupiedCell = -1, kUnknownCell = -2;
   double fieldAt(double gx, double gy) const;  // bilinear, in cells
   const maps::OccupancyGrid* grid_;
-  // Per cell, what the cast loop reads (one load per sample): kOccupiedCell / kUnknownCell for non-free
-  // cells; for a free cell, the smallest distance (cells) from any point of its square to any non-free
-  // cell's square (0 next to one, +inf when there is none).
-  std::vector<float> clear_;
+  // What the cast loop reads: one byte per cell of the grid padded by a ring of "outside" cells (so that no
+  // step needs a bounds check), coding occupied / unknown / outside, or a free cell's clearance.
+  std::vector<uint8_t> code_;
+  int stride_ = 0;          // padded width
   maps::DistanceField df_;  // centre-to-centre distance to the non-free cells: clearance() and normals
-  double cosO_ = 1, sinO_ = 0;
+  double cosO_ = 1, sinO_ = 0, invRes_ = 1;
 };
 
 }  // namespace amr::maps
