@@ -13,7 +13,7 @@
 // (MRPT's invalid beams and our Unknown / OutOfMap / MaxRange results).
 // MRPT steps RAYTRACE_STEP_SIZE_IN_CELL_UNITS (0.8) cells per sample and stops after round(maxRange / res)
 // samples, i.e. at 0.8 maxRange: it is given maxRange / 0.8 so that both trace rays of the same length.
-// Timing: best of `repeats` runs of each (the machine may be shared). For instruction counts run e.g.
+// Timing: best of `repeats` alternating runs of each (the machine may be shared). For instruction counts run e.g.
 //   valgrind --tool=callgrind --toggle-collect='*castAllAmr*' bench_localization_raycast MAP 200 361 30 1 amr a
 // (or --toggle-collect='*castAllMrpt*' ... mrpt a) and divide Ir by the beams printed.
 #include <mrpt/maps/COccupancyGridMap2D.h>
@@ -66,14 +66,10 @@ __attribute__((noinline)) void castAllMrpt(const mrpt::maps::COccupancyGridMap2D
 }
 
 template <class F>
-double bestOf(int repeats, F&& f) {
-  double best = 1e300;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return best;
+void timeOnce(double& best, F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 void runMode(const char* name, const OccupancyGrid& grid, const Setup& s, int repeats, const std::string& only) {
@@ -85,8 +81,12 @@ void runMode(const char* name, const OccupancyGrid& grid, const Setup& s, int re
   const size_t nb = s.poses.size() * size_t(s.beams);
   std::vector<float> ra(nb), rm(nb);
   const bool doA = only != "mrpt", doM = only != "amr";
-  const double ta = doA ? bestOf(repeats, [&] { castAllAmr(rc, s, ra); }) : 0;
-  const double tm = doM ? bestOf(repeats, [&] { castAllMrpt(m, dx, dy, s, rm); }) : 0;
+  // Alternate the two so that both see the same machine load; keep the best run of each.
+  double ta = 1e300, tm = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    if (doA) timeOnce(ta, [&] { castAllAmr(rc, s, ra); });
+    if (doM) timeOnce(tm, [&] { castAllMrpt(m, dx, dy, s, rm); });
+  }
   std::printf("(%s) %zu beams\n", name, nb);
   if (doA) std::printf("  amr RayCaster:           %7.3f Mbeams/s\n", double(nb) / ta / 1e6);
   if (doM) std::printf("  MRPT laserScanSimulator: %7.3f Mbeams/s\n", double(nb) / tm / 1e6);
