@@ -200,14 +200,19 @@ RayHit RayCaster::cast(double x, double y, double angle, double maxRange, bool w
       continue;
     }
     if (s < 0) break;  // occupied, unknown or outside
-    // Cell step across the nearer border, without branches (the x / y pattern is irregular).
+    // Cell step across the nearer border.
     lastX = tX < tY;
-    t = lastX ? tX : tY;
-    tX += lastX ? deltaX : 0.0;
-    tY += lastX ? 0.0 : deltaY;
-    c += lastX ? stepX : 0;
-    r += lastX ? 0 : stepY;
-    cell += lastX ? stepX : stepRow;
+    if (lastX) {
+      t = tX;
+      tX += deltaX;
+      c += stepX;
+      cell += stepX;
+    } else {
+      t = tY;
+      tY += deltaY;
+      r += stepY;
+      cell += stepRow;
+    }
     px = gx + t * dx;
     py = gy + t * dy;
     if (t >= tMax) break;
