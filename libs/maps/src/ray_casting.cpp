@@ -1,30 +1,59 @@
-// Ray casting by sphere tracing on the Euclidean distance transform: J. C. Hart, "Sphere tracing: a
-// geometric method for the antialiased ray tracing of implicit surfaces", The Visual Computer 12(10), 1996.
-// Safe step: a point p in a cell whose centre is d cells from the nearest non-free cell centre is at least
-// d - sqrt(2) cells from every non-free cell square (both centres are within sqrt(2)/2 of their squares).
-// Closer than that the ray walks cell by cell (Amanatides & Woo 1987), so the hit is exact.
+// Ray casting by sphere tracing on a distance transform: J. C. Hart, "Sphere tracing: a geometric method
+// for the antialiased ray tracing of implicit surfaces", The Visual Computer 12(10), 1996.
+// Safe step: every free cell holds the distance from its square to the nearest non-free cell's square,
+// sqrt(max(|di| - 1, 0)^2 + max(|dj| - 1, 0)^2) over the non-free cells at offset (di, dj), i.e. the
+// Euclidean distance transform of the non-free cells dilated by one cell (3 x 3), rounded down to one of
+// 253 values (1/8 cell steps up to 16 cells, then 3 % steps) so that it fits in a byte. From any point of
+// the cell the ray can advance that far without touching a non-free cell. The grid is padded by a ring of
+// "outside" cells, which count as non-free: no step ever leaves the padded grid.
+// Where the clearance is short the ray walks cell by cell instead (J. Amanatides, A. Woo, "A fast voxel
+// traversal algorithm for ray tracing", Eurographics 1987), so the hit is the exact entry point of the
+// first occupied (or unknown, or outside) cell: the parameter of the cell border crossed, computed from the
+// border's index.
 // Surface normal: normalised gradient of the (bilinear) distance field just in front of the hit.
 #include "amr/maps/ray_casting.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace amr::maps {
+namespace {
+
+// Cell codes: three non-free ones, then free cells by clearance.
+constexpr uint8_t kOccupiedCode = 0, kUnknownCode = 1, kOutsideCode = 2, kFirstFreeCode = 3;
+
+// Code -> clearance in cells: negative for the non-free codes, then 1/8 cell steps below 16 cells and
+// steps of 3 % above (up to ~630 cells).
+const std::array<double, 256> kCodeClearance = [] {
+  std::array<double, 256> c{};
+  c[kOccupiedCode] = -1;
+  c[kUnknownCode] = -2;
+  c[kOutsideCode] = -3;
+  for (int q = kFirstFreeCode; q < 256; ++q) {
+    const int k = q - kFirstFreeCode;
+    c[size_t(q)] = k < 128 ? k / 8.0 : 16 * std::pow(1.03, k - 127);
+  }
+  return c;
+}();
+
+}  // namespace
 
 RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, int minObstacleCells) : grid_(&grid) {
-  state_.resize(grid.size());
+  std::vector<uint8_t> state(grid.size());  // 0 free, 1 occupied, 2 unknown
   std::vector<uint8_t> seed(grid.size());
   for (size_t i = 0; i < grid.size(); ++i) {
     const int8_t v = grid.cells()[i];
-    state_[i] = v < 0 ? 2 : (maps::OccupancyGrid::isOccupiedValue(v) ? 1 : 0);
+    state[i] = v < 0 ? 2 : (maps::OccupancyGrid::isOccupiedValue(v) ? 1 : 0);
   }
   if (unknownGapCells > 0) {
     std::vector<uint8_t> freeSeed(grid.size());
-    for (size_t i = 0; i < grid.size(); ++i) freeSeed[i] = state_[i] == 0;
+    for (size_t i = 0; i < grid.size(); ++i) freeSeed[i] = state[i] == 0;
     const maps::DistanceField toFree = maps::euclideanDistanceTransform(freeSeed, grid.width(), grid.height());
     for (size_t i = 0; i < grid.size(); ++i)
-      if (state_[i] == 2 && toFree.dist[i] <= unknownGapCells) state_[i] = 0;
+      if (state[i] == 2 && toFree.dist[i] <= unknownGapCells) state[i] = 0;
   }
   if (minObstacleCells > 1) {
     // Remove small occupied blobs (8-connected), by flood fill.
@@ -32,7 +61,7 @@ RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, in
     std::vector<uint8_t> seen(grid.size(), 0);
     std::vector<size_t> blob, stack;
     for (size_t i0 = 0; i0 < grid.size(); ++i0) {
-      if (state_[i0] != 1 || seen[i0]) continue;
+      if (state[i0] != 1 || seen[i0]) continue;
       blob.clear();
       stack.assign(1, i0);
       seen[i0] = 1;
@@ -46,27 +75,57 @@ RayCaster::RayCaster(const maps::OccupancyGrid& grid, double unknownGapCells, in
             const int cc = c + dc, rr = r + dr;
             if (cc < 0 || rr < 0 || cc >= W || rr >= H) continue;
             const size_t j = size_t(rr) * size_t(W) + size_t(cc);
-            if (state_[j] == 1 && !seen[j]) {
+            if (state[j] == 1 && !seen[j]) {
               seen[j] = 1;
               stack.push_back(j);
             }
           }
       }
       if (int(blob.size()) < minObstacleCells && stack.empty())
-        for (size_t i : blob) state_[i] = 0;
+        for (size_t i : blob) state[i] = 0;
     }
   }
-  for (size_t i = 0; i < grid.size(); ++i) seed[i] = state_[i] != 0;
+  for (size_t i = 0; i < grid.size(); ++i) seed[i] = state[i] != 0;
   df_ = maps::euclideanDistanceTransform(seed, grid.width(), grid.height(), false);
+  // Square-to-square clearance on the padded grid: the transform of the non-free and outside cells dilated
+  // by one cell.
+  const int W = grid.width(), H = grid.height(), SW = W + 2, SH = H + 2;
+  stride_ = SW;
+  auto padded = [SW](int c, int r) { return size_t(r + 1) * size_t(SW) + size_t(c + 1); };
+  std::vector<uint8_t> dilated(size_t(SW) * size_t(SH), 0);
+  for (int r = -1; r <= H; ++r)
+    for (int c = -1; c <= W; ++c) {
+      const bool inside = c >= 0 && r >= 0 && c < W && r < H;
+      if (inside && !seed[size_t(r) * size_t(W) + size_t(c)]) continue;
+      for (int rr = std::max(-1, r - 1); rr <= std::min(H, r + 1); ++rr)
+        for (int cc = std::max(-1, c - 1); cc <= std::min(W, c + 1); ++cc) dilated[padded(cc, rr)] = 1;
+    }
+  const maps::DistanceField sq = maps::euclideanDistanceTransform(dilated, SW, SH, false);
+  code_.assign(size_t(SW) * size_t(SH), kOutsideCode);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const size_t i = padded(c, r);
+      const uint8_t st = state[size_t(r) * size_t(W) + size_t(c)];
+      if (st != 0) {
+        code_[i] = st == 1 ? kOccupiedCode : kUnknownCode;
+        continue;
+      }
+      // The largest code not above the clearance, less a relative 1e-5 for the float rounding of the EDT.
+      const double d = double(sq.dist[i]) * (1 - 1e-5);
+      code_[i] = uint8_t(std::upper_bound(kCodeClearance.begin() + kFirstFreeCode, kCodeClearance.end(), d) -
+                         kCodeClearance.begin() - 1);
+    }
   cosO_ = std::cos(grid.origin().yaw);
   sinO_ = std::sin(grid.origin().yaw);
+  invRes_ = 1.0 / grid.resolution();
 }
 
 int RayCaster::stateAt(double x, double y) const {
   int c, r;
   grid_->worldToCell(x, y, c, r);
   if (!grid_->inside(c, r)) return 3;
-  return state_[grid_->index(c, r)];
+  const uint8_t q = code_[size_t(r + 1) * size_t(stride_) + size_t(c + 1)];
+  return q == kOccupiedCode ? 1 : (q == kUnknownCode ? 2 : 0);
 }
 
 double RayCaster::clearance(double x, double y) const {
@@ -95,80 +154,78 @@ double RayCaster::fieldAt(double gx, double gy) const {
 
 RayHit RayCaster::cast(double x, double y, double angle, double maxRange, bool withNormal) const {
   RayHit out;
-  const double res = grid_->resolution();
-  double gx, gy;
-  grid_->worldToGrid(x, y, gx, gy);
-  // Direction in grid coordinates (the grid may be rotated by its origin yaw).
+  // Start and direction in grid coordinates (cells; the grid may be rotated by its origin yaw).
+  const double ox = x - grid_->origin().x, oy = y - grid_->origin().y;
+  const double gx = (cosO_ * ox + sinO_ * oy) * invRes_, gy = (-sinO_ * ox + cosO_ * oy) * invRes_;
   const double ca = std::cos(angle), sa = std::sin(angle);
   const double dx = cosO_ * ca + sinO_ * sa, dy = -sinO_ * ca + cosO_ * sa;
-  const double tMax = maxRange / res;
+  const double tMax = maxRange * invRes_;
   const int W = grid_->width(), H = grid_->height();
+  if (!(gx >= 0 && gy >= 0 && gx < W && gy < H)) {
+    out.result = RayResult::OutOfMap;  // starts outside: range 0
+    return out;
+  }
+  // Cell walk: the ray meets the next vertical border of column c (x = c + 1 moving right, x = c moving
+  // left) at t = (c + borderX) / dx, and the following ones every 1 / |dx|. Likewise for rows.
+  constexpr double kNever = 1e300;  // border parameter along an axis the ray does not move on
+  const bool movesX = std::abs(dx) > 1e-12, movesY = std::abs(dy) > 1e-12;
   const int stepX = dx > 0 ? 1 : -1, stepY = dy > 0 ? 1 : -1;
-  const double invX = std::abs(dx) > 1e-12 ? 1.0 / std::abs(dx) : std::numeric_limits<double>::infinity();
-  const double invY = std::abs(dy) > 1e-12 ? 1.0 / std::abs(dy) : std::numeric_limits<double>::infinity();
-  constexpr double kSafe = 1.41421356237 + 1e-6;
+  const std::ptrdiff_t stepRow = stepY * std::ptrdiff_t(stride_);
+  const double invX = movesX ? 1.0 / dx : 0.0, invY = movesY ? 1.0 / dy : 0.0;
+  const double deltaX = movesX ? std::abs(invX) : 0.0, deltaY = movesY ? std::abs(invY) : 0.0;
+  const double borderX = (dx > 0 ? 1.0 : 0.0) - gx, borderY = (dy > 0 ? 1.0 : 0.0) - gy;
+  // Jump when the clearance exceeds this (cells); closer, walk (a step advances ~0.8 cells on average).
+  constexpr double kJump = 1.0;
 
-  double t = 0;
-  int c = int(std::floor(gx)), r = int(std::floor(gy));
+  const uint8_t* base = code_.data() + stride_ + 1;  // cell (0, 0) of the padded grid
+  int c = int(gx), r = int(gy);  // non-negative: truncation is floor
+  const uint8_t* cell = base + std::ptrdiff_t(r) * stride_ + c;
+  double t = 0, s, px = gx, py = gy;
+  double tX = movesX ? (c + borderX) * invX : kNever, tY = movesY ? (r + borderY) * invY : kNever;
+  bool lastX = false;  // the last cell step crossed a vertical border
   uint64_t n = 0;
   for (;;) {
     ++n;
-    if (c < 0 || r < 0 || c >= W || r >= H) {
-      out.result = RayResult::OutOfMap;
-      break;
-    }
-    const size_t i = size_t(r) * size_t(W) + size_t(c);
-    const uint8_t s = state_[i];
-    if (s == 1) {
-      out.result = RayResult::Hit;
-      break;
-    }
-    if (s == 2) {
-      out.result = RayResult::Unknown;
-      break;
-    }
-    const float d = df_.dist[i];
-    const double jump = double(d) - kSafe;
-    if (jump > 1.0) {
-      t += jump;
+    s = kCodeClearance[*cell];
+    if (s > kJump) {  // sphere tracing: jump
+      t += s;
       if (t >= tMax) break;
-      c = int(std::floor(gx + t * dx));
-      r = int(std::floor(gy + t * dy));
+      px += s * dx;
+      py += s * dy;
+      c = int(px);  // inside the grid (the outside ring is non-free): truncation is floor
+      r = int(py);
+      cell = base + std::ptrdiff_t(r) * stride_ + c;
+      tX = movesX ? (c + borderX) * invX : kNever;
+      tY = movesY ? (r + borderY) * invY : kNever;
       continue;
     }
-    // Cell step: advance to the nearer of the next vertical / horizontal cell border.
-    const double px = gx + t * dx, py = gy + t * dy;
-    const double bx = std::max(0.0, stepX > 0 ? (c + 1 - px) : (px - c));
-    const double by = std::max(0.0, stepY > 0 ? (r + 1 - py) : (py - r));
-    const double tx = std::isfinite(invX) ? bx * invX : invX, ty = std::isfinite(invY) ? by * invY : invY;
-    if (tx < ty) {
-      t += tx;
+    if (s < 0) break;  // occupied, unknown or outside
+    // Cell step across the nearer border.
+    lastX = tX < tY;
+    if (lastX) {
+      t = tX;
+      tX += deltaX;
       c += stepX;
+      cell += stepX;
     } else {
-      t += ty;
+      t = tY;
+      tY += deltaY;
       r += stepY;
+      cell += stepRow;
     }
+    px = gx + t * dx;
+    py = gy + t * dy;
     if (t >= tMax) break;
   }
   samples += n;
-  if (out.result == RayResult::MaxRange || t >= tMax) {
-    out.result = RayResult::MaxRange;
+  if (t >= tMax) {
     out.range = maxRange;
     return out;
   }
-  if (out.result == RayResult::OutOfMap) {
-    // Exact exit through the grid border (0 when the ray starts outside).
-    double tExit = std::numeric_limits<double>::infinity();
-    if (std::abs(dx) > 1e-12) tExit = std::min(tExit, ((dx > 0 ? W : 0) - gx) / dx);
-    if (std::abs(dy) > 1e-12) tExit = std::min(tExit, ((dy > 0 ? H : 0) - gy) / dy);
-    const bool startInside = gx >= 0 && gy >= 0 && gx < W && gy < H;
-    t = startInside ? std::max(0.0, std::min(t, tExit)) : 0.0;
-    if (t >= tMax) {
-      out.result = RayResult::MaxRange;
-      out.range = maxRange;
-      return out;
-    }
-  }
+  // Exact entry: the parameter of the border crossed by the last step (0 when the start cell is non-free).
+  if (t > 0) t = lastX ? (c - stepX + borderX) * invX : (r - stepY + borderY) * invY;
+  out.result = *cell == kOccupiedCode ? RayResult::Hit : (*cell == kUnknownCode ? RayResult::Unknown : RayResult::OutOfMap);
+  const double res = grid_->resolution();
   out.range = t * res;
   if (withNormal && out.result == RayResult::Hit) {
     // Gradient of the distance field a few cells in front of the hit (central differences, 2 cells apart,
