@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
   app.add_option("--yaw-search", cfg.scan.yawSearch, "Try the prior heading +-1..N sigmas before iterating (0 = off)")
       ->capture_default_str();
   app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y");
+  bool keepDepthEdges = false;
+  app.add_flag("--keep-depth-edges", keepDepthEdges,
+               "Do not reject beams on a silhouette of the measured scan (a neighbour jumps by more than a surface allows)");
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
   app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
@@ -103,6 +106,7 @@ int main(int argc, char** argv) {
 
   return app::guardedMain(app, argc, argv, [&]() -> int {
     cfg.integration = parseIntegration(integ);
+    cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.landmarks.association = parseAssociation(association);
     {
       const auto a = app::parseNumbers(alphaText, 4, "--odo-alpha");
@@ -125,6 +129,7 @@ int main(int argc, char** argv) {
     jc["hit_offset"] = cfg.scan.hitOffset;
     jc["yaw_search"] = cfg.scan.yawSearch;
     jc["position_search"] = cfg.scan.positionSearch;
+    jc["reject_depth_edges"] = cfg.scan.rejectDepthEdges;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
     jc["unknown_gap"] = unknownGap;
     jc["min_obstacle_cells"] = minBlob;
