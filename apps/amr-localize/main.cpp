@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
   app.add_option("--yaw-search", cfg.scan.yawSearch, "Try the prior heading +-1..N sigmas before iterating (0 = off)")
       ->capture_default_str();
   app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y");
+  bool noRoughness = false;
+  app.add_flag("--no-roughness", noRoughness,
+               "Do not add the measured surface roughness at a beam (second difference of the scan) to its variance");
   bool keepDepthEdges = false;
   app.add_flag("--keep-depth-edges", keepDepthEdges,
                "Do not reject beams on a silhouette of the measured scan (a neighbour jumps by more than a surface allows)");
@@ -107,6 +110,7 @@ int main(int argc, char** argv) {
   return app::guardedMain(app, argc, argv, [&]() -> int {
     cfg.integration = parseIntegration(integ);
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
+    cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
     {
       const auto a = app::parseNumbers(alphaText, 4, "--odo-alpha");
@@ -130,6 +134,7 @@ int main(int argc, char** argv) {
     jc["yaw_search"] = cfg.scan.yawSearch;
     jc["position_search"] = cfg.scan.positionSearch;
     jc["reject_depth_edges"] = cfg.scan.rejectDepthEdges;
+    jc["roughness"] = cfg.scan.roughness;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
     jc["unknown_gap"] = unknownGap;
     jc["min_obstacle_cells"] = minBlob;

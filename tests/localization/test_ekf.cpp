@@ -124,6 +124,7 @@ TEST(EkfLocalization, InformationFormEqualsBatchEkf) {
   EkfConfig cfg;
   cfg.scan.iterations = 1;
   cfg.scan.gateProb = 0.999999;
+  cfg.scan.roughness = false;  // R = rangeStd^2 for every beam, as in the textbook update below
   EkfLocalizer ekf(cfg, &rc);
   const Pose2 x0{6.05, 5.97, 0.41};
   Eigen::Matrix3d P0 = Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal();
@@ -241,6 +242,29 @@ TEST(ScanModel, BeamsOnASilhouetteAreRejectedAsDepthEdges) {
   EXPECT_GT(onBox, 100);
   c.rejectDepthEdges = false;
   for (int k = 0; k < int(s.ranges.size()); ++k) EXPECT_NE(measuredStatus(s, k, c), BeamStatus::DepthEdge);
+}
+
+TEST(ScanModel, RoughnessIsNoiseFreeOnStraightWallsAndLargeOnClutter) {
+  // roughnessVariance: ~0 on the average over beams that see straight walls (the second difference is then
+  // noise only, which the formula removes); large where the scan crosses the thin diagonal wall and the boxes.
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  std::mt19937 rng(8);
+  ScanModelConfig c;
+  c.rangeStd = 0.01;
+  // Facing the wall x = 20 from (17, 11) with a 60 deg field: only that wall.
+  const Scan wall = synth::simulateScan(rc, Pose2{17, 11, 0}, 121, kPi / 3, 12, 0.01, rng);
+  double sum = 0;
+  int n = 0;
+  for (int k = 1; k + 1 < int(wall.ranges.size()); ++k, ++n) sum += roughnessVariance(wall, k, c);
+  EXPECT_LT(sum / n, 0.5 * 0.01 * 0.01);  // less than half the sensor variance on average
+  // The analytic value: beams k-1, k, k+1 at ranges 1, 3, 1 -> d = -4, (16 - 6 sigma^2) / 6.
+  Scan s3 = wall;
+  s3.ranges = {1.0f, 3.0f, 1.0f};
+  EXPECT_NEAR(roughnessVariance(s3, 1, c), (16 - 6e-4) / 6, 1e-6);
+  EXPECT_EQ(roughnessVariance(s3, 0, c), 0.0);  // scan ends
+  s3.ranges[0] = std::nanf("");
+  EXPECT_EQ(roughnessVariance(s3, 1, c), 0.0);  // a neighbour without a range
 }
 
 TEST(EkfLocalization, DivergenceWatchFires) {

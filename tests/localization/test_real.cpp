@@ -61,7 +61,7 @@ TEST_P(RealCarmen, TracksWithinTenCentimetres) {
   EXPECT_LT(ate, L.ateBound);
 }
 
-// Measured with the app (120 beams): Intel 0.053 m, ACES 0.070 m, FR079 0.062 m. ACES runs with 60 beams (faster);
+// Measured with the app (120 beams): Intel 0.053 m, ACES 0.073 m, FR079 0.064 m. ACES runs with 60 beams (faster);
 // FR079 needs 120 (with 60 it loses track in a corridor).
 INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
                          ::testing::Values(RealLog{"intel-corrected.log.gz", 120, 0.10},

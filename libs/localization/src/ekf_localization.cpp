@@ -96,6 +96,11 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   // Measured-range validity does not change between iterations.
   std::vector<BeamStatus> meas(beams.size());
   for (size_t i = 0; i < beams.size(); ++i) meas[i] = measuredStatus(scan, beams[i], c);
+  // Per-beam variance beyond the sensor's: the roughness of the scanned surface at the beam.
+  std::vector<double> extraVar(beams.size(), 0.0);
+  if (c.roughness)
+    for (size_t i = 0; i < beams.size(); ++i)
+      if (meas[i] == BeamStatus::Used) extraVar[i] = roughnessVariance(scan, beams[i], c);
 
   // MAP cost with a truncated quadratic per beam (a gated or lost beam costs the gate): the iterate is accepted
   // only if it lowers this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the
@@ -117,7 +122,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
       if (bp.status != BeamStatus::Used) continue;
       const double z = scan.ranges[size_t(beams[i])];
       const double e = z - bp.predicted;
-      J += std::min(e * e / (beamVariance(z, c) + bp.H * Pbar * bp.H.transpose()), gate);
+      J += std::min(e * e / (beamVariance(z, c) + extraVar[i] + bp.H * Pbar * bp.H.transpose()), gate);
     }
     return J;
   };
@@ -166,7 +171,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
         continue;
       }
       const double z = scan.ranges[size_t(k)];
-      const double R = beamVariance(z, c);
+      const double R = beamVariance(z, c) + extraVar[i];
       // Innovation relative to the prior, linearised at x_i.
       const double nu = z - bp.predicted - bp.H.dot(dPrior);
       const double S = bp.H * Pbar * bp.H.transpose() + R;

@@ -62,6 +62,15 @@ BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg) {
   return BeamStatus::Used;
 }
 
+double roughnessVariance(const Scan& scan, int k, const ScanModelConfig& cfg) {
+  if (k <= 0 || k + 1 >= int(scan.ranges.size())) return 0;
+  for (int j : {k - 1, k + 1})  // a neighbour flagged invalid still tells where its ray ended, if it has a range
+    if (!std::isfinite(scan.ranges[size_t(j)]) || scan.ranges[size_t(j)] < cfg.minRange) return 0;
+  const double z = scan.ranges[size_t(k)];
+  const double d = double(scan.ranges[size_t(k - 1)]) + double(scan.ranges[size_t(k + 1)]) - 2 * z;
+  return std::max(0.0, (d * d - 6 * beamVariance(z, cfg)) / 6);
+}
+
 namespace {
 void sensorRay(const Pose2& x, const Scan& scan, int k, double& sx, double& sy, double& phi) {
   x.transformPoint(scan.sensorPose.x, scan.sensorPose.y, sx, sy);

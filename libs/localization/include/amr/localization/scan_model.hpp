@@ -37,6 +37,7 @@ struct ScanModelConfig {
   double noReturnFraction = 0.99;  ///< ranges >= this * maxRange carry no return
   double minRange = 0.02;     ///< shorter measured ranges are invalid
   bool rejectDepthEdges = true;  ///< reject beams at a depth discontinuity of the measured scan (see DepthEdge)
+  bool roughness = true;      ///< add the measured roughness at each beam to its variance (roughnessVariance)
   int iterations = 4;         ///< iterated EKF (Gauss-Newton) iterations
   int minBeams = 8;           ///< fewer usable beams: skip the update
   double numericJacobianStep = 0.0;  ///< > 0: central differences of the ray cast with this step (m, rad)
@@ -79,6 +80,13 @@ BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan
 /// The same by central finite differences of the ray cast (for tests).
 Eigen::RowVector3d numericBeamJacobian(const RayCaster& rc, const Pose2& x, const Scan& scan, int k,
                                        const ScanModelConfig& cfg, double h = 1e-3);
+/// Variance of beam k beyond the sensor noise, from the measured scan itself: the second difference
+/// d = z[k-1] + z[k+1] - 2 z[k] has variance 6 sigma^2 for independent beams on a surface that is straight at the
+/// scale of the beam spacing; what exceeds it, max(0, d^2 - 6 sigma^2) / 6, is the surface's roughness there
+/// (rasterised staircases, clutter, specks). The ray-cast range is a rough function of the pose at such beams and
+/// the linearised model overstates what they say, so their R grows by that amount (0 at the scan's ends or next
+/// to a beam without a range).
+double roughnessVariance(const Scan& scan, int k, const ScanModelConfig& cfg);
 /// sigma^2 of beam with range r.
 inline double beamVariance(double r, const ScanModelConfig& cfg) {
   const double s = cfg.rangeStd + cfg.rangeStdRel * r;
