@@ -244,9 +244,9 @@ TEST(ScanModel, BeamsOnASilhouetteAreRejectedAsDepthEdges) {
   for (int k = 0; k < int(s.ranges.size()); ++k) EXPECT_NE(measuredStatus(s, k, c), BeamStatus::DepthEdge);
 }
 
-TEST(ScanModel, RoughnessIsNoiseFreeOnStraightWallsAndLargeOnClutter) {
-  // roughnessVariance: ~0 on the average over beams that see straight walls (the second difference is then
-  // noise only, which the formula removes); large where the scan crosses the thin diagonal wall and the boxes.
+TEST(ScanModel, RoughnessIsZeroOnAStraightWallAndExactOnAJump) {
+  // roughnessVariance: ~0 on the average over beams that see a straight wall (the second difference is then
+  // noise only, which the formula removes), and the analytic value on a made-up spike.
   const OccupancyGrid map = synth::roomMap();
   RayCaster rc(map);
   std::mt19937 rng(8);
