@@ -37,10 +37,8 @@ void EkfLocalizer::predictOdometry(const Pose2& d, const Eigen::Matrix3d* C) {
       x_ = composePredict(x_, d);
     } else {
       const UnicycleControl u = controlFromOdometry(d);
-      Eigen::Matrix3d Rt = Eigen::Matrix3d::Identity();  // robot frame at the previous step -> world
-      Rt.topLeftCorner<2, 2>() << std::cos(x_.yaw), -std::sin(x_.yaw), std::sin(x_.yaw), std::cos(x_.yaw);
       const Eigen::Matrix3d Pn = unicycleCovariance(x_, P_, u, cfg_.integration, MotionNoise{0, 0, 0, 0, 0, 0}) +
-                                 Rt * *C * Rt.transpose();
+                                 robotToWorldCovariance(x_.yaw, *C);
       P_ = 0.5 * (Pn + Pn.transpose());
       x_ = unicyclePredict(x_, u, cfg_.integration);
     }

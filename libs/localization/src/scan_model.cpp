@@ -40,10 +40,18 @@ std::vector<int> selectBeams(const Scan& scan, const ScanModelConfig& cfg) {
   return idx;
 }
 
+namespace {
+// Beam k holds a range: finite and not shorter than minRange (whatever its validity flag says).
+bool hasRange(const Scan& scan, int k, const ScanModelConfig& cfg) {
+  const double z = scan.ranges[size_t(k)];
+  return std::isfinite(z) && z >= cfg.minRange;
+}
+}  // namespace
+
 BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg) {
   const double z = scan.ranges[size_t(k)];
   if (!scan.valid.empty() && !scan.valid[size_t(k)]) return BeamStatus::Invalid;
-  if (!std::isfinite(z) || z < cfg.minRange) return BeamStatus::Invalid;
+  if (!hasRange(scan, k, cfg)) return BeamStatus::Invalid;
   const auto noReturn = [&](double r) { return scan.maxRange > 0 && r >= cfg.noReturnFraction * scan.maxRange; };
   if (noReturn(z)) return BeamStatus::NoReturn;
   if (cfg.rejectDepthEdges && scan.angleIncrement != 0) {
@@ -54,8 +62,8 @@ BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg) {
     const double tol = z * std::abs(scan.angleIncrement) * std::sqrt(1 - c * c) / c + 3 * std::sqrt(2.0 * beamVariance(z, cfg));
     for (int j : {k - 1, k + 1}) {
       if (j < 0 || j >= int(scan.ranges.size())) continue;
+      if (!hasRange(scan, j, cfg) || (!scan.valid.empty() && !scan.valid[size_t(j)])) continue;
       const double zj = scan.ranges[size_t(j)];
-      if (!std::isfinite(zj) || zj < cfg.minRange || (!scan.valid.empty() && !scan.valid[size_t(j)])) continue;
       if (noReturn(zj) || std::abs(zj - z) > tol) return BeamStatus::DepthEdge;
     }
   }
@@ -65,7 +73,7 @@ BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg) {
 double roughnessVariance(const Scan& scan, int k, const ScanModelConfig& cfg) {
   if (k <= 0 || k + 1 >= int(scan.ranges.size())) return 0;
   for (int j : {k - 1, k + 1})  // a neighbour flagged invalid still tells where its ray ended, if it has a range
-    if (!std::isfinite(scan.ranges[size_t(j)]) || scan.ranges[size_t(j)] < cfg.minRange) return 0;
+    if (!hasRange(scan, j, cfg)) return 0;
   const double z = scan.ranges[size_t(k)];
   const double d = double(scan.ranges[size_t(k - 1)]) + double(scan.ranges[size_t(k + 1)]) - 2 * z;
   return std::max(0.0, (d * d - 6 * beamVariance(z, cfg)) / 6);

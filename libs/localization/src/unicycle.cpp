@@ -133,14 +133,19 @@ Eigen::Matrix3d unicycleCovariance(const Pose2& x, const Eigen::Matrix3d& P, con
 
 Pose2 composePredict(const Pose2& x, const Pose2& d) { return x.compose(d); }
 
+Eigen::Matrix3d robotToWorldCovariance(double theta, const Eigen::Matrix3d& C) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  G(0, 0) = c, G(0, 1) = -s, G(1, 0) = s, G(1, 1) = c;
+  return G * C * G.transpose();
+}
+
 Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& d, const Eigen::Matrix3d& M) {
   const double c = std::cos(x.yaw), s = std::sin(x.yaw);
   Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
   F(0, 2) = -s * d.x - c * d.y;
   F(1, 2) = c * d.x - s * d.y;
-  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
-  G(0, 0) = c, G(0, 1) = -s, G(1, 0) = s, G(1, 1) = c;
-  Eigen::Matrix3d Pn = F * P * F.transpose() + G * M * G.transpose();
+  Eigen::Matrix3d Pn = F * P * F.transpose() + robotToWorldCovariance(x.yaw, M);
   return 0.5 * (Pn + Pn.transpose());
 }
 

@@ -56,5 +56,7 @@ Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, cons
 /// P' = F P F^T + R(theta) C R(theta)^T.
 Eigen::Matrix3d composeCovariance(const Pose2& x, const Eigen::Matrix3d& P, const Pose2& delta,
                                   const Eigen::Matrix3d& incrementCov);
+/// R(theta) C R(theta)^T: a covariance given in the robot frame at heading theta, in the world frame.
+Eigen::Matrix3d robotToWorldCovariance(double theta, const Eigen::Matrix3d& C);
 
 }  // namespace amr::localization
