@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--odo-floor", floorText, "Per-step odometry noise floor sxy_m,syaw_deg")->capture_default_str();
   app.add_flag("--odo-cov", useOdoCov, "Motion noise from the rawlog's odometry covariance (instead of --odo-alpha/--odo-floor) where present");
-  app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m)")->capture_default_str();
+  app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m); each beam adds the scan's measured roughness unless --no-roughness")->capture_default_str();
   app.add_option("--range-std-rel", cfg.scan.rangeStdRel, "Range noise, fraction of the range")->capture_default_str();
   app.add_option("--hit-offset", cfg.scan.hitOffset, "m added to predicted hits (maps from scans: ~half a cell)")
       ->capture_default_str();
