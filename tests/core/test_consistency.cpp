@@ -48,3 +48,32 @@ TEST(Consistency, ChiSquareQuantilesAndBands) {
   EXPECT_FALSE(amr::summarizeConsistency(vBad, 3).averageInside);
   EXPECT_THROW(amr::nees(Eigen::Vector2d(1, 1), Eigen::Matrix2d::Zero()), std::invalid_argument);
 }
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "amr/core/covariance_guard.hpp"
+
+TEST(CovarianceGuard, KeepsAValidCovarianceAndRepairsAnIndefiniteOne) {
+  amr::CovarianceGuard guard;
+  Eigen::MatrixXd P(2, 2);
+  P << 2.0, 0.5, 0.5 + 1e-14, 1.0;
+  ASSERT_TRUE(guard.check(P, "valid"));
+  EXPECT_EQ(P(0, 1), P(1, 0));
+  EXPECT_EQ(guard.repairs, 0);
+#ifdef NDEBUG
+  // |P01|^2 > P00 P11: indefinite (eigenvalues 3.56, -0.56); the repair clips to the floor.
+  Eigen::MatrixXd Q(2, 2);
+  Q << 1.0, 2.0, 2.0, 1.5;
+  ASSERT_TRUE(guard.check(Q, "indefinite"));
+  EXPECT_EQ(guard.repairs, 1);
+  EXPECT_TRUE(amr::isSymmetricPsd(Q));
+  // The repaired matrix is the nearest PSD one: its positive eigenpair is kept.
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Q);
+  EXPECT_NEAR(es.eigenvalues()(1), 1.25 + std::sqrt(0.0625 + 4.0), 1e-9);
+  Eigen::MatrixXd N = Eigen::MatrixXd::Identity(2, 2);
+  N(0, 1) = std::nan("");
+  EXPECT_FALSE(guard.check(N, "nan"));
+  EXPECT_EQ(guard.nonFinite, 1);
+#endif
+}

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -9,7 +11,9 @@
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/csv.hpp"
 #include "amr/core/error.hpp"
+#include "amr/core/interrupt.hpp"
 #include "amr/core/pose2.hpp"
+#include "amr/core/progress.hpp"
 #include "amr/core/run_log.hpp"
 #include "amr/core/sha256.hpp"
 #include "amr/core/tum.hpp"
@@ -126,6 +130,44 @@ TEST(App, GuardedMainExitCodes) {
   app::setupApp(app);
   const char* argv[] = {"t", "--no-such-option"};
   EXPECT_EQ(app::guardedMain(app, 2, const_cast<char**>(argv), [] { return 0; }), 2);
+}
+
+// The bug of issue 14: a RunLog made inside the body is destroyed by the exception before the handler runs;
+// run.json must still carry the exit status the process returns and the message, for every kind of failure.
+TEST(App, RunJsonRecordsTheRealExitStatusOfEveryFailure) {
+  const auto d = tempDir("runlog_exit");
+  auto run = [&](const std::string& name, const std::function<void()>& fail) {
+    CLI::App app{"t", "t"};
+    app::setupApp(app);
+    const char* argv[] = {"t"};
+    const int code = app::guardedMain(app, 1, const_cast<char**>(argv), [&]() -> int {
+      RunLog log("t", 1, argv, d / name);
+      fail();
+      log.finish();
+      return 0;
+    });
+    const auto j = nlohmann::json::parse(slurp(d / name / "run.json"));
+    EXPECT_FALSE(j.at("complete").get<bool>()) << name;
+    EXPECT_EQ(j.at("exit_status").get<int>(), code) << name;
+    return std::make_pair(code, j.at("error").get<std::string>());
+  };
+  EXPECT_EQ(run("bad", [] { throw BadInput("in.txt: bad"); }), std::make_pair(2, std::string("in.txt: bad")));
+  EXPECT_EQ(run("none", [] { throw NoSolution("no path"); }), std::make_pair(3, std::string("no path")));
+  EXPECT_EQ(run("bug", [] { throw std::logic_error("bug"); }), std::make_pair(1, std::string("bug")));
+  // SIGINT / SIGTERM: recorded by the handler, raised at the next cancellation point (every Progress update).
+  EXPECT_EQ(run("sigint",
+                [] {
+                  std::raise(SIGINT);
+                  Progress p("t", 10);
+                  for (size_t i = 0; i < 10; ++i) p.update(i);
+                }),
+            std::make_pair(130, std::string("interrupted by SIGINT")));
+  EXPECT_EQ(run("sigterm",
+                [] {
+                  std::raise(SIGTERM);
+                  throwIfInterrupted();
+                }),
+            std::make_pair(143, std::string("interrupted by SIGTERM")));
 }
 
 TEST(App, ParseNumbers) {

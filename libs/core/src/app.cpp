@@ -1,10 +1,12 @@
 #include "amr/core/app.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "amr/core/error.hpp"
+#include "amr/core/interrupt.hpp"
 #include "amr/core/run_log.hpp"
 #include "amr/core/version.hpp"
 
@@ -18,14 +20,20 @@ void setupApp(CLI::App& app) {
 }
 
 namespace {
+/// The tool's name as the user typed it, without the directory (CLI11 names an unnamed app by argv[0]).
+std::string toolName(const CLI::App& app) { return std::filesystem::path(app.get_name()).filename().string(); }
+
+/// The one error path of every app: one line on stderr, and the run log (live, or destroyed by the
+/// exception on its way here) written with the message and the exit status the process returns.
 int report(CLI::App& app, const std::string& msg, int code) {
-  std::cerr << app.get_name() << ": error: " << msg << "\n";
+  std::cerr << toolName(app) << ": error: " << msg << "\n";
   if (RunLog* log = RunLog::current(); log && !log->finished()) {
     try {
       log->fail(msg, code);
     } catch (...) {
     }
   }
+  RunLog::failAbandoned(msg, code);
   return code;
 }
 }  // namespace
@@ -40,11 +48,16 @@ int guardedMain(CLI::App& app, int argc, char** argv, const std::function<int()>
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": error: " << e.what() << " (see --help)\n";
+    std::cerr << toolName(app) << ": error: " << e.what() << " (see --help)\n";
     return kExitBadInput;
   }
+  installInterruptHandlers();
   try {
-    return body();
+    const int code = body();
+    RunLog::failAbandoned("aborted before completion", kExitInternal);  // none, unless the body swallowed an error
+    return code;
+  } catch (const Interrupted& e) {
+    return report(app, e.what(), e.exitCode());
   } catch (const BadInput& e) {
     return report(app, e.what(), kExitBadInput);
   } catch (const NoSolution& e) {

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "amr/core/interrupt.hpp"
+
 namespace amr {
 
 bool Progress::enabled() { return ::isatty(2) == 1; }
@@ -15,6 +17,7 @@ Progress::Progress(std::string label, size_t total)
 Progress::~Progress() { finish(); }
 
 void Progress::update(size_t done) {
+  throwIfInterrupted();  // every progress update is a cancellation point
   if (!active_) return;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_ < std::chrono::milliseconds(100) && done != total_) return;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <exception>
 #include <iostream>
 
 #include "amr/core/atomic_file.hpp"
@@ -13,7 +14,40 @@ namespace fs = std::filesystem;
 
 namespace {
 thread_local RunLog* g_current = nullptr;
+
+void writeRunJson(const fs::path& dir, nlohmann::json& doc, bool complete, int exitStatus) {
+  doc["end_time"] = isoTimeNow();
+  doc["exit_status"] = exitStatus;
+  doc["complete"] = complete;
+  writeFileAtomically(dir / "run.json", doc.dump(2) + "\n");
 }
+
+void writeFailed(const fs::path& dir, nlohmann::json& doc, const std::string& error, int exitStatus) {
+  doc["error"] = error;
+  writeRunJson(dir, doc, false, exitStatus);
+}
+
+/// Run logs destroyed by an escaping exception, waiting for the error path to say how the run ended.
+struct Abandoned {
+  fs::path dir;
+  nlohmann::json doc;
+};
+struct AbandonedLogs {
+  std::vector<Abandoned> logs;
+  ~AbandonedLogs() {  // nobody claimed them (the exception did not pass through app::guardedMain)
+    for (auto& a : logs) {
+      try {
+        writeFailed(a.dir, a.doc, "aborted before completion", 1);
+      } catch (...) {
+      }
+    }
+  }
+};
+AbandonedLogs& abandoned() {
+  static AbandonedLogs a;
+  return a;
+}
+}  // namespace
 
 std::string isoTimeNow() {
   const auto now = std::chrono::system_clock::now();
@@ -42,19 +76,40 @@ RunLog::RunLog(std::string tool, int argc, const char* const* argv, fs::path out
   doc_["metrics"] = nlohmann::json::object();
   previous_ = g_current;
   g_current = this;
+  uncaughtAtStart_ = std::uncaught_exceptions();
 }
 
 RunLog::~RunLog() {
   if (!finished_) {
-    try {
-      fail("aborted before completion", 1);
-    } catch (...) {
+    if (std::uncaught_exceptions() > uncaughtAtStart_) {
+      try {
+        abandoned().logs.push_back({dir_, doc_});
+      } catch (...) {
+      }
+    } else {
+      try {
+        fail("aborted before completion", 1);
+      } catch (...) {
+      }
     }
   }
   if (g_current == this) g_current = previous_;
 }
 
 RunLog* RunLog::current() { return g_current; }
+
+int RunLog::failAbandoned(const std::string& error, int exitStatus) {
+  auto& logs = abandoned().logs;
+  const int n = int(logs.size());
+  for (auto& a : logs) {
+    try {
+      writeFailed(a.dir, a.doc, error, exitStatus);
+    } catch (...) {
+    }
+  }
+  logs.clear();
+  return n;
+}
 
 void RunLog::addInput(const fs::path& file) {
   std::error_code ec;
@@ -76,16 +131,13 @@ void RunLog::warn(const std::string& message) {
 void RunLog::finish(int exitStatus) { write(true, exitStatus); }
 
 void RunLog::fail(const std::string& error, int exitStatus) {
-  doc_["error"] = error;
-  write(false, exitStatus);
+  finished_ = true;
+  writeFailed(dir_, doc_, error, exitStatus);
 }
 
 void RunLog::write(bool complete, int exitStatus) {
-  doc_["end_time"] = isoTimeNow();
-  doc_["exit_status"] = exitStatus;
-  doc_["complete"] = complete;
   finished_ = true;
-  writeFileAtomically(dir_ / "run.json", doc_.dump(2) + "\n");
+  writeRunJson(dir_, doc_, complete, exitStatus);
 }
 
 }  // namespace amr

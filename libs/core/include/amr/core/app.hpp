@@ -12,8 +12,10 @@ namespace amr::app {
 /// Sets --version and the INI --config option on a CLI11 app.
 void setupApp(CLI::App& app);
 
-/// Parses argv with `app`, then runs `body`, mapping exceptions to exit codes. If a RunLog is live
-/// when an exception escapes, it is written with "complete": false and the error.
+/// Parses argv with `app`, then runs `body`, mapping exceptions to exit codes (amr::Interrupted to
+/// 128 + signal). A RunLog that is live when an exception escapes, or that the exception destroyed on its
+/// way out, is written with "complete": false, the error and that exit code. SIGINT/SIGTERM handlers are
+/// installed for the body (amr/core/interrupt.hpp).
 int guardedMain(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
 /// Parses "a,b,c" into exactly n numbers; throws BadInput naming `what` otherwise.

@@ -1,5 +1,6 @@
 #pragma once
 // Progress line for long runs: shown on a terminal (stderr is a TTY), silent when piped.
+// update() is also a cancellation point: it throws amr::Interrupted after SIGINT/SIGTERM.
 #include <chrono>
 #include <string>
 

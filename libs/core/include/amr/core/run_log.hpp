@@ -5,7 +5,9 @@
 //   trajectory.tum   where there is a trajectory (see tum.hpp)
 //   steps.csv        one row per step, at least columns t and step_ms (see csv.hpp)
 //   *.png            pictures of the result
-// run.json is written when the run ends; a run that fails writes it with "complete": false and the error.
+// run.json is written when the run ends; a run that fails writes it with "complete": false, the error and
+// the exit status the app returns. The app's error path (app::guardedMain) owns that write: a RunLog destroyed
+// by an escaping exception is handed over to it (RunLog::failAbandoned) instead of guessing the status.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -43,6 +45,9 @@ class RunLog {
   bool finished() const { return finished_; }
 
   static RunLog* current();
+  /// Writes every run log that an escaping exception destroyed before it was finished, with `error` and
+  /// `exitStatus`; returns how many. Logs nobody claims are written at exit as "aborted", status 1.
+  static int failAbandoned(const std::string& error, int exitStatus);
 
  private:
   void write(bool complete, int exitStatus);
@@ -50,6 +55,7 @@ class RunLog {
   nlohmann::json doc_;
   bool finished_ = false;
   RunLog* previous_ = nullptr;
+  int uncaughtAtStart_ = 0;
 };
 
 /// ISO-8601 UTC time with milliseconds, e.g. 2026-12-14T03:04:05.123Z.

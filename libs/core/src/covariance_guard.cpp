@@ -1,0 +1,52 @@
+#include "amr/core/covariance_guard.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cassert>
+#include <cstdio>
+
+namespace amr {
+
+bool isSymmetricPsd(const Eigen::MatrixXd& P, double tol) {
+  if (P.rows() != P.cols() || !P.allFinite()) return false;
+  if (P.size() == 0) return true;
+  const double scale = std::max(P.cwiseAbs().maxCoeff(), 1e-300);
+  if ((P - P.transpose()).cwiseAbs().maxCoeff() > tol * scale) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (P + P.transpose()), Eigen::EigenvaluesOnly);
+  return es.eigenvalues().minCoeff() >= -tol * scale;
+}
+
+namespace {
+/// Necessary conditions of PSD that cost O(n^2): non-negative diagonal, every 2x2 principal minor >= 0.
+bool passesCheapPsdTest(const Eigen::MatrixXd& P) {
+  const Eigen::Index n = P.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (P(i, i) < 0) return false;
+    for (Eigen::Index j = 0; j < i; ++j)
+      if (P(i, j) * P(i, j) > P(i, i) * P(j, j) * (1 + 1e-9) + 1e-300) return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool CovarianceGuard::check(Eigen::MatrixXd& P, [[maybe_unused]] const char* where) {
+  ++checks;
+  if (!P.allFinite()) {
+    ++nonFinite;
+    assert(!"covariance is not finite" && where);
+    return false;
+  }
+#ifndef NDEBUG
+  if (!isSymmetricPsd(P)) std::fprintf(stderr, "covariance guard: %s left P asymmetric or indefinite\n", where);
+  assert(isSymmetricPsd(P) && "covariance is not symmetric positive semidefinite");
+#endif
+  P = (0.5 * (P + P.transpose())).eval();  // exact symmetry (the updates leave rounding-level asymmetry)
+  if (passesCheapPsdTest(P)) return true;
+  ++repairs;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P);
+  const Eigen::VectorXd lambda = es.eigenvalues().cwiseMax(floor);
+  P = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
+  P = (0.5 * (P + P.transpose())).eval();
+  return true;
+}
+
+}  // namespace amr
