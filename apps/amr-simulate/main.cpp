@@ -71,8 +71,9 @@ int main(int argc, char** argv) {
   double fovDeg = 180, maxRange = 30, rangeStd = 0.01;
   auto* laser = app.add_subcommand("laser", "Unicycle touring the free space of MAP with a 2-D laser");
   laser->add_option("--map", mapFile, "Map (image, YAML, .gridmap, .map)")->required();
-  laser->add_option("--steps", lo.steps, "Number of steps")->capture_default_str();
-  laser->add_option("--beams", lo.beams, "Beams per scan")->capture_default_str();
+  const auto count = CLI::Range(1, 100000000);  // an unsigned option would wrap "-5" round to 2^64 - 5
+  laser->add_option("--steps", lo.steps, "Number of steps")->capture_default_str()->check(count);
+  laser->add_option("--beams", lo.beams, "Beams per scan")->capture_default_str()->check(count);
   laser->add_option("--fov-deg", fovDeg, "Field of view (deg)")->capture_default_str();
   laser->add_option("--max-range", maxRange, "Maximum range (m)")->capture_default_str();
   laser->add_option("--range-std", rangeStd, "Range noise (m)")->capture_default_str();
@@ -84,9 +85,9 @@ int main(int argc, char** argv) {
   double lmFovDeg = 180, lmMaxRange = 6, lmRangeStd = 0.05, bearingStdDeg = 1.0;
   auto* lmk = app.add_subcommand("landmarks", "Unicycle touring an area with a range-bearing sensor");
   lmk->add_option("--landmarks", lmFile, "Landmarks CSV id,x,y");
-  lmk->add_option("--random", nRandom, "Or: N random landmarks in --area");
+  lmk->add_option("--random", nRandom, "Or: N random landmarks in --area")->check(count);
   lmk->add_option("--area", areaText, "xmin,xmax,ymin,ymax of the area toured")->capture_default_str();
-  lmk->add_option("--steps", ko.steps, "Number of steps")->capture_default_str();
+  lmk->add_option("--steps", ko.steps, "Number of steps")->capture_default_str()->check(count);
   lmk->add_option("--max-range", lmMaxRange, "Maximum range (m)")->capture_default_str();
   lmk->add_option("--fov-deg", lmFovDeg, "Field of view (deg)")->capture_default_str();
   lmk->add_option("--range-std", lmRangeStd, "Range noise (m)")->capture_default_str();

@@ -3,8 +3,15 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
+#include <map>
+#include <sstream>
+#include <vector>
 
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/error.hpp"
@@ -15,6 +22,76 @@ namespace fs = std::filesystem;
 using maps::OccupancyGrid;
 
 bool isPcdFile(const fs::path& file) { return file.extension() == ".pcd"; }
+
+namespace {
+/// PCL's reader trusts the header (an empty file, a field count that disagrees with SIZE/TYPE/COUNT, or
+/// POINTS beyond the data crash it), so the header is checked first against the PCD v0.7 specification:
+/// FIELDS, SIZE, TYPE, COUNT of one length, WIDTH * HEIGHT = POINTS, and for binary data enough bytes.
+void checkPcdHeader(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const auto bad = [&](const std::string& what) { throwBadInput(file.string(), what); };
+  std::map<std::string, std::vector<std::string>> h;
+  std::string line;
+  long headerLines = 0;
+  while (std::getline(in, line)) {
+    if (++headerLines > 64) bad("no DATA line in the PCD header");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key, word;
+    ls >> key;
+    auto& words = h[key];
+    while (ls >> word) words.push_back(word);
+    if (key == "DATA") break;
+  }
+  for (const char* k : {"FIELDS", "SIZE", "TYPE", "WIDTH", "HEIGHT", "POINTS", "DATA"})
+    if (h[k].empty()) bad(std::string("PCD header has no ") + k + " line");
+  const size_t nf = h["FIELDS"].size();
+  if (h["COUNT"].empty()) h["COUNT"].assign(nf, "1");
+  if (h["SIZE"].size() != nf || h["TYPE"].size() != nf || h["COUNT"].size() != nf)
+    bad("PCD header: FIELDS, SIZE, TYPE and COUNT differ in length");
+  const auto number = [&](const std::string& key, const std::string& text, long lo, long hi) {
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (errno != 0 || end == text.c_str() || *end != '\0' || v < lo || v > hi)
+      bad("PCD header: " + key + " '" + text + "' is not a number in " + std::to_string(lo) + ".." + std::to_string(hi));
+    return v;
+  };
+  long pointBytes = 0;
+  bool hasXyz[3] = {false, false, false};
+  for (size_t i = 0; i < nf; ++i) {
+    const long size = number("SIZE", h["SIZE"][i], 1, 8), count = number("COUNT", h["COUNT"][i], 1, 1 << 20);
+    const std::string& type = h["TYPE"][i];
+    if (type != "F" && type != "I" && type != "U") bad("PCD header: TYPE '" + type + "' is not F, I or U");
+    if (type == "F" && size != 4 && size != 8) bad("PCD header: a float field of " + std::to_string(size) + " bytes");
+    pointBytes += size * count;
+    const std::string& f = h["FIELDS"][i];
+    if (f == "x" || f == "y" || f == "z") hasXyz[f[0] - 'x'] = true;
+  }
+  if (!hasXyz[0] || !hasXyz[1] || !hasXyz[2]) bad("PCD header: FIELDS lacks x, y or z");
+  const long maxPoints = 1L << 31;
+  const long w = number("WIDTH", h["WIDTH"][0], 0, maxPoints), ht = number("HEIGHT", h["HEIGHT"][0], 0, maxPoints);
+  const long points = number("POINTS", h["POINTS"][0], 0, maxPoints);
+  if (w * ht != points) bad("PCD header: WIDTH x HEIGHT is not POINTS");
+  const std::string& data = h["DATA"][0];
+  const auto here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const long remaining = here < 0 ? 0 : long(in.tellg() - here);
+  if (data == "binary") {
+    if (remaining < points * pointBytes) bad("PCD data is shorter than POINTS x the point size (truncated file)");
+  } else if (data == "binary_compressed") {
+    if (remaining < 8) bad("PCD compressed data has no size header");
+    in.seekg(here);
+    uint32_t sizes[2] = {0, 0};
+    in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
+    if (long(sizes[0]) > remaining - 8) bad("PCD compressed data is shorter than its header says (truncated file)");
+    if (long(sizes[1]) != points * pointBytes) bad("PCD compressed data does not decompress to POINTS points");
+  } else if (data != "ascii") {
+    bad("PCD header: DATA '" + data + "' is not ascii, binary or binary_compressed");
+  }
+}
+}  // namespace
 
 void savePcd(const OccupancyGrid& grid, const fs::path& file) {
   pcl::PointCloud<pcl::PointXYZ> cloud;
@@ -34,6 +111,7 @@ void savePcd(const OccupancyGrid& grid, const fs::path& file) {
 
 OccupancyGrid loadPcd(const fs::path& file, const ProjectionOptions& opt) {
   if (!fs::is_regular_file(file)) throwBadInput(file.string(), "no such file");
+  checkPcdHeader(file);
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   pcl::PCDReader reader;
   int rc = -1;
