@@ -1,0 +1,185 @@
+// amr-gait: humanoid gait generation: footsteps (to a goal, along a planned path or from a file) -> ZMP
+// reference -> CoM on the linear inverted pendulum (Kajita preview control or IS-MPC) -> swing feet.
+// 'gains' prints the preview-control gains as JSON.
+#include <fstream>
+#include <iostream>
+
+#include "amr/core/app.hpp"
+#include "amr/core/atomic_file.hpp"
+#include "amr/core/csv.hpp"
+#include "amr/core/error.hpp"
+#include "amr/core/run_log.hpp"
+#include "amr/humanoid/footstep_planner.hpp"
+#include "amr/humanoid/gait_output.hpp"
+#include "amr/maps/map_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace amr;
+using namespace amr::humanoid;
+
+namespace {
+
+struct Options {
+  std::string goal, start = "0,0,0", path, footsteps, map, push, outDir = "gait_out";
+  GaitParams gait;
+  GaitOptions run;
+  bool noStability = false;
+  int rawlogEvery = 0;
+};
+
+// The map a plan.json was planned on: --map, else the "map" of the run.json beside it (when it exists).
+std::optional<maps::OccupancyGrid> mapFor(const Options& o, RunLog& log) {
+  std::string file = o.map;
+  if (file.empty() && !o.path.empty()) {
+    const fs::path runJson = fs::path(o.path).parent_path() / "run.json";
+    std::ifstream in(runJson);
+    if (in) {
+      try {
+        nlohmann::json j;
+        in >> j;
+        if (j.contains("config") && j["config"].contains("map")) file = j["config"]["map"].get<std::string>();
+      } catch (...) {
+      }
+      if (!file.empty() && !fs::exists(file)) {
+        log.warn(runJson.string() + " names map '" + file + "', not found: top view without the map");
+        file.clear();
+      }
+    }
+  }
+  if (file.empty()) return std::nullopt;
+  log.addInput(file);
+  return maps::loadMap(file);
+}
+
+int runGaitApp(int argc, char** argv, Options& o) {
+  const int sources = !o.goal.empty() + !o.path.empty() + !o.footsteps.empty();
+  if (sources != 1) throw BadInput("give exactly one of --goal x,y,yaw, --path plan.json, --footsteps F.csv");
+  if (!(o.gait.comHeight > 0)) throw BadInput("--com-height must be > 0 (got " + formatNumber(o.gait.comHeight) + ")");
+  if (o.run.dt == 0) o.run.dt = o.run.method == "ismpc" ? 0.01 : 0.005;
+  o.run.stability = !o.noStability;
+  if (!o.push.empty()) {
+    const auto v = app::parseNumbers(o.push, 3, "--push");
+    o.run.push = Push{v[0], v[1], v[2]};
+  }
+  RunLog log("amr-gait", argc, argv, o.outDir);
+  const GaitParams& g = o.gait;
+  log.config() = {{"method", o.run.method},         {"dt", o.run.dt},
+                  {"horizon", o.run.horizon},       {"com_height", g.comHeight},
+                  {"step_length", g.stepLength},    {"step_width", g.stepWidth},
+                  {"ss_time", g.ssTime},            {"ds_time", g.dsTime},
+                  {"init_time", g.initTime},        {"end_time", g.endTime},
+                  {"foot_length", g.footLength},    {"foot_width", g.footWidth},
+                  {"step_height", g.stepHeight},    {"max_step_length", g.maxStepLength},
+                  {"max_step_width", g.maxStepWidth}, {"max_rotation", g.maxRotation},
+                  {"qe", o.run.qe},                 {"r", o.run.r},
+                  {"beta", o.run.beta},             {"zmp_margin", o.run.zmpMargin},
+                  {"stability", o.run.stability},   {"tail", o.run.tail},
+                  {"push", o.push},                 {"goal", o.goal},
+                  {"start", o.start},               {"path", o.path},
+                  {"footsteps", o.footsteps},       {"map", o.map}};
+  FootstepPlan plan;
+  if (!o.goal.empty()) {
+    const auto gv = app::parseNumbers(o.goal, 3, "--goal");
+    const auto sv = app::parseNumbers(o.start, 3, "--start");
+    plan = planToGoal({sv[0], sv[1], sv[2]}, {gv[0], gv[1], gv[2]}, g);
+  } else if (!o.path.empty()) {
+    log.addInput(o.path);
+    plan = planAlongPath(readPlanJson(o.path), g, o.path);
+  } else {
+    log.addInput(o.footsteps);
+    plan = readFootstepsCsv(o.footsteps, g);
+  }
+  const auto map = mapFor(o, log);
+  const GaitResult res = runGait(plan, o.run);
+  log.metrics() = gaitMetrics(plan, res);
+  if (res.diverged)
+    throw NoSolution("the CoM diverged (|c - z| > " + formatNumber(o.run.divergence) + " m) at t=" +
+                     formatNumber(res.divergedAt) + " s");
+  writeStepsCsv(plan, res, log.path("steps.csv"));
+  writeFootstepsCsv(plan, log.path("footsteps.csv"));
+  writeComTum(plan, res, log.path("com.tum"));
+  const int every = o.rawlogEvery > 0 ? o.rawlogEvery : std::max(1, int(std::lround(0.02 / o.run.dt)));
+  writeComRawlog(plan, res, log.path("com.rawlog"), every);
+  drawTopView(plan, res, map ? &*map : nullptr, log.path("gait.png"));
+  drawTimePlot(res, log.path("gait_time.png"));
+  for (const char* f : {"steps.csv", "footsteps.csv", "com.tum", "com.rawlog", "gait.png", "gait_time.png"})
+    log.addOutput(f);
+  const auto& m = log.metrics();
+  if (m["min_zmp_margin_m"].get<double>() < 0)
+    log.warn("the ZMP leaves the support polygon (min margin " + formatNumber(m["min_zmp_margin_m"].get<double>()) + " m at t=" +
+             formatNumber(m["min_zmp_margin_t"].get<double>()) + " s)");
+  if (res.infeasibleSteps > 0)
+    log.warn(std::to_string(res.infeasibleSteps) + " IS-MPC steps had no feasible QP (stability constraint relaxed)");
+  std::cout << o.run.method << ": " << plan.stepCount() << " steps, " << formatNumber(plan.duration())
+            << " s, min ZMP margin " << m["min_zmp_margin_m"].get<double>() * 1000 << " mm, ZMP tracking max "
+            << m["zmp_tracking_max_m"].get<double>() * 1000 << " mm, solve " << m["solve_ms_mean"].get<double>()
+            << " ms mean -> " << o.outDir << "\n";
+  log.finish(kExitOk);
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"amr-gait: humanoid gait generation: footsteps -> ZMP reference -> CoM by the linear inverted "
+               "pendulum (Kajita preview control or IS-MPC) -> swing feet; 'gains' prints preview gains",
+               "amr-gait"};
+  app::setupApp(app);
+  Options o;
+  GaitParams& g = o.gait;
+  GaitOptions& r = o.run;
+  r.dt = 0;
+  app.add_option("--goal", o.goal, "walk to the goal pose x,y,yaw (m, m, rad)");
+  app.add_option("--start", o.start, "start pose x,y,yaw for --goal")->capture_default_str();
+  app.add_option("--path", o.path, "walk along the path of amr-plan's plan.json");
+  app.add_option("--footsteps", o.footsteps, "footstep file: CSV with t_start,foot,x,y,yaw (first rows t_start 0: stance)");
+  app.add_option("--map", o.map, "map under the top view (default: the map of the plan's run.json)");
+  app.add_option("--method", r.method, "preview | ismpc")->capture_default_str();
+  app.add_option("--dt", r.dt, "control sampling time (s); default 0.005 preview, 0.01 ismpc");
+  app.add_option("--horizon", r.horizon, "preview length / MPC horizon (s)")->capture_default_str();
+  app.add_option("--com-height", g.comHeight, "CoM height h (m)")->capture_default_str();
+  app.add_option("--step-length", g.stepLength, "nominal step length L (m)")->capture_default_str();
+  app.add_option("--step-width", g.stepWidth, "lateral distance of the foot centres (m)")->capture_default_str();
+  app.add_option("--ss-time", g.ssTime, "single-support time (s)")->capture_default_str();
+  app.add_option("--ds-time", g.dsTime, "double-support time (s)")->capture_default_str();
+  app.add_option("--init-time", g.initTime, "initial double support (s)")->capture_default_str();
+  app.add_option("--end-time", g.endTime, "final double support (s)")->capture_default_str();
+  app.add_option("--foot-length", g.footLength, "sole length (m)")->capture_default_str();
+  app.add_option("--foot-width", g.footWidth, "sole width (m)")->capture_default_str();
+  app.add_option("--step-height", g.stepHeight, "swing-foot apex (m)")->capture_default_str();
+  app.add_option("--max-step-length", g.maxStepLength, "step limit along the stance foot (m)")->capture_default_str();
+  app.add_option("--max-step-width", g.maxStepWidth, "step limit across the stance foot (m)")->capture_default_str();
+  app.add_option("--max-rotation", g.maxRotation, "rotation limit per step (rad)")->capture_default_str();
+  app.add_option("--lookahead", g.lookahead, "path heading look-ahead (m)")->capture_default_str();
+  app.add_option("--qe", r.qe, "preview: weight of the ZMP error")->capture_default_str();
+  app.add_option("--r", r.r, "preview: weight of the jerk")->capture_default_str();
+  app.add_option("--beta", r.beta, "IS-MPC: weight of the ZMP's distance to the box centre")->capture_default_str();
+  app.add_option("--zmp-margin", r.zmpMargin, "IS-MPC: ZMP box = sole shrunk by this (m)")->capture_default_str();
+  app.add_flag("--no-stability", o.noStability, "IS-MPC without the stability constraint (plain MPC)");
+  app.add_option("--tail", r.tail, "IS-MPC tail: anticipative | truncated")->capture_default_str();
+  app.add_option("--push", o.push, "CoM velocity push t,vx,vy (s, m/s, m/s)");
+  app.add_option("--rawlog-every", o.rawlogEvery, "samples per com.rawlog step (default: 20 ms)");
+  app.add_option("-o,--output", o.outDir, "output directory")->capture_default_str();
+
+  CLI::App* gains = app.add_subcommand("gains", "print the preview-control gains as JSON (Gi, Gx[3], Gd[])");
+  double gdt = 0.005, gh = 0.814, gqe = 1, gr = 1e-6, gpre = 1.6, gg = 9.81;
+  gains->add_option("--dt", gdt, "sampling time (s)")->capture_default_str();
+  gains->add_option("--com-height", gh, "CoM height (m)")->capture_default_str();
+  gains->add_option("--qe", gqe, "weight of the ZMP error")->capture_default_str();
+  gains->add_option("--r", gr, "weight of the jerk")->capture_default_str();
+  gains->add_option("--preview", gpre, "preview length (s)")->capture_default_str();
+  gains->add_option("--gravity", gg, "g (m/s^2)")->capture_default_str();
+  return app::guardedMain(app, argc, argv, [&] {
+    if (gains->parsed()) {
+      const PreviewGains pg = previewGains(gdt, gh, gg, gqe, gr, gpre);
+      const nlohmann::json j = {{"Gi", pg.Gi},
+                                {"Gx", {pg.Gx(0), pg.Gx(1), pg.Gx(2)}},
+                                {"Gd", pg.Gd},
+                                {"convention", "u(k) = -Gi sum e - Gx x(k) + sum_j Gd(j) p_ref(k+j)"},
+                                {"riccati_iterations", pg.riccatiIterations}};
+      std::cout << j.dump() << "\n";
+      return int(kExitOk);
+    }
+    return runGaitApp(argc, argv, o);
+  });
+}

@@ -1,0 +1,36 @@
+#pragma once
+// Dense convex QP solver (Goldfarb-Idnani dual active set) for IS-MPC:
+//   minimise 1/2 x'Hx + g'x  subject to  Aeq x = beq,  Ain x <= bin,   H symmetric positive definite.
+// Debian 12 packages no C++ QP solver (no OSQP, qpOASES, quadprog++), hence this one (docs/humanoid.md).
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace amr::humanoid {
+
+struct QpResult {
+  bool feasible = false;
+  Eigen::VectorXd x;
+  double cost = 0;               ///< 1/2 x'Hx + g'x
+  Eigen::VectorXd eqMultipliers;  ///< mu:     Hx + g + Aeq' mu + Ain' lambda = 0
+  Eigen::VectorXd inMultipliers;  ///< lambda >= 0, zero for inactive rows
+  std::vector<int> active;        ///< active inequality rows
+  int iterations = 0;
+};
+
+class GoldfarbIdnaniQp {
+ public:
+  GoldfarbIdnaniQp() = default;
+  explicit GoldfarbIdnaniQp(const Eigen::MatrixXd& H) { setHessian(H); }
+  /// Factorises H once (Cholesky L L', J0 = L^-T); many solves may follow. Throws std::invalid_argument
+  /// when H is not positive definite.
+  void setHessian(const Eigen::MatrixXd& H);
+  int size() const { return int(J0_.rows()); }
+  QpResult solve(const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                 const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int maxIterations = 1000) const;
+
+ private:
+  Eigen::MatrixXd H_, J0_;
+};
+
+}  // namespace amr::humanoid

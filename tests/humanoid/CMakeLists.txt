@@ -1,0 +1,2 @@
+amr_add_test(test_humanoid_preview SOURCES test_preview.cpp DEPS amr::humanoid)
+amr_add_test(test_humanoid_footsteps SOURCES test_footsteps.cpp DEPS amr::humanoid)
