@@ -66,7 +66,9 @@ nlohmann::json gaitMetrics(const FootstepPlan& plan, const GaitResult& r) {
                       {"duration_s", plan.duration()},
                       {"samples", r.samples.size()},
                       {"diverged", r.diverged},
-                      {"infeasible_steps", r.infeasibleSteps}};
+                      {"infeasible_steps", r.infeasibleSteps},
+                      {"qp_iterations_mean", r.meanQpIterations},
+                      {"qp_active_mean", r.meanActive}};
   if (r.diverged) m["diverged_at_s"] = r.divergedAt;
   return m;
 }

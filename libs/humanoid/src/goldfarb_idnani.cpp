@@ -6,6 +6,7 @@
 #include "amr/humanoid/qp_solver.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -34,14 +35,41 @@ inline void rotateColumns(Eigen::MatrixXd& J, int a, int b, double c, double s) 
 
 }  // namespace
 
+void GoldfarbIdnaniQp::setEqualities(const Eigen::MatrixXd& Aeq) {
+  if (Aeq.cols() != size()) throw std::invalid_argument("QP: Aeq has the wrong number of columns");
+  Aeq_ = Aeq;
+  Hinv_ = J0_ * J0_.transpose();
+  M_ = Hinv_ * Aeq.transpose();
+  S_ = Eigen::MatrixXd(Aeq * M_).inverse();
+  // The factorisation after adding the equalities does not depend on g or beq: run it once.
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(size());
+  run(zero, Aeq, Eigen::VectorXd::Zero(Aeq.rows()), Eigen::MatrixXd(0, size()), Eigen::VectorXd(0), 1, false);
+  Je_ = J_;
+  Re_ = R_.topLeftCorner(Aeq.rows(), Aeq.rows());
+}
+
 QpResult GoldfarbIdnaniQp::solve(const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
                                  const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int maxIterations) const {
+  return run(g, Aeq, beq, Ain, bin, maxIterations, false);
+}
+
+QpResult GoldfarbIdnaniQp::solve(const Eigen::VectorXd& g, const Eigen::VectorXd& beq, const Eigen::MatrixXd& Ain,
+                                 const Eigen::VectorXd& bin, int maxIterations) const {
+  if (Aeq_.rows() == 0 && beq.size() > 0) throw std::logic_error("QP: setEqualities() was not called");
+  return run(g, Aeq_, beq, Ain, bin, maxIterations, true);
+}
+
+QpResult GoldfarbIdnaniQp::run(const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+                               const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int maxIterations,
+                               bool preset) const {
   const int n = size(), me = int(Aeq.rows()), mi = int(Ain.rows());
   const double inf = std::numeric_limits<double>::infinity();
   QpResult res;
-  Eigen::MatrixXd J = J0_;
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd x = -(J * (J.transpose() * g));
+  Eigen::MatrixXd& J = J_;
+  Eigen::MatrixXd& R = R_;
+  J = preset ? Je_ : J0_;  // same size after the first solve: no allocation
+  if (R.rows() != n) R.setZero(n, n);
+  Eigen::VectorXd x(n);
   std::vector<int> act;   // active constraints: 0..me-1 equalities, me+i inequality row i
   std::vector<double> u;  // their multipliers (>= 0 for inequalities)
   std::vector<double> sign;
@@ -64,6 +92,7 @@ QpResult GoldfarbIdnaniQp::solve(const Eigen::VectorXd& g, const Eigen::MatrixXd
       d(j) = 0;
     }
     R.col(q).head(q + 1) = d.head(q + 1);
+    R.col(q).tail(n - q - 1).setZero();
     ++q;
   };
   auto drop = [&](int k) {
@@ -91,8 +120,23 @@ QpResult GoldfarbIdnaniQp::solve(const Eigen::VectorXd& g, const Eigen::MatrixXd
     if (q > 0) r.head(q) = R.topLeftCorner(q, q).triangularView<Eigen::Upper>().solve(d.head(q));
   };
 
+  if (preset) {  // equality-constrained minimum, multipliers lambda: Hx + g = Aeq' lambda
+    const Eigen::VectorXd hg = Hinv_ * g;
+    const Eigen::VectorXd lambda = S_ * (beq + Aeq * hg);
+    x = -hg + M_ * lambda;
+    R.topLeftCorner(me, me) = Re_;
+    for (int c = 0; c < me; ++c) {
+      R.col(c).tail(n - c - 1).setZero();
+      act.push_back(c);
+      u.push_back(lambda(c));
+      sign.push_back(1);
+    }
+    q = me;
+  } else {
+    x = -(J * (J.transpose() * g));
+  }
   // Equalities: full steps only.
-  for (int c = 0; c < me; ++c) {
+  for (int c = preset ? me : 0; c < me; ++c) {
     double sg = 1;
     if (Aeq.row(c).dot(x) - beq(c) > 0) sg = -1;
     const Eigen::VectorXd np = normal(c, sg);

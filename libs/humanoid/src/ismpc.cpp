@@ -5,7 +5,8 @@
 //   ZMP         R(theta_i)' (z_i - m_i) within the sole shrunk by a margin, i = 1..C
 //   stability   sum_{i<C} e^{-i w d} (1 - e^{-w d}) / w zdot_i = x_u - z - tail,   x_u = c + c'/w
 //               tail = the same sum over i >= C of the plan's ZMP velocities (anticipative) or 0 (truncated)
-// one QP per control step (GoldfarbIdnaniQp, the Hessian factorised once), the first input applied with
+// one QP per control step (GoldfarbIdnaniQp, the Hessian and the equalities factorised once; when the
+// constraints conflict, the stability constraint becomes a stiff penalty), the first input applied with
 // the exact LIP solution over delta.
 #include <chrono>
 #include <cmath>
@@ -32,7 +33,7 @@ GaitResult runIsMpc(const FootstepPlan& plan, const GaitOptions& opt) {
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2 * C, 2 * C);
   H.topLeftCorner(C, C) = Hax;
   H.bottomRightCorner(C, C) = Hax;
-  const GoldfarbIdnaniQp qp(H);
+  GoldfarbIdnaniQp qp(H);
   const double a1 = (1 - std::exp(-w * d)) / w;
   Eigen::RowVectorXd stab(C);
   for (int i = 0; i < C; ++i) stab(i) = std::exp(-i * w * d) * a1;
@@ -52,9 +53,16 @@ GaitResult runIsMpc(const FootstepPlan& plan, const GaitOptions& opt) {
   const Eigen::MatrixXd noRows(0, 2 * C);
   const Eigen::VectorXd noRhs(0);
   Aeq.setZero();
+  Ain.setZero();  // only the lower-triangular blocks are rewritten each step
   Aeq.block(0, 0, 1, C) = stab;
   Aeq.block(1, C, 1, C) = stab;
+  qp.setEqualities(Aeq);
+  // Fallback when ZMP and stability constraints conflict (e.g. after a strong push): the stability
+  // constraint as a stiff penalty rho |Aeq u - beq|^2, the ZMP constraints kept.
+  const double rho = 1e6;
+  const GoldfarbIdnaniQp soft(H + 2 * rho * Aeq.transpose() * Aeq);
   bool pushed = false;
+  double iterSum = 0, activeSum = 0;
   for (int k = 0; k < N; ++k) {
     const double t = k * d;
     if (opt.push && !pushed && t >= opt.push->t - 1e-12) {
@@ -69,6 +77,8 @@ GaitResult runIsMpc(const FootstepPlan& plan, const GaitOptions& opt) {
     }
     g.head(C) = 2 * opt.beta * P.transpose() * (Eigen::VectorXd::Constant(C, z.x()) - mx);
     g.tail(C) = 2 * opt.beta * P.transpose() * (Eigen::VectorXd::Constant(C, z.y()) - my);
+    // Rows 4i..4i+3: s a'(z_i - m_i) <= half for the box axes a = (cos, sin), (-sin, cos); z_i = z0 + P_i u.
+    Eigen::Matrix<double, Eigen::Dynamic, 2> coef(4 * C, 2);
     for (int i = 0; i < C; ++i) {
       const ZmpKey& m = ref[k + i + 1];
       const double co = std::cos(m.yaw), si = std::sin(m.yaw);
@@ -77,12 +87,14 @@ GaitResult runIsMpc(const FootstepPlan& plan, const GaitOptions& opt) {
         for (int sgn = 0; sgn < 2; ++sgn) {
           const double s = sgn == 0 ? 1.0 : -1.0;
           const int row = 4 * i + 2 * a + sgn;
-          Ain.row(row).setZero();
-          Ain.block(row, 0, 1, i + 1).setConstant(s * ax[a] * d);
-          Ain.block(row, C, 1, i + 1).setConstant(s * ay[a] * d);
-          // s a'(z0 + P u - m) <= half
+          coef(row, 0) = s * ax[a] * d;
+          coef(row, 1) = s * ay[a] * d;
           bin(row) = half[a] - s * (ax[a] * (z.x() - m.x) + ay[a] * (z.y() - m.y));
         }
+    }
+    for (int j = 0; j < C; ++j) {  // column j: samples i >= j (column-major, contiguous)
+      Ain.col(j).segment(4 * j, 4 * (C - j)) = coef.col(0).segment(4 * j, 4 * (C - j));
+      Ain.col(C + j).segment(4 * j, 4 * (C - j)) = coef.col(1).segment(4 * j, 4 * (C - j));
     }
     double tail[2] = {0, 0};
     if (opt.tail == "anticipative")
@@ -93,12 +105,14 @@ GaitResult runIsMpc(const FootstepPlan& plan, const GaitOptions& opt) {
       }
     const Eigen::Vector2d xu = c + cd / w;
     beq << xu.x() - z.x() - tail[0], xu.y() - z.y() - tail[1];
-    QpResult sol = opt.stability ? qp.solve(g, Aeq, beq, Ain, bin) : qp.solve(g, noRows, noRhs, Ain, bin);
+    QpResult sol = opt.stability ? qp.solve(g, beq, Ain, bin) : qp.solve(g, noRows, noRhs, Ain, bin);
     bool feasible = sol.feasible;
-    if (!feasible) {  // keep the ZMP in the sole, give up the stability constraint for this step
+    if (!feasible) {
       ++res.infeasibleSteps;
-      sol = qp.solve(g, noRows, noRhs, Ain, bin);
+      sol = soft.solve(g - 2 * rho * Aeq.transpose() * beq, noRows, noRhs, Ain, bin);
     }
+    iterSum += sol.iterations;
+    activeSum += sol.active.size();
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!sol.feasible) throw std::runtime_error("IS-MPC: the QP failed at t=" + std::to_string(t));
     GaitSample s;
@@ -126,6 +140,8 @@ GaitResult runIsMpc(const FootstepPlan& plan, const GaitOptions& opt) {
     c = z + e1;
     cd = u + ed1;
   }
+  res.meanQpIterations = iterSum / std::max(1, N);
+  res.meanActive = activeSum / std::max(1, N);
   return res;
 }
 

@@ -54,6 +54,7 @@ struct GaitResult {
   bool diverged = false;
   double divergedAt = 0;
   int infeasibleSteps = 0;
+  double meanQpIterations = 0, meanActive = 0;  ///< IS-MPC: per QP
   double startup = 0;  ///< end of the start-up phase (first lift-off), for the tracking figures
 };
 

@@ -26,11 +26,21 @@ class GoldfarbIdnaniQp {
   /// when H is not positive definite.
   void setHessian(const Eigen::MatrixXd& H);
   int size() const { return int(J0_.rows()); }
+  /// Fixes the equality rows (full row rank) and factorises them once too; then solve(g, beq, Ain, bin)
+  /// starts from the equality-constrained minimum with the factorisation already built.
+  void setEqualities(const Eigen::MatrixXd& Aeq);
+  QpResult solve(const Eigen::VectorXd& g, const Eigen::VectorXd& beq, const Eigen::MatrixXd& Ain,
+                 const Eigen::VectorXd& bin, int maxIterations = 1000) const;
+  /// Not thread-safe: the factorisation workspace is kept between solves (no allocation per solve).
   QpResult solve(const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
                  const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int maxIterations = 1000) const;
 
  private:
   Eigen::MatrixXd H_, J0_;
+  QpResult run(const Eigen::VectorXd& g, const Eigen::MatrixXd& Aeq, const Eigen::VectorXd& beq,
+               const Eigen::MatrixXd& Ain, const Eigen::VectorXd& bin, int maxIterations, bool preset) const;
+  Eigen::MatrixXd Aeq_, Je_, Re_, Hinv_, M_, S_;  // preset equalities: J, R after adding them; H^-1 Aeq', (Aeq M)^-1
+  mutable Eigen::MatrixXd J_, R_;                // workspace
 };
 
 }  // namespace amr::humanoid
