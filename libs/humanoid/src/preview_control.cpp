@@ -67,15 +67,18 @@ GaitResult runPreviewControl(const FootstepPlan& plan, const GaitOptions& opt) {
   const Eigen::Vector3d B(dt * dt * dt / 6, dt * dt / 2, dt);
   const Eigen::RowVector3d C(1, 0, -gp.comHeight / gp.gravity);
   const int N = int(std::floor(plan.duration() / dt + 1e-9)) + 1, NL = int(g.Gd.size());
+  // The law is run in coordinates relative to the start (the truncated preview gains do not sum to
+  // Gx(0), so absolute coordinates would start with a jerk proportional to the distance from the origin).
+  const ZmpKey z0 = plan.zmpRef(0);
+  const Eigen::Vector2d origin(z0.x, z0.y);
   std::vector<Eigen::Vector2d> ref(N + NL + 1);
   for (int k = 0; k < int(ref.size()); ++k) {
     const ZmpKey z = plan.zmpRef(k * dt);
-    ref[k] = {z.x, z.y};
+    ref[k] = Eigen::Vector2d(z.x, z.y) - origin;
   }
   GaitResult res;
   res.startup = std::min(plan.placements()[0].tEnd, plan.placements()[1].tEnd);
   Eigen::Matrix<double, 3, 2> X = Eigen::Matrix<double, 3, 2>::Zero();
-  X.row(0) = ref[0].transpose();
   Eigen::RowVector2d sumE = Eigen::RowVector2d::Zero();
   bool pushed = false;
   for (int k = 0; k < N; ++k) {
@@ -93,11 +96,11 @@ GaitResult runPreviewControl(const FootstepPlan& plan, const GaitOptions& opt) {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     GaitSample s;
     s.t = t;
-    s.c = X.row(0).transpose();
+    s.c = X.row(0).transpose() + origin;
     s.cd = X.row(1).transpose();
     s.cdd = X.row(2).transpose();
-    s.z = p.transpose();
-    s.zref = ref[k];
+    s.z = p.transpose() + origin;
+    s.zref = ref[k] + origin;
     s.solveMs = ms;
     annotate(plan, s);
     res.samples.push_back(s);
