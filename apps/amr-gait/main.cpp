@@ -20,7 +20,7 @@ using namespace amr::humanoid;
 namespace {
 
 struct Options {
-  std::string goal, start = "0,0,0", path, footsteps, map, push, outDir = "gait_out";
+  std::string goal, start = "0,0,0", path, footsteps, map, push, urdf, outDir = "gait_out";
   GaitParams gait;
   GaitOptions run;
   bool noStability = false;
@@ -76,7 +76,8 @@ int runGaitApp(int argc, char** argv, Options& o) {
                   {"stability", o.run.stability},   {"tail", o.run.tail},
                   {"push", o.push},                 {"goal", o.goal},
                   {"start", o.start},               {"path", o.path},
-                  {"footsteps", o.footsteps},       {"map", o.map}};
+                  {"footsteps", o.footsteps},       {"map", o.map},
+                  {"urdf", o.urdf}};
   FootstepPlan plan;
   if (!o.goal.empty()) {
     const auto gv = app::parseNumbers(o.goal, 3, "--goal");
@@ -90,6 +91,11 @@ int runGaitApp(int argc, char** argv, Options& o) {
     plan = readFootstepsCsv(o.footsteps, g);
   }
   const auto map = mapFor(o, log);
+  std::unique_ptr<BipedModel> model;
+  if (!o.urdf.empty()) {
+    log.addInput(o.urdf);
+    model = std::make_unique<BipedModel>(o.urdf);
+  }
   const GaitResult res = runGait(plan, o.run);
   log.metrics() = gaitMetrics(plan, res);
   if (res.diverged)
@@ -102,6 +108,18 @@ int runGaitApp(int argc, char** argv, Options& o) {
   writeComRawlog(plan, res, log.path("com.rawlog"), every);
   drawTopView(plan, res, map ? &*map : nullptr, log.path("gait.png"));
   drawTimePlot(res, log.path("gait_time.png"));
+  if (model) {
+    const IkResult ik = solveIk(*model, plan, res);
+    writeJointsCsv(*model, ik, log.path("joints.csv"));
+    log.addOutput("joints.csv");
+    log.metrics()["ik_max_com_error_m"] = ik.maxComError;
+    log.metrics()["ik_max_foot_error_m"] = ik.maxFootError;
+    log.metrics()["ik_limit_clamped_samples"] = ik.limitClamps;
+    log.metrics()["ik_iterations_mean"] = ik.meanIterations;
+    if (ik.maxComError > 1e-3 || ik.maxFootError > 1e-3)
+      log.warn("inverse kinematics left a residual above 1 mm (CoM " + formatNumber(ik.maxComError) + " m, feet " +
+               formatNumber(ik.maxFootError) + " m): the gait is out of the robot's reach");
+  }
   for (const char* f : {"steps.csv", "footsteps.csv", "com.tum", "com.rawlog", "gait.png", "gait_time.png"})
     log.addOutput(f);
   const auto& m = log.metrics();
@@ -158,6 +176,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-stability", o.noStability, "IS-MPC without the stability constraint (plain MPC)");
   app.add_option("--tail", r.tail, "IS-MPC tail: anticipative | truncated")->capture_default_str();
   app.add_option("--push", o.push, "CoM velocity push t,vx,vy (s, m/s, m/s)");
+  app.add_option("--urdf", o.urdf, "12-DoF biped URDF (e.g. datasets/biped12.urdf): joints.csv by inverse kinematics");
   app.add_option("--rawlog-every", o.rawlogEvery, "samples per com.rawlog step (default: 20 ms)");
   app.add_option("-o,--output", o.outDir, "output directory")->capture_default_str();
 

@@ -108,6 +108,18 @@ void drawTopView(const FootstepPlan& plan, const GaitResult& r, const maps::Occu
   canvas.save(png);
 }
 
+void writeJointsCsv(const BipedModel& model, const IkResult& ik, const std::filesystem::path& file) {
+  std::vector<std::string> cols{"t", "base_x", "base_y", "base_z", "base_yaw"};
+  for (const auto& n : model.jointNames()) cols.push_back(n);
+  CsvWriter w(file, cols);
+  for (const auto& s : ik.samples) {
+    std::vector<double> row{s.t, s.base.x(), s.base.y(), s.base.z(), s.baseYaw};
+    for (int j = 0; j < s.q.size(); ++j) row.push_back(s.q(j));
+    w.row(row);
+  }
+  w.commit();
+}
+
 void drawTimePlot(const GaitResult& r, const std::filesystem::path& png) {
   const int W = 1200, Hp = 320, pad = 60;
   cv::Mat img(2 * Hp + 40, W, CV_8UC3, cv::Scalar(255, 255, 255));
