@@ -51,6 +51,8 @@ std::optional<maps::OccupancyGrid> mapFor(const Options& o, RunLog& log) {
   return maps::loadMap(file);
 }
 
+int walk(Options& o, RunLog& log);
+
 int runGaitApp(int argc, char** argv, Options& o) {
   const int sources = !o.goal.empty() + !o.path.empty() + !o.footsteps.empty();
   if (sources != 1) throw BadInput("give exactly one of --goal x,y,yaw, --path plan.json, --footsteps F.csv");
@@ -62,6 +64,21 @@ int runGaitApp(int argc, char** argv, Options& o) {
     o.run.push = Push{v[0], v[1], v[2]};
   }
   RunLog log("amr-gait", argc, argv, o.outDir);
+  try {
+    return walk(o, log);
+  } catch (const BadInput& e) {
+    log.fail(e.what(), kExitBadInput);
+    throw;
+  } catch (const NoSolution& e) {
+    log.fail(e.what(), kExitNoSolution);
+    throw;
+  } catch (const std::exception& e) {
+    log.fail(e.what(), kExitInternal);
+    throw;
+  }
+}
+
+int walk(Options& o, RunLog& log) {
   const GaitParams& g = o.gait;
   log.config() = {{"method", o.run.method},         {"dt", o.run.dt},
                   {"horizon", o.run.horizon},       {"com_height", g.comHeight},

@@ -77,3 +77,22 @@ TEST(GaitApp, BadInputExitsTwoWithAMessage) {
   expectBadInput("--footsteps " + (dir / "long.csv").string() + out, "exceeds --max-step-length");
   expectBadInput("--goal 2,0,0 --method foo" + out, "--method");
 }
+
+TEST(GaitApp, IniConfigAndDivergenceExitThree) {
+  const fs::path dir = amr::test::tempDir("gait_app_ini");
+  std::ofstream(dir / "c.ini") << "goal = \"1,0,0\"\nmethod = ismpc\ndt = 0.01\nhorizon = 1.0\ncom-height = 0.78\n";
+  const auto r = runApp("amr-gait", "--config " + (dir / "c.ini").string() + " -o " + (dir / "ok").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto run = nlohmann::json::parse(amr::test::slurp(dir / "ok" / "run.json"));
+  EXPECT_EQ(run["config"]["method"], "ismpc");
+  EXPECT_DOUBLE_EQ(run["config"]["dt"].get<double>(), 0.01);
+  EXPECT_DOUBLE_EQ(run["config"]["com_height"].get<double>(), 0.78);
+  EXPECT_GE(run["metrics"]["min_zmp_margin_m"].get<double>(), 0.0);
+  // Plain MPC (no stability constraint): the CoM diverges -> exit 3, run.json incomplete, no other output.
+  const auto d = runApp("amr-gait", "--config " + (dir / "c.ini").string() + " --no-stability -o " + (dir / "div").string());
+  EXPECT_EQ(d.code, 3) << d.output;
+  const auto drun = nlohmann::json::parse(amr::test::slurp(dir / "div" / "run.json"));
+  EXPECT_FALSE(drun["complete"].get<bool>());
+  EXPECT_TRUE(drun["metrics"]["diverged"].get<bool>());
+  EXPECT_FALSE(fs::exists(dir / "div" / "steps.csv"));
+}

@@ -82,9 +82,9 @@ void drawTopView(const FootstepPlan& plan, const GaitResult& r, const maps::Occu
       x1 = std::max(x1, s.c.x());
       y1 = std::max(y1, s.c.y());
     }
-    const double res = 0.005, pad = 0.3;
-    blank = maps::OccupancyGrid(int(std::ceil((x1 - x0 + 2 * pad) / res)), int(std::ceil((y1 - y0 + 2 * pad) / res)),
-                                res, Pose2{x0 - pad, y0 - pad, 0}, 0);
+    const double res = 0.005, pad = 0.3, legend = std::max(0.6, 0.25 * (x1 - x0));  // room for the legend on top
+    blank = maps::OccupancyGrid(int(std::ceil((x1 - x0 + 2 * pad) / res)),
+                                int(std::ceil((y1 - y0 + 2 * pad + legend) / res)), res, Pose2{x0 - pad, y0 - pad, 0}, 0);
     map = &blank;
   }
   maps::MapCanvas canvas(*map);
