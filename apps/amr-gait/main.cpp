@@ -155,6 +155,12 @@ int walk(Options& o, RunLog& log) {
 
 }  // namespace
 
+// An option that shows its default in --help.
+template <typename T>
+void opt(CLI::App& app, const std::string& name, T& value, const std::string& help) {
+  app.add_option(name, value, help)->capture_default_str();
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"amr-gait: humanoid gait generation: footsteps -> ZMP reference -> CoM by the linear inverted "
                "pendulum (Kajita preview control or IS-MPC) -> swing feet; 'gains' prints preview gains",
@@ -165,46 +171,46 @@ int main(int argc, char** argv) {
   GaitOptions& r = o.run;
   r.dt = 0;
   app.add_option("--goal", o.goal, "walk to the goal pose x,y,yaw (m, m, rad)");
-  app.add_option("--start", o.start, "start pose x,y,yaw for --goal")->capture_default_str();
+  opt(app, "--start", o.start, "start pose x,y,yaw for --goal");
   app.add_option("--path", o.path, "walk along the path of amr-plan's plan.json");
   app.add_option("--footsteps", o.footsteps, "footstep file: CSV with t_start,foot,x,y,yaw (first rows t_start 0: stance)");
   app.add_option("--map", o.map, "map under the top view (default: the map of the plan's run.json)");
-  app.add_option("--method", r.method, "preview | ismpc")->capture_default_str();
+  opt(app, "--method", r.method, "preview | ismpc");
   app.add_option("--dt", r.dt, "control sampling time (s); default 0.005 preview, 0.01 ismpc");
-  app.add_option("--horizon", r.horizon, "preview length / MPC horizon (s)")->capture_default_str();
-  app.add_option("--com-height", g.comHeight, "CoM height h (m)")->capture_default_str();
-  app.add_option("--step-length", g.stepLength, "nominal step length L (m)")->capture_default_str();
-  app.add_option("--step-width", g.stepWidth, "lateral distance of the foot centres (m)")->capture_default_str();
-  app.add_option("--ss-time", g.ssTime, "single-support time (s)")->capture_default_str();
-  app.add_option("--ds-time", g.dsTime, "double-support time (s)")->capture_default_str();
-  app.add_option("--init-time", g.initTime, "initial double support (s)")->capture_default_str();
-  app.add_option("--end-time", g.endTime, "final double support (s)")->capture_default_str();
-  app.add_option("--foot-length", g.footLength, "sole length (m)")->capture_default_str();
-  app.add_option("--foot-width", g.footWidth, "sole width (m)")->capture_default_str();
-  app.add_option("--step-height", g.stepHeight, "swing-foot apex (m)")->capture_default_str();
-  app.add_option("--max-step-length", g.maxStepLength, "step limit along the stance foot (m)")->capture_default_str();
-  app.add_option("--max-step-width", g.maxStepWidth, "step limit across the stance foot (m)")->capture_default_str();
-  app.add_option("--max-rotation", g.maxRotation, "rotation limit per step (rad)")->capture_default_str();
-  app.add_option("--lookahead", g.lookahead, "path heading look-ahead (m)")->capture_default_str();
-  app.add_option("--qe", r.qe, "preview: weight of the ZMP error")->capture_default_str();
-  app.add_option("--r", r.r, "preview: weight of the jerk")->capture_default_str();
-  app.add_option("--beta", r.beta, "IS-MPC: weight of the ZMP's distance to the box centre")->capture_default_str();
-  app.add_option("--zmp-margin", r.zmpMargin, "IS-MPC: ZMP box = sole shrunk by this (m)")->capture_default_str();
+  opt(app, "--horizon", r.horizon, "preview length / MPC horizon (s)");
+  opt(app, "--com-height", g.comHeight, "CoM height h (m)");
+  opt(app, "--step-length", g.stepLength, "nominal step length L (m)");
+  opt(app, "--step-width", g.stepWidth, "lateral distance of the foot centres (m)");
+  opt(app, "--ss-time", g.ssTime, "single-support time (s)");
+  opt(app, "--ds-time", g.dsTime, "double-support time (s)");
+  opt(app, "--init-time", g.initTime, "initial double support (s)");
+  opt(app, "--end-time", g.endTime, "final double support (s)");
+  opt(app, "--foot-length", g.footLength, "sole length (m)");
+  opt(app, "--foot-width", g.footWidth, "sole width (m)");
+  opt(app, "--step-height", g.stepHeight, "swing-foot apex (m)");
+  opt(app, "--max-step-length", g.maxStepLength, "step limit along the stance foot (m)");
+  opt(app, "--max-step-width", g.maxStepWidth, "step limit across the stance foot (m)");
+  opt(app, "--max-rotation", g.maxRotation, "rotation limit per step (rad)");
+  opt(app, "--lookahead", g.lookahead, "path heading look-ahead (m)");
+  opt(app, "--qe", r.qe, "preview: weight of the ZMP error");
+  opt(app, "--r", r.r, "preview: weight of the jerk");
+  opt(app, "--beta", r.beta, "IS-MPC: weight of the ZMP's distance to the box centre");
+  opt(app, "--zmp-margin", r.zmpMargin, "IS-MPC: ZMP box = sole shrunk by this (m)");
   app.add_flag("--no-stability", o.noStability, "IS-MPC without the stability constraint (plain MPC)");
-  app.add_option("--tail", r.tail, "IS-MPC tail: anticipative | truncated")->capture_default_str();
+  opt(app, "--tail", r.tail, "IS-MPC tail: anticipative | truncated");
   app.add_option("--push", o.push, "CoM velocity push t,vx,vy (s, m/s, m/s)");
   app.add_option("--urdf", o.urdf, "12-DoF biped URDF (e.g. datasets/biped12.urdf): joints.csv by inverse kinematics");
   app.add_option("--rawlog-every", o.rawlogEvery, "samples per com.rawlog step (default: 20 ms)");
-  app.add_option("-o,--output", o.outDir, "output directory")->capture_default_str();
+  opt(app, "-o,--output", o.outDir, "output directory");
 
   CLI::App* gains = app.add_subcommand("gains", "print the preview-control gains as JSON (Gi, Gx[3], Gd[])");
   double gdt = 0.005, gh = 0.814, gqe = 1, gr = 1e-6, gpre = 1.6, gg = 9.81;
-  gains->add_option("--dt", gdt, "sampling time (s)")->capture_default_str();
-  gains->add_option("--com-height", gh, "CoM height (m)")->capture_default_str();
-  gains->add_option("--qe", gqe, "weight of the ZMP error")->capture_default_str();
-  gains->add_option("--r", gr, "weight of the jerk")->capture_default_str();
-  gains->add_option("--preview", gpre, "preview length (s)")->capture_default_str();
-  gains->add_option("--gravity", gg, "g (m/s^2)")->capture_default_str();
+  opt(*gains, "--dt", gdt, "sampling time (s)");
+  opt(*gains, "--com-height", gh, "CoM height (m)");
+  opt(*gains, "--qe", gqe, "weight of the ZMP error");
+  opt(*gains, "--r", gr, "weight of the jerk");
+  opt(*gains, "--preview", gpre, "preview length (s)");
+  opt(*gains, "--gravity", gg, "g (m/s^2)");
   return app::guardedMain(app, argc, argv, [&] {
     if (gains->parsed()) {
       const PreviewGains pg = previewGains(gdt, gh, gg, gqe, gr, gpre);
