@@ -1,10 +1,11 @@
 // IS-MPC solve time per control step (QP build + Goldfarb-Idnani solve) at 100 Hz with a 1.6 s horizon
 // (160 ZMP-velocity inputs per axis, 640 ZMP rows, 2 stability rows) over a 20-step walk; the preview
 // controller's step for comparison. Prints mean / p99 / max per run and the best of `runs` (default 5).
-// Usage: bench_humanoid_ismpc [runs] [horizon_s]
+// Usage: bench_humanoid_ismpc [runs] [horizon_s] [ismpc|preview|both]   (one method for callgrind counts)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "amr/humanoid/footstep_planner.hpp"
 #include "amr/humanoid/gait.hpp"
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
   std::printf("20-step walk, %zu steps, %.1f s; IS-MPC dt 0.01 s, horizon %.2f s\n", plan.stepCount(),
               plan.duration(), horizon);
   std::printf("%-8s %-4s %10s %10s %10s %8s\n", "method", "run", "mean_ms", "p99_ms", "max_ms", "samples");
+  const std::string only = argc > 3 ? argv[3] : "both";
   for (const char* method : {"ismpc", "preview"}) {
+    if (only != "both" && only != method) continue;
     double best[3] = {1e300, 1e300, 1e300};
     for (int r = 0; r < runs; ++r) {
       GaitOptions o;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "amr/io/rawlog_reader.hpp"
 #include "amr_test_util.hpp"
 #include "gait_test_util.hpp"
 
@@ -48,6 +49,15 @@ TEST(GaitApp, WalksAlongAPlannedTurningPath) {
   double minMargin = 1;
   for (double v : cols["zmp_margin"]) minMargin = std::min(minMargin, v);
   EXPECT_GE(minMargin, 0.0);
+  // The CoM rawlog replays the CoM path: its accumulated odometry ends where the CoM ends.
+  const auto steps = amr::io::readRawlog(dir / "gait" / "com.rawlog");
+  ASSERT_GT(steps.size(), 100u);
+  auto feet = amr::test::readCsvColumns((dir / "gait" / "footsteps.csv").string());
+  amr::Pose2 acc{cols["com_x"][0], cols["com_y"][0], feet["yaw"][0]};  // initial heading: the initial stance's
+  for (const auto& st : steps)
+    if (st.odometry) acc = acc.compose(st.odometry->delta);
+  EXPECT_NEAR(acc.x, cols["com_x"].back(), 0.02);
+  EXPECT_NEAR(acc.y, cols["com_y"].back(), 0.02);
   // The footsteps it wrote read back as a footstep file.
   const auto again = runApp("amr-gait", "--footsteps " + (dir / "gait" / "footsteps.csv").string() +
                                             " --dt 0.01 -o " + (dir / "again").string());
