@@ -208,7 +208,6 @@ QpResult GoldfarbIdnaniQp::run(const Eigen::VectorXd& g, const Eigen::MatrixXd& 
   res.iterations = it;
   res.feasible = it < maxIterations;
   res.x = x;
-  res.cost = 0.5 * x.dot(H_ * x) + g.dot(x);
   res.eqMultipliers = Eigen::VectorXd::Zero(me);
   res.inMultipliers = Eigen::VectorXd::Zero(mi);
   for (int j = 0; j < q; ++j) {
@@ -219,6 +218,9 @@ QpResult GoldfarbIdnaniQp::run(const Eigen::VectorXd& g, const Eigen::MatrixXd& 
       res.active.push_back(act[j] - me);
     }
   }
+  // At the optimum x'Hx = -g'x - mu'beq - lambda'bin (stationarity and complementarity): no O(n^2) product.
+  res.cost = 0.5 * (g.dot(x) - res.eqMultipliers.dot(beq) - res.inMultipliers.dot(bin));
+  if (!res.feasible) res.cost = 0.5 * x.dot(H_ * x) + g.dot(x);
   return res;
 }
 
