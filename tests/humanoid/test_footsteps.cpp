@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 
 #include "amr/core/error.hpp"
 #include "amr/humanoid/footstep_planner.hpp"
@@ -123,4 +124,18 @@ TEST(FootstepPlan, PlanJsonNeedsTwoPoints) {
   EXPECT_THROW(readPlanJson(dir / "one.json"), BadInput);
   std::ofstream(dir / "ok.json") << R"({"found": true, "waypoints": [[1, 2], [3, 2], [3, 4]]})";
   EXPECT_EQ(readPlanJson(dir / "ok.json").size(), 3u);
+}
+
+TEST(FootstepPlan, AnyGoalGivesAValidPlan) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> xy(-3, 3), yaw(-kPi, kPi);
+  for (int i = 0; i < 60; ++i) {
+    const Pose2 goal{xy(rng), xy(rng), yaw(rng)};
+    FootstepPlan plan;
+    ASSERT_NO_THROW(plan = planToGoal({0, 0, 0}, goal, GaitParams{})) << goal.x << "," << goal.y << "," << goal.yaw;
+    const Pose2 end = plan.body(plan.duration());
+    EXPECT_NEAR(end.x, goal.x, 1e-6);
+    EXPECT_NEAR(end.y, goal.y, 1e-6);
+    EXPECT_NEAR(wrapAngle(end.yaw - goal.yaw), 0, 1e-6);
+  }
 }

@@ -124,7 +124,14 @@ FootstepPlan planToGoal(const Pose2& start, const Pose2& goal, const GaitParams&
     }
   }
   const double gy = goal.yaw;
-  return planThroughPoses(bodyPosesAlong(path, start.yaw, &gy, p), p, "--goal");
+  try {
+    return planThroughPoses(bodyPosesAlong(path, start.yaw, &gy, p), p, "--goal");
+  } catch (const BadInput&) {
+    if (path.size() <= 2) throw;
+    // The curve turns tighter than the feet allow (e.g. a goal beside the start): turn in place toward the
+    // goal, walk straight, turn in place to the goal heading.
+    return planThroughPoses(bodyPosesAlong({p0, p1}, start.yaw, &gy, p), p, "--goal");
+  }
 }
 
 std::vector<Eigen::Vector2d> readPlanJson(const std::filesystem::path& file) {

@@ -20,7 +20,8 @@ std::vector<Pose2> bodyPosesAlong(const std::vector<Eigen::Vector2d>& path, doub
 FootstepPlan planThroughPoses(const std::vector<Pose2>& poses, const GaitParams& p, const std::string& source);
 
 /// From `start` to `goal`: a straight line when the goal lies ahead along the start heading, otherwise a
-/// cubic Hermite curve leaving along the start heading and arriving along the goal heading.
+/// cubic Hermite curve leaving along the start heading and arriving along the goal heading; when that curve
+/// turns too tightly for the feet, turn in place, walk straight, turn in place.
 FootstepPlan planToGoal(const Pose2& start, const Pose2& goal, const GaitParams& p);
 
 /// The waypoints of amr-plan's plan.json (docs/formats.md); throws BadInput (file, field) when the plan
