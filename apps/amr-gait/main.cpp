@@ -3,6 +3,7 @@
 // 'gains' prints the preview-control gains as JSON.
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "amr/core/app.hpp"
 #include "amr/core/atomic_file.hpp"
@@ -53,7 +54,7 @@ std::optional<maps::OccupancyGrid> mapFor(const Options& o, RunLog& log) {
 
 int walk(Options& o, RunLog& log);
 
-int runGaitApp(int argc, char** argv, Options& o) {
+int runGaitApp(int argc, char** argv, Options& o, std::optional<RunLog>& logHolder) {
   const int sources = !o.goal.empty() + !o.path.empty() + !o.footsteps.empty();
   if (sources != 1) throw BadInput("give exactly one of --goal x,y,yaw, --path plan.json, --footsteps F.csv");
   if (!(o.gait.comHeight > 0)) throw BadInput("--com-height must be > 0 (got " + formatNumber(o.gait.comHeight) + ")");
@@ -63,19 +64,10 @@ int runGaitApp(int argc, char** argv, Options& o) {
     const auto v = app::parseNumbers(o.push, 3, "--push");
     o.run.push = Push{v[0], v[1], v[2]};
   }
-  RunLog log("amr-gait", argc, argv, o.outDir);
-  try {
-    return walk(o, log);
-  } catch (const BadInput& e) {
-    log.fail(e.what(), kExitBadInput);
-    throw;
-  } catch (const NoSolution& e) {
-    log.fail(e.what(), kExitNoSolution);
-    throw;
-  } catch (const std::exception& e) {
-    log.fail(e.what(), kExitInternal);
-    throw;
-  }
+  // The run log lives in main's frame, so an escaping error still finds it live: guardedMain writes it
+  // failed with the error and the exit code (and the metrics set so far).
+  logHolder.emplace("amr-gait", argc, argv, o.outDir);
+  return walk(o, *logHolder);
 }
 
 int walk(Options& o, RunLog& log) {
@@ -167,6 +159,7 @@ int main(int argc, char** argv) {
                "amr-gait"};
   app::setupApp(app);
   Options o;
+  std::optional<RunLog> logHolder;
   GaitParams& g = o.gait;
   GaitOptions& r = o.run;
   r.dt = 0;
@@ -222,6 +215,6 @@ int main(int argc, char** argv) {
       std::cout << j.dump() << "\n";
       return int(kExitOk);
     }
-    return runGaitApp(argc, argv, o);
+    return runGaitApp(argc, argv, o, logHolder);
   });
 }
