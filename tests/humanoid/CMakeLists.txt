@@ -1,0 +1,7 @@
+amr_add_test(test_humanoid_preview SOURCES test_preview.cpp DEPS amr::humanoid)
+amr_add_test(test_humanoid_footsteps SOURCES test_footsteps.cpp DEPS amr::humanoid)
+amr_add_test(test_humanoid_qp SOURCES test_qp.cpp DEPS amr::humanoid)
+amr_add_test(test_humanoid_ismpc SOURCES test_ismpc.cpp DEPS amr::humanoid)
+amr_add_test(test_humanoid_app SOURCES test_app.cpp DEPS amr::io nlohmann_json::nlohmann_json)
+add_dependencies(test_humanoid_app amr-gait amr-plan)
+amr_add_test(test_humanoid_ik SOURCES test_ik.cpp DEPS amr::humanoid)
