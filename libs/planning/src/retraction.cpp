@@ -137,7 +137,7 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   for (size_t q = 0; q < fp.size(); ++q)
     if (fp[q]) ++start[size_t(bucketOf[q]) + 1];
   for (int k = 0; k < nb; ++k) start[size_t(k) + 1] += start[size_t(k)];
-  std::vector<int32_t> order(size_t(start[size_t(nb)]));
+  std::vector<int32_t> order(static_cast<size_t>(start[size_t(nb)]));  // not size_t(...): clang reads a declaration
   {
     std::vector<int32_t> fill(start.begin(), start.end() - 1);
     for (size_t q = 0; q < fp.size(); ++q)
