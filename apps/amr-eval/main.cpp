@@ -1,8 +1,6 @@
-// amr-eval: trajectory (ATE/RPE) and landmark-map accuracy against ground truth.
+// amr-eval: trajectory (ATE/RPE) and landmark-map accuracy against ground truth; batch experiments and reports.
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <iostream>
 
 #include "amr/core/app.hpp"
@@ -12,7 +10,9 @@
 #include "amr/core/tum.hpp"
 #include "amr/core/csv.hpp"
 #include "amr/core/consistency.hpp"
+#include "amr/eval/experiment.hpp"
 #include "amr/eval/landmark_metrics.hpp"
+#include "amr/eval/report.hpp"
 #include "amr/eval/trajectory_metrics.hpp"
 
 using namespace amr;
@@ -20,46 +20,19 @@ using namespace amr;
 namespace {
 /// Covariances by timestamp from a CSV with a header naming t and the six entries.
 std::map<double, Eigen::Matrix3d> readCovarianceCsv(const std::string& file, const std::string& columns) {
-  std::ifstream in(file);
-  if (!in) throwBadInput(file, "cannot open covariance CSV");
-  auto split = [](const std::string& line) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    return f;
-  };
-  std::string line;
-  if (!std::getline(in, line)) throwBadInput(file, 1, "empty file, expected a header");
-  const auto head = split(line);
-  const auto want = split(columns);
+  const auto table = CsvTable::read(file);
+  const auto want = splitCsvLine(columns);
   if (want.size() != 6) throw BadInput("--cov-columns: need 6 names, got '" + columns + "'");
-  auto col = [&](const std::string& n) {
-    for (size_t i = 0; i < head.size(); ++i)
-      if (head[i] == n) return i;
-    throwBadInput(file, 1, "no column '" + n + "' in the header");
-  };
-  const size_t ct = col("t");
+  const size_t ct = table.requireColumn("t");
   size_t ci[6];
-  for (int k = 0; k < 6; ++k) ci[k] = col(want[size_t(k)]);
+  for (int k = 0; k < 6; ++k) ci[k] = table.requireColumn(want[size_t(k)]);
   std::map<double, Eigen::Matrix3d> out;
-  long n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    const auto f = split(line);
-    if (f.size() != head.size())
-      throwBadInput(file, n, "has " + std::to_string(f.size()) + " fields, the header " + std::to_string(head.size()));
-    double v[7];
-    try {
-      v[0] = std::stod(f[ct]);
-      for (int k = 0; k < 6; ++k) v[k + 1] = std::stod(f[ci[k]]);
-    } catch (...) {
-      throwBadInput(file, n, "not a number");
-    }
+  for (size_t r = 0; r < table.rows(); ++r) {
+    double v[6];
+    for (int k = 0; k < 6; ++k) v[k] = table.number(r, ci[k]);
     Eigen::Matrix3d C;
-    C << v[1], v[2], v[3], v[2], v[4], v[5], v[3], v[5], v[6];
-    out[v[0]] = C;
+    C << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
+    out[table.number(r, ct)] = C;
   }
   return out;
 }
@@ -103,7 +76,72 @@ int main(int argc, char** argv) {
   nees->add_option("--max-dt", to.maxDt, "Timestamp association tolerance (s)")->capture_default_str();
   nees->add_option("-o,--output", outDir, "Output directory (metrics.json, nees.csv, run.json)");
 
+  std::string manifestFile, emitJobs, emitSlurm, title = "amr experiment report";
+  std::vector<std::string> only, runDirs;
+  int jobs = 1;
+  bool dryRun = false, noPlots = false;
+  auto* batch = app.add_subcommand("batch", "Run a manifest of experiments (datasets x methods x parameters x seeds)");
+  batch->add_option("manifest", manifestFile, "Manifest (YAML, see docs/eval.md)")->required();
+  batch->add_option("-o,--output", outDir, "Output directory: runs/ID/ per run, batch.csv")->required();
+  batch->add_option("-j,--jobs", jobs, "Runs in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+  batch->add_option("--only", only, "Run only these run ids");
+  batch->add_option("--emit-jobs", emitJobs, "Write one shell command per run not yet complete (GNU parallel) and stop");
+  batch->add_option("--emit-slurm", emitSlurm, "Write a Slurm job-array script of the same commands and stop");
+  batch->add_flag("--dry-run", dryRun, "Validate, print the runs and their state, run nothing");
+
+  auto* report = app.add_subcommand("report", "Tables and plots over run directories (results.csv, summary.csv, report.md/html)");
+  report->add_option("runs", runDirs, "Run directories or folders holding them (searched recursively)")->required();
+  report->add_option("-o,--output", outDir, "Output directory")->required();
+  report->add_option("--title", title, "Report title")->capture_default_str();
+  report->add_flag("--no-plots", noPlots, "Tables only");
+
   return app::guardedMain(app, argc, argv, [&]() {
+    if (batch->parsed()) {
+      const auto m = eval::loadManifest(manifestFile, outDir, argv[0]);
+      if (!emitJobs.empty() || !emitSlurm.empty()) {
+        if (!emitJobs.empty()) eval::writeJobsFile(m, outDir, argv[0], emitJobs);
+        if (!emitSlurm.empty()) eval::writeSlurmScript(m, outDir, argv[0], emitSlurm);
+        size_t todo = 0;
+        for (const auto& r : m.runs) todo += !eval::runIsComplete(r);
+        std::printf("%zu runs in the manifest, %zu not complete written to %s\n", m.runs.size(), todo,
+                    (emitJobs.empty() ? emitSlurm : emitJobs).c_str());
+        return 0;
+      }
+      if (dryRun) {
+        for (const auto& r : m.runs) {
+          std::printf("%s\t%s\t", r.id.c_str(), eval::runIsComplete(r) ? "complete" : "to run");
+          for (const auto& a : r.argv) std::printf("%s ", eval::shellQuote(a).c_str());
+          std::printf("\n");
+        }
+        return 0;
+      }
+      eval::BatchOptions bo;
+      bo.jobs = jobs;
+      bo.only = only;
+      const auto res = eval::runBatch(m, outDir, bo);
+      std::printf("%s: %zu runs: %zu ran, %zu already complete, %zu failed%s in %.1f s -> %s\n", m.name.c_str(),
+                  res.total, res.ran, res.skipped, res.failed, res.interrupted ? " (interrupted)" : "", res.seconds,
+                  (std::filesystem::path(outDir) / "batch.csv").c_str());
+      if (res.interrupted) return 130;
+      return 0;  // failed runs are recorded in batch.csv and their run.json, not fatal
+    }
+    if (report->parsed()) {
+      std::vector<std::filesystem::path> roots(runDirs.begin(), runDirs.end());
+      const auto runs = eval::collectRuns(roots);
+      RunLog run("amr-eval", argc, argv, outDir);
+      eval::ReportOptions ro;
+      ro.title = title;
+      ro.plots = !noPlots;
+      eval::writeReport(runs, outDir, ro);
+      size_t complete = 0;
+      for (const auto& r : runs) complete += r.complete;
+      for (const char* f : {"results.csv", "summary.csv", "report.md", "report.html"}) run.addOutput(f);
+      run.config() = {{"mode", "report"}, {"title", title}, {"plots", !noPlots}};
+      run.metrics() = {{"runs", runs.size()}, {"complete", complete}};
+      run.finish(0);
+      std::printf("%zu runs (%zu complete) -> %s/report.html\n", runs.size(), complete, outDir.c_str());
+      return 0;
+    }
     if (outDir.empty()) outDir = "eval_out";
     RunLog run("amr-eval", argc, argv, outDir);
     run.addInput(est);
