@@ -1,4 +1,5 @@
 // amr-eval: trajectory (ATE/RPE) and landmark-map accuracy against ground truth; batch experiments and reports.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <iostream>
@@ -97,7 +98,17 @@ int main(int argc, char** argv) {
 
   return app::guardedMain(app, argc, argv, [&]() {
     if (batch->parsed()) {
-      const auto m = eval::loadManifest(manifestFile, outDir, argv[0]);
+      auto m = eval::loadManifest(manifestFile, outDir, argv[0]);
+      if (!only.empty() && (!emitJobs.empty() || !emitSlurm.empty() || dryRun)) {
+        for (const auto& id : only)
+          if (std::none_of(m.runs.begin(), m.runs.end(), [&](const eval::RunSpec& r) { return r.id == id; }))
+            throwBadInput(manifestFile, "--only: no run with id '" + id + "'");
+        m.runs.erase(std::remove_if(m.runs.begin(), m.runs.end(),
+                                    [&](const eval::RunSpec& r) {
+                                      return std::find(only.begin(), only.end(), r.id) == only.end();
+                                    }),
+                     m.runs.end());
+      }
       if (!emitJobs.empty() || !emitSlurm.empty()) {
         if (!emitJobs.empty()) eval::writeJobsFile(m, outDir, argv[0], emitJobs);
         if (!emitSlurm.empty()) eval::writeSlurmScript(m, outDir, argv[0], emitSlurm);
