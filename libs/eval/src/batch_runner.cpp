@@ -89,6 +89,8 @@ struct Outcome {
 Outcome runOne(const RunSpec& r, std::atomic<pid_t>& slot) {
   Outcome o;
   if (runIsComplete(r)) {
+    // Same command, done: only the grouping metadata may have changed (e.g. a parameter moved to samples:).
+    if (readJson(r.dir / "job.json") != r.job()) writeFileAtomically(r.dir / "job.json", r.job().dump(2) + "\n");
     o.status = "skipped";
     return o;
   }

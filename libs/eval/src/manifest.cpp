@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 nlohmann::json RunSpec::job() const {
   nlohmann::json j = {{"id", id}, {"dataset", dataset}, {"method", method}, {"app", app},
-                      {"params", params}, {"command", argv}};
+                      {"params", params}, {"sample_params", sampleParams}, {"command", argv}};
   j["seed"] = seed ? nlohmann::json(*seed) : nlohmann::json(nullptr);
   return j;
 }
@@ -251,16 +251,20 @@ Manifest loadManifest(const fs::path& file, const fs::path& outDir, const fs::pa
       usesOut |= w.find("{out}") != std::string::npos;
     }
     // Parameter grid: key -> values; keys starting with '-' are appended as options.
+    // `samples` are expanded the same way but are repetitions (like seeds), not variants, in reports.
     std::vector<std::pair<std::string, std::vector<std::string>>> grid;
-    for (const auto& kv : me["params"]) {
-      std::vector<std::string> vals;
-      if (kv.second.IsSequence())
-        for (const auto& v : kv.second) vals.push_back(scalarText(v));
-      else
-        vals.push_back(scalarText(kv.second));
-      if (vals.empty()) throwBadInput(F, line, "method '" + name + "': parameter " + kv.first.Scalar() + " has no values");
-      grid.emplace_back(kv.first.Scalar(), vals);
-    }
+    std::set<std::string> sampleKeys;
+    for (const char* section : {"params", "samples"})
+      for (const auto& kv : me[section]) {
+        std::vector<std::string> vals;
+        if (kv.second.IsSequence())
+          for (const auto& v : kv.second) vals.push_back(scalarText(v));
+        else
+          vals.push_back(scalarText(kv.second));
+        if (vals.empty()) throwBadInput(F, line, "method '" + name + "': parameter " + kv.first.Scalar() + " has no values");
+        grid.emplace_back(kv.first.Scalar(), vals);
+        if (std::string(section) == "samples") sampleKeys.insert(kv.first.Scalar());
+      }
     std::set<std::string> onlyDatasets;
     for (const auto& d : wordsOf(me["datasets"], "method '" + name + "': datasets", F)) {
       bool found = false;
@@ -287,13 +291,14 @@ Manifest loadManifest(const fs::path& file, const fs::path& outDir, const fs::pa
           RunSpec r;
           r.dataset = ds.name;
           r.method = name;
-          r.app = fs::path(app).filename().string();
+          r.app = me["tool"] ? scalarText(me["tool"]) : fs::path(app).filename().string();
           r.seed = seed;
-          r.writesRunLog = r.app.rfind("amr-", 0) == 0;
+          r.writesRunLog = fs::path(app).filename().string().rfind("amr-", 0) == 0;
           std::string id = sanitize(ds.name) + "." + sanitize(name);
           auto vars = ds.values;
           vars["dataset"] = ds.name;
           vars["root"] = root.string();
+          vars["bin"] = binDirs.back().string();  // where amr-eval is
           if (seed) vars["seed"] = std::to_string(*seed);
           std::vector<std::string> extra;
           size_t k = c;
@@ -302,6 +307,7 @@ Manifest loadManifest(const fs::path& file, const fs::path& outDir, const fs::pa
             k /= vals.size();
             const std::string bare = key.substr(key.find_first_not_of('-'));
             r.params[bare] = v;
+            if (sampleKeys.count(key)) r.sampleParams.push_back(bare);
             vars[bare] = v;
             id += "." + sanitize(bare) + "=" + sanitize(v);
             if (key[0] == '-' && v != "false") {

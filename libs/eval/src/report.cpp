@@ -68,6 +68,8 @@ RunRecord loadRun(const fs::path& dir) {
     r.dataset = job.value("dataset", std::string());
     if (job.contains("params") && job["params"].is_object()) r.params = job["params"];
     if (job.contains("seed") && !job["seed"].is_null()) r.seed = job["seed"].dump();
+    if (job.contains("sample_params"))
+      for (const auto& k : job["sample_params"]) r.sampleParams.push_back(k.get<std::string>());
   } else {
     // A run made by hand: the method is the app (and its config's "method"/"mode"), the dataset its first input.
     r.method = r.app;
@@ -78,7 +80,8 @@ RunRecord loadRun(const fs::path& dir) {
       r.dataset = fs::path(rj["inputs"][0].value("path", std::string())).stem().string();
   }
   r.variant = r.method;
-  for (const auto& [k, v] : r.params.items()) r.variant += " " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+  for (const auto& [k, v] : r.params.items())
+    if (std::find(r.sampleParams.begin(), r.sampleParams.end(), k) == r.sampleParams.end()) r.variant += " " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
   return r;
 }
 
@@ -288,8 +291,9 @@ std::vector<Figure> figuresFor(const std::vector<RunRecord>& runs) {
       if (auto t = boxOf(pr, "time_ms", "Planning time per method")) figs.push_back(*t);
     }
   }
-  // Per-step time (filters) and ZMP margins (gaits), when present.
+  // Per-step time (filters), build time (skeletons, roadmaps) and ZMP margins (gaits), when present.
   if (auto f = boxOf(runs, "step_ms_mean", "Mean time per step")) figs.push_back(*f);
+  if (auto f = boxOf(runs, "build_ms", "Build time per method")) figs.push_back(*f);
   for (const auto& n : names)
     if (n.find("zmp") != std::string::npos)
       if (auto f = boxOf(runs, n, "ZMP margin per method (" + n + ")")) figs.push_back(*f);
@@ -303,7 +307,7 @@ std::vector<Figure> figuresFor(const std::vector<RunRecord>& runs) {
 
 /// Headline metrics of one app for the tables: the ones a reader compares first, at most 6.
 std::vector<std::string> headlineMetrics(const std::vector<const RunRecord*>& runs) {
-  static const std::regex key("(ate|rmse|err|_ms|time|length|found|success|zmp|nees|margin|solved|speed)");
+  static const std::regex key("(^|_)(ate|rmse|err|error|ms|time|length|found|success|zmp|nees|margin|solved|speed)(_|$)");
   std::vector<std::string> all, keyed;
   for (const auto* r : runs)
     for (const auto& [k, v] : r->metrics)

@@ -16,6 +16,7 @@ struct RunSpec {
   std::string dataset, method, app;
   std::vector<std::string> argv;  ///< argv[0] is the resolved executable
   nlohmann::json params = nlohmann::json::object();  ///< parameter name (without dashes) -> value
+  std::vector<std::string> sampleParams;  ///< parameters that are repetitions (manifest `samples:`), not variants
   std::optional<long> seed;
   std::filesystem::path dir;  ///< run directory
   bool writesRunLog = true;   ///< amr-* apps write run.json themselves; for other tools the batch does

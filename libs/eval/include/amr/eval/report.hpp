@@ -14,6 +14,7 @@ struct RunRecord {
   std::filesystem::path dir;
   std::string app, method, dataset, seed;  ///< method/dataset from job.json (batch), else derived
   nlohmann::json params = nlohmann::json::object();
+  std::vector<std::string> sampleParams;  ///< parameters that are repetitions, not part of the variant
   std::string variant;  ///< method and its parameter values ("plan method=astar"): what tables and plots compare
   bool complete = false;
   int exitStatus = 0;
