@@ -2,7 +2,7 @@
 #   amr-localize vs MRPT pf-localization (same simulated office log with ground truth),
 #   amr-plan (4 planners) vs MRPT PlannerSimple2D (the bundled maps' queries, 0.2 m robot),
 #   amr's raster GVD vs OpenCV thinning (Zhang-Suen, Guo-Hall) vs scikit-image medial_axis,
-#   plus simulator seeds. 49 runs over amr-localize, amr-plan, amr-simulate and 4 peer tools.
+#   plus simulator seeds. 74 runs over amr-localize, amr-plan, amr-simulate and 4 peer tools.
 # Run from the repository root after building (amr-eval, amr-localize, amr-plan, amr-simulate, amr-map,
 # peer-mrpt-planner, peer-skeleton):
 #   build/bin/amr-eval batch bench/manifests/compare.yaml -o out/compare -j 2
@@ -50,18 +50,22 @@ methods:
     app: amr-simulate
     datasets: [office]
     args: laser --map {map} --steps 300 --seed {seed} -o {out}/sim.rawlog --log-dir {out}
-  # Planning: one query per bundled map.
+  # Planning: one query per bundled map, for a 0.2 m robot and a 0.35 m one (too wide for the 0.6 m gap of
+  # narrow_passage and the 0.7 m corridors of maze: no path, exit 3, counted in the success rate).
   - name: amr-plan
     app: amr-plan
     datasets: [office, polygons, narrow_passage, u_trap, maze]
-    args: --map {map} --start {start} --goal {goal} --robot-radius 0.2
+    args: --map {map} --start {start} --goal {goal}
     params:
       --method: [astar, retraction, trapezoid, quadtree]
+      --robot-radius: [0.2, 0.35]
   - name: mrpt-PlannerSimple2D
     app: peer-mrpt-planner
     tool: mrpt-PlannerSimple2D
     datasets: [office, polygons, narrow_passage, u_trap, maze]
-    args: ["{map}", "{start}", "{goal}", "0.2", "{out}"]
+    args: ["{map}", "{start}", "{goal}", "{robot-radius}", "{out}"]
+    params:
+      robot-radius: [0.2, 0.35]
   # Skeletons of the free space: best of {repeat} builds each.
   - name: skeleton
     app: peer-skeleton

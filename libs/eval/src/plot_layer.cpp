@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -37,10 +39,16 @@ std::vector<fs::path> renderFigures(const std::vector<Figure>& figures, const fs
   ensureDirectory(dir);
   nlohmann::json spec = nlohmann::json::array();
   for (const auto& f : figures) {
-    nlohmann::json s = {{"kind", f.kind == Figure::Kind::Box ? "box" : f.kind == Figure::Kind::Line ? "line" : "bar"},
-                        {"file", f.file}, {"title", f.title}, {"xlabel", f.xlabel}, {"ylabel", f.ylabel}};
+    static const char* kinds[] = {"box", "line", "bar", "grouped_bar"};
+    nlohmann::json s = {{"kind", kinds[int(f.kind)]}, {"file", f.file},         {"title", f.title},
+                        {"xlabel", f.xlabel},        {"ylabel", f.ylabel},     {"categories", f.categories},
+                        {"log", f.logScale}};
     s["series"] = nlohmann::json::array();
-    for (const auto& se : f.series) s["series"].push_back({{"label", se.label}, {"x", se.x}, {"y", se.y}});
+    for (const auto& se : f.series) {
+      nlohmann::json y = nlohmann::json::array();
+      for (double v : se.y) y.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+      s["series"].push_back({{"label", se.label}, {"x", se.x}, {"y", y}});
+    }
     spec.push_back(s);
     files.push_back(dir / f.file);
   }
@@ -60,6 +68,9 @@ std::vector<fs::path> renderFigures(const std::vector<Figure>& figures, const fs
   }
   std::error_code ec;
   fs::remove(log, ec);
+  for (const auto& e : fs::directory_iterator(dir))  // pictures of an earlier report that this one has not
+    if (e.path().extension() == ".png" && std::find(files.begin(), files.end(), e.path()) == files.end())
+      fs::remove(e.path(), ec);
   return files;
 }
 

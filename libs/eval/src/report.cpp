@@ -198,25 +198,57 @@ bool runSucceeded(const RunRecord& r) {
   return !f || !f->is_number() || f->get<double>() != 0;
 }
 
-/// Box plot of one metric per method (and dataset, when several) over the complete runs that have it.
+/// Values of one metric per variant and dataset, as a box plot over the runs of each variant (and dataset, when
+/// several) — or, when every variant has a single run per dataset, as bars grouped by dataset (log scale when
+/// the values span more than 100×).
 std::optional<Figure> boxOf(const std::vector<RunRecord>& runs, const std::string& metric, const std::string& title) {
   std::vector<const RunRecord*> with;
   for (const auto& r : runs)
     if (const auto* m = r.metric(metric); r.complete && m && m->is_number()) with.push_back(&r);
   if (with.empty()) return std::nullopt;
   const auto groups = groupsOf(with);
-  std::set<std::string> ds;
-  for (const auto& g : groups) ds.insert(g.second);
+  std::vector<std::string> datasets, variants;
+  for (const auto& g : groups) {
+    if (std::find(datasets.begin(), datasets.end(), g.second) == datasets.end()) datasets.push_back(g.second);
+    if (std::find(variants.begin(), variants.end(), g.first) == variants.end()) variants.push_back(g.first);
+  }
   Figure f;
-  f.kind = Figure::Kind::Box;
   f.file = "box_" + metric + ".png";
   f.title = title;
   f.ylabel = metric;
+  std::vector<Figure::Series> perGroup;
+  size_t most = 0;
+  double lo = 1e300, hi = 0;
   for (const auto& g : groups) {
     Figure::Series s;
-    s.label = groupLabel(g, ds.size() > 1);
+    s.label = groupLabel(g, datasets.size() > 1);
     for (const auto* r : with)
-      if (Group{r->variant, r->dataset} == g) s.y.push_back(r->metric(metric)->get<double>());
+      if (Group{r->variant, r->dataset} == g) {
+        const double v = r->metric(metric)->get<double>();
+        s.y.push_back(v);
+        if (v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+    most = std::max(most, s.y.size());
+    perGroup.push_back(std::move(s));
+  }
+  if (most > 1 || datasets.size() == 1) {
+    f.kind = Figure::Kind::Box;
+    f.series = std::move(perGroup);
+    return f;
+  }
+  f.kind = Figure::Kind::GroupedBar;
+  f.file = "bars_" + metric + ".png";
+  f.categories = datasets;
+  f.logScale = hi > 100 * lo;
+  for (const auto& v : variants) {
+    Figure::Series s;
+    s.label = v;
+    for (const auto& d : datasets) {
+      double y = std::numeric_limits<double>::quiet_NaN();
+      for (const auto* r : with)
+        if (r->variant == v && r->dataset == d) y = r->metric(metric)->get<double>();
+      s.y.push_back(y);
+    }
     f.series.push_back(std::move(s));
   }
   return f;
@@ -272,18 +304,33 @@ std::vector<Figure> figuresFor(const std::vector<RunRecord>& runs) {
       if (r.metric("found") || r.exitStatus == 3 || r.app.find("plan") != std::string::npos) planners.push_back(&r);
     if (!planners.empty()) {
       Figure f;
-      f.kind = Figure::Kind::Bar;
       f.file = "planner_success.png";
       f.title = "Planner success rate";
       f.ylabel = "share of runs with a path";
       const auto groups = groupsOf(planners);
-      std::set<std::string> ds;
-      for (const auto& g : groups) ds.insert(g.second);
+      std::vector<std::string> datasets, variants;
       for (const auto& g : groups) {
+        if (std::find(datasets.begin(), datasets.end(), g.second) == datasets.end()) datasets.push_back(g.second);
+        if (std::find(variants.begin(), variants.end(), g.first) == variants.end()) variants.push_back(g.first);
+      }
+      auto rate = [&](const Group& g) {
         size_t n = 0, ok = 0;
         for (const auto* r : planners)
           if (Group{r->variant, r->dataset} == g) ++n, ok += runSucceeded(*r);
-        f.series.push_back({groupLabel(g, ds.size() > 1), {}, {double(ok) / double(n)}});
+        return n ? double(ok) / double(n) : std::numeric_limits<double>::quiet_NaN();
+      };
+      if (datasets.size() > 1) {  // bars grouped by dataset, one colour per variant
+        f.kind = Figure::Kind::GroupedBar;
+        f.categories = datasets;
+        for (const auto& v : variants) {
+          Figure::Series s;
+          s.label = v;
+          for (const auto& d : datasets) s.y.push_back(rate({v, d}));
+          f.series.push_back(std::move(s));
+        }
+      } else {
+        f.kind = Figure::Kind::Bar;
+        for (const auto& g : groups) f.series.push_back({g.first, {}, {rate(g)}});
       }
       figs.push_back(std::move(f));
       std::vector<RunRecord> pr;

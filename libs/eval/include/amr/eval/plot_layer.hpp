@@ -1,6 +1,6 @@
 #pragma once
 // The one plotting layer of reports: a figure is described as data (box, line or bar plot) and rendered
-// to PNG by matplotlib (python3-matplotlib, Agg backend) through libs/eval/python/amr_plots.py.
+// (or bars grouped by dataset) to PNG by matplotlib (python3-matplotlib, Agg backend) through libs/eval/python/amr_plots.py.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -8,14 +8,16 @@
 namespace amr::eval {
 
 struct Figure {
-  enum class Kind { Box, Line, Bar } kind = Kind::Box;
+  enum class Kind { Box, Line, Bar, GroupedBar } kind = Kind::Box;
   std::string file;  ///< PNG file name (in the plot folder)
   std::string title, xlabel, ylabel;
   struct Series {
     std::string label;
-    std::vector<double> x, y;  ///< Box: y = samples; Line: x, y; Bar: y[0] = height
+    std::vector<double> x, y;  ///< Box: y = samples; Line: x, y; Bar: y[0]; GroupedBar: y per category (NaN: none)
   };
   std::vector<Series> series;
+  std::vector<std::string> categories;  ///< GroupedBar: the x tick labels (e.g. datasets)
+  bool logScale = false;
 };
 
 /// The plotting script: $AMR_PLOT_SCRIPT, else <exe dir>/../share/amr/amr_plots.py, else the source tree's.
