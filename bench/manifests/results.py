@@ -50,12 +50,14 @@ for m in ("office", "polygons", "narrow_passage", "u_trap", "maze"):
     Lm, tm = mean("mrpt-PlannerSimple2D robot-radius=0.2", m, "length"), mean("mrpt-PlannerSimple2D robot-radius=0.2", m, "time_ms")
     lines.append("| %s | %.2f | %.3f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |" % (
         m, L, Lm / L, t, tm, tm / t, amr("retraction", "time_ms"), amr("trapezoid", "time_ms"), amr("quadtree", "time_ms")))
-lines += ["", "With a 0.35 m robot (success = a path found; the queries of narrow_passage and maze have none):", "",
+status = {b["id"]: int(b["exit_status"]) for b in batch}
+lines += ["", "With a 0.35 m robot (exit status of each run: 0 path found, 3 no path, 1 internal error):", "",
           "| map | " + " | ".join(["astar", "retraction", "trapezoid", "quadtree", "MRPT"]) + " |", "|---|---|---|---|---|---|"]
 for m in ("office", "polygons", "narrow_passage", "u_trap", "maze"):
-    cells = [mean("amr-plan method=%s robot-radius=0.35" % x, m, "success") for x in ("astar", "retraction", "trapezoid", "quadtree")]
-    cells.append(mean("mrpt-PlannerSimple2D robot-radius=0.35", m, "success"))
-    lines.append("| %s | " % m + " | ".join("found" if c == 1 else "none" if c == 0 else "?" for c in cells) + " |")
+    ids = ["%s.amr-plan.method=%s.robot-radius=0.35" % (m, x) for x in ("astar", "retraction", "trapezoid", "quadtree")]
+    ids.append("%s.mrpt-PlannerSimple2D.robot-radius=0.35" % m)
+    word = {0: "found", 3: "no path (3)", 1: "error (1)"}
+    lines.append("| %s | " % m + " | ".join(word.get(status.get(i, -1), "exit %s" % status.get(i)) for i in ids) + " |")
 lines.append("")
 
 lines += ["## Skeletons: amr raster GVD (graph) vs OpenCV thinning and scikit-image medial_axis", "",
