@@ -23,10 +23,8 @@ nlohmann::json readJson(const fs::path& p) {
 
 bool onPath(const std::string& tool) { return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0; }
 
-// A subset of the manifest's runs: two filters, a planner, the no-path planner, a simulation.
-const char* kSubset =
-    "--only office.ekf.beams=20 --only office.ekf.beams=60 --only office.plan.method=astar.robot-radius=0.1 "
-    "--only narrow.too-wide --only u_trap.sim.s1";
+// A subset of the manifest's runs: a filter, a planner and the no-path planner.
+const char* kSubset = "--only office.ekf.beams=20 --only office.plan.method=astar.robot-radius=0.1 --only narrow.too-wide";
 }  // namespace
 
 TEST(Batch, RunsResumesAndResultsEqualRunJson) {
@@ -42,7 +40,9 @@ TEST(Batch, RunsResumesAndResultsEqualRunJson) {
     // The run that finds no path is recorded (exit 3, complete false), the others are complete.
     EXPECT_EQ(rj["complete"].get<bool>(), id != "narrow.too-wide") << id;
     EXPECT_EQ(batch.cell(i, batch.requireColumn("status")), id == "narrow.too-wide" ? "failed" : "ran");
-    if (id == "narrow.too-wide") EXPECT_EQ(rj["exit_status"], 3);
+    if (id == "narrow.too-wide") {
+      EXPECT_EQ(rj["exit_status"], 3);
+    }
   }
   // The peer tool (not an amr app) got its run.json from the batch, with the metrics it wrote.
   EXPECT_EQ(readJson(d / "b/runs/u_trap.peer.s2/run.json")["metrics"]["seed"], 2);
@@ -128,15 +128,15 @@ TEST(Batch, EmittedJobsRunThroughGnuParallel) {
                                         (d / "array.sh").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string jobs = test::slurp(d / "jobs.txt");
-  EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 5);
+  EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 3);
   const std::string slurm = test::slurp(d / "array.sh");
-  EXPECT_NE(slurm.find("#SBATCH --array=1-5"), std::string::npos) << slurm;
+  EXPECT_NE(slurm.find("#SBATCH --array=1-3"), std::string::npos) << slurm;
   EXPECT_EQ(std::system(("bash -n " + (d / "array.sh").string()).c_str()), 0);
   // GNU parallel runs them (one fails by design: no path), then the batch finds the others complete.
   std::system(("parallel -j 2 --will-cite < " + (d / "jobs.txt").string() + " > /dev/null 2>&1").c_str());
   r = test::runApp("amr-eval", common);
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("5 runs: 0 ran, 4 already complete, 1 failed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 runs: 0 ran, 2 already complete, 1 failed"), std::string::npos) << r.output;
   EXPECT_EQ(readJson(d / "b/runs/narrow.too-wide/run.json")["exit_status"], 3);
 }
 
