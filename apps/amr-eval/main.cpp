@@ -40,7 +40,7 @@ std::map<double, Eigen::Matrix3d> readCovarianceCsv(const std::string& file, con
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Accuracy of trajectories (ATE, RPE) and landmark maps against ground truth"};
+  CLI::App app{"Accuracy of trajectories (ATE, RPE) and landmark maps against ground truth; batch experiments and reports"};
   app.name("amr-eval");
   app::setupApp(app);
   app.require_subcommand(1);
