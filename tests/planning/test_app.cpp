@@ -104,7 +104,11 @@ TEST_F(AppTest, BadInputsExitTwo) {
   expect2("--map " + map + " --start 0.5,0.5 --goal 0.5,0.5", "same point");
   expect2("--map " + map + " --start 1.32,0.5 --goal 0.5,0.5 --robot-radius 0.3", "in collision");
   expect2("--map " + map + " --start a,b --goal 1,1", "--start");
-  expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt", "unknown planner");
+  expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method nosuch", "unknown planner");
+  expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt --seed x12", "--seed");
+  expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt --seed -3", "--seed");
+  expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt --step -1", "--step");
+  expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method astar --roadmap r.json", "--roadmap");
   // An empty map file.
   std::ofstream(dir / "plan_empty.pgm").close();
   expect2("--map " + (dir / "plan_empty.pgm").string() + " --start 0.5,0.5 --goal 1,1", "plan_empty.pgm");
@@ -151,7 +155,7 @@ TEST_F(AppTest, BenchWritesResultsAndOmplLog) {
   std::ifstream csv(out / "results.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header, "id,solved,length,optimal,ratio,time_ms");
+  EXPECT_EQ(header, "id,method,seed,solved,length,optimal,ratio,time_ms,smoothed_length");
   int rows = 0;
   for (std::string l; std::getline(csv, l);) ++rows;
   EXPECT_EQ(rows, 130);
@@ -161,4 +165,60 @@ TEST_F(AppTest, BenchWritesResultsAndOmplLog) {
   EXPECT_NE(ss.str().find("130 runs per planner"), std::string::npos);
   EXPECT_NE(ss.str().find("1 planners\namr_astar\n"), std::string::npos);
   EXPECT_NE(ss.str().find("\n130 runs\n"), std::string::npos);
+}
+
+TEST_F(AppTest, RoadmapIsSavedReusedAndRefusedForAnotherMap) {
+  const std::string office = std::string(AMR_SOURCE_DIR) + "/maps/office.yaml";
+  const std::string maze = std::string(AMR_SOURCE_DIR) + "/maps/maze.yaml";
+  const fs::path rm = dir / "office_roadmap.json";
+  const Result a = run("--map " + office + " --start 1.5,3 --goal 18,10.5 --method prm --roadmap " + rm.string() +
+                       " -o " + (dir / "prm1").string());
+  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_TRUE(fs::exists(rm));
+  const Result b = run("--map " + office + " --start 2,9 --goal 17,2 --method prm --roadmap " + rm.string() + " -o " +
+                       (dir / "prm2").string());
+  ASSERT_EQ(b.code, 0) << b.out;
+  const auto plan = readJson(dir / "prm2" / "plan.json");
+  EXPECT_GT(plan["stats"]["roadmap_loaded_nodes"].get<int>(), 0);
+  EXPECT_EQ(plan["stats"]["learned_nodes"].get<int>(), 0);
+  const Result c = run("--map " + maze + " --start 0.5,0.5 --goal 9.5,9.5 --method prm --roadmap " + rm.string() +
+                       " -o " + (dir / "prm3").string());
+  EXPECT_EQ(c.code, 2) << c.out;
+  EXPECT_NE(c.out.find("another map"), std::string::npos) << c.out;
+}
+
+TEST_F(AppTest, BenchQueriesSeveralMethodsAndSeedsInOneOmplLog) {
+  const std::string office = std::string(AMR_SOURCE_DIR) + "/maps/office.yaml";
+  std::ofstream(dir / "q.csv") << "sx,sy,gx,gy\n1.5,3,18,10.5\n2,9,17,2\n";
+  const fs::path out = dir / "qbench";
+  const Result r = run("bench --queries " + (dir / "q.csv").string() + " --map " + office +
+                       " --method prm,rrt,birrt --seeds 3 --robot-radius 0.2 --smooth -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto s = readJson(out / "summary.json");
+  for (const char* m : {"prm", "rrt", "birrt"}) {
+    EXPECT_EQ(s["methods"][m]["runs"].get<int>(), 6) << m;
+    EXPECT_EQ(s["methods"][m]["solved"].get<int>(), 6) << m;
+    EXPECT_EQ(s["methods"][m]["collision_free"].get<int>(), 6) << m;
+    EXPECT_LE(s["methods"][m]["median_smoothed_length"].get<double>(), s["methods"][m]["median_length"].get<double>());
+  }
+  // Planner Arena's converter reads the log into one database with three planners and 18 runs.
+  if (std::system("command -v ompl_benchmark_statistics > /dev/null 2>&1") != 0 ||
+      std::system("command -v sqlite3 > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ompl_benchmark_statistics (ompl-demos) or sqlite3 not installed";
+  const fs::path db = dir / "bench.db";
+  const Result conv = [&] {
+    const std::string cmd = "ompl_benchmark_statistics " + (out / "benchmark.log").string() + " -d " + db.string() +
+                            " 2>&1 && sqlite3 " + db.string() +
+                            " 'SELECT plannerConfigs.name, COUNT(*), SUM(solved), COUNT(DISTINCT seed) FROM runs JOIN "
+                            "plannerConfigs ON runs.plannerid = plannerConfigs.id GROUP BY plannerConfigs.name ORDER BY "
+                            "plannerConfigs.name;'";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string o;
+    std::array<char, 4096> buf{};
+    while (size_t n = fread(buf.data(), 1, buf.size(), p)) o.append(buf.data(), n);
+    const int st = pclose(p);
+    return Result{WIFEXITED(st) ? WEXITSTATUS(st) : -1, o};
+  }();
+  ASSERT_EQ(conv.code, 0) << conv.out;
+  EXPECT_NE(conv.out.find("amr_birrt|6|6|3\namr_prm|6|6|3\namr_rrt|6|6|3"), std::string::npos) << conv.out;
 }

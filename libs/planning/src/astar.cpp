@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <queue>
 
 #include "amr/planning/astar.hpp"
+#include "amr/planning/graph_search.hpp"
 
 namespace amr::planning {
 
@@ -20,50 +20,29 @@ GridPath astarGrid(const CSpace& cs, int sc, int sr, int gc, int gr, size_t* exp
   GridPath out;
   if (!cs.isFree(sc, sr) || !cs.isFree(gc, gr)) return out;
   const int W = cs.width;
-  const size_t n = cs.freeMask.size();
-  std::vector<double> g(n, INFINITY);
-  std::vector<int32_t> parent(n, -1);
-  std::vector<uint8_t> closed(n, 0);
-  auto h = [&](int c, int r) {
-    const double dx = std::abs(c - gc), dy = std::abs(r - gr);
+  auto h = [&](int v) {
+    const double dx = std::abs(v % W - gc), dy = std::abs(v / W - gr);
     return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
   };
-  using Item = std::pair<double, int32_t>;  // f, cell
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  const size_t s = cs.idx(sc, sr), t = cs.idx(gc, gr);
-  g[s] = 0;
-  open.push({h(sc, sr), int32_t(s)});
   static const int dc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
   static const int dr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
-  size_t nexp = 0;
-  while (!open.empty()) {
-    const auto [f, u] = open.top();
-    open.pop();
-    if (closed[u]) continue;
-    closed[u] = 1;
-    ++nexp;
-    if (size_t(u) == t) break;
+  auto neighbours = [&](int u, auto&& relax) {
     const int uc = u % W, ur = u / W;
     for (int k = 0; k < 8; ++k) {
       const int vc = uc + dc[k], vr = ur + dr[k];
       if (!cs.isFree(vc, vr)) continue;
       if (k >= 4 && (!cs.isFree(uc + dc[k], ur) || !cs.isFree(uc, ur + dr[k]))) continue;
-      const size_t v = cs.idx(vc, vr);
-      if (closed[v]) continue;
-      const double ng = g[u] + (k >= 4 ? kSqrt2 : 1.0);
-      if (ng < g[v]) {
-        g[v] = ng;
-        parent[v] = u;
-        open.push({ng + h(vc, vr), int32_t(v)});
-      }
+      relax(int(cs.idx(vc, vr)), k >= 4 ? kSqrt2 : 1.0, -1);
     }
-  }
-  if (expanded) *expanded = nexp;
-  if (!closed[t]) return out;
+  };
+  const int t = int(cs.idx(gc, gr));
+  const SearchResult r = graphSearch(cs.freeMask.size(), {{int(cs.idx(sc, sr)), 0.0}}, neighbours, h,
+                                     [t](int v) { return v == t; });
+  if (expanded) *expanded = r.expanded;
+  if (!r.found()) return out;
   out.found = true;
-  out.cost = g[t];
-  for (int32_t v = int32_t(t); v != -1; v = parent[v]) out.cells.push_back({v % W, v / W});
-  std::reverse(out.cells.begin(), out.cells.end());
+  out.cost = r.cost[size_t(t)];
+  for (int v : r.pathTo(t)) out.cells.push_back({v % W, v / W});
   return out;
 }
 
@@ -72,7 +51,8 @@ class AStarPlanner : public Planner {
  public:
   std::string name() const override { return "astar"; }
   void setup(const CSpace& cs) override { cs_ = &cs; }
-  Plan solve(const Query& q) override {
+  using Planner::solve;
+  Plan solve(const Query& q, const SolveOptions& /*opt*/) override {
     const auto t0 = std::chrono::steady_clock::now();
     Plan plan;
     const int sc = int(std::floor(q.start.x)), sr = int(std::floor(q.start.y));

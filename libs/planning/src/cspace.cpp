@@ -31,6 +31,9 @@ CSpace buildCSpace(const maps::OccupancyGrid& map, double robotRadius, bool unkn
   const std::vector<uint8_t> seeds = maps::obstacleMask(map, unknownObstacle);
   maps::DistanceField df = maps::euclideanDistanceTransform(seeds, cs.width, cs.height, false);
   cs.clearance = std::move(df.dist);
+  std::vector<uint8_t> blocked(n);
+  for (size_t i = 0; i < n; ++i) blocked[i] = cs.freeMask[i] ? 0 : 1;
+  cs.freeDist = maps::euclideanDistanceTransform(blocked, cs.width, cs.height, false).dist;
   return cs;
 }
 
@@ -54,6 +57,60 @@ bool CSpace::pointFree(const Point& g) const {
 double CSpace::clearanceAt(const Point& g) const {
   const int c = std::clamp(int(std::floor(g.x)), 0, width - 1), r = std::clamp(int(std::floor(g.y)), 0, height - 1);
   return clearance[idx(c, r)];
+}
+
+double CSpace::clearanceSmooth(const Point& g) const {
+  // Cell centres sit at (c + 0.5, r + 0.5); clamp to the outermost centres.
+  const double x = std::clamp(g.x - 0.5, 0.0, double(width - 1)), y = std::clamp(g.y - 0.5, 0.0, double(height - 1));
+  const int c = std::min(int(x), width - 2 < 0 ? 0 : width - 2), r = std::min(int(y), height - 2 < 0 ? 0 : height - 2);
+  const int c1 = std::min(c + 1, width - 1), r1 = std::min(r + 1, height - 1);
+  const double fx = x - c, fy = y - r;
+  const double v00 = clearance[idx(c, r)], v10 = clearance[idx(c1, r)], v01 = clearance[idx(c, r1)],
+               v11 = clearance[idx(c1, r1)];
+  return (1 - fy) * ((1 - fx) * v00 + fx * v10) + fy * ((1 - fx) * v01 + fx * v11);
+}
+
+Point CSpace::clearanceGradient(const Point& g) const {
+  auto diff = [&](int c, int r) {
+    const int cl = std::max(c - 1, 0), cr = std::min(c + 1, width - 1);
+    const int rd = std::max(r - 1, 0), ru = std::min(r + 1, height - 1);
+    return Point{(clearance[idx(cr, r)] - clearance[idx(cl, r)]) / std::max(1, cr - cl),
+                 (clearance[idx(c, ru)] - clearance[idx(c, rd)]) / std::max(1, ru - rd)};
+  };
+  const double x = std::clamp(g.x - 0.5, 0.0, double(width - 1)), y = std::clamp(g.y - 0.5, 0.0, double(height - 1));
+  const int c = std::min(int(x), std::max(width - 2, 0)), r = std::min(int(y), std::max(height - 2, 0));
+  const int c1 = std::min(c + 1, width - 1), r1 = std::min(r + 1, height - 1);
+  const double fx = x - c, fy = y - r;
+  const Point d00 = diff(c, r), d10 = diff(c1, r), d01 = diff(c, r1), d11 = diff(c1, r1);
+  return {(1 - fy) * ((1 - fx) * d00.x + fx * d10.x) + fy * ((1 - fx) * d01.x + fx * d11.x),
+          (1 - fy) * ((1 - fx) * d00.y + fx * d10.y) + fy * ((1 - fx) * d01.y + fx * d11.y)};
+}
+
+bool CSpace::segmentFreeFast(const Point& a, const Point& b) const {
+  // A point p of a free cell with centre distance d to the nearest non-free cell centre is at least
+  // d - sqrt(2) from every non-free closed square (half a diagonal for each square), and at least
+  // its distance to the border from the outside of the map; the segment inside that disc is free.
+  constexpr double kHalfDiagonals = 1.4142135623730951, kMinStride = 1.0, kExactPiece = 2.0;
+  const double L = dist(a, b);
+  if (!pointFree(a) || !pointFree(b)) return false;
+  if (L < 1e-12) return true;
+  const double ux = (b.x - a.x) / L, uy = (b.y - a.y) / L;
+  double t = 0;
+  while (t < L) {
+    const Point p{a.x + t * ux, a.y + t * uy};
+    const int c = int(std::floor(p.x)), r = int(std::floor(p.y));
+    if (!isFree(c, r)) return false;
+    const double border = std::min(std::min(p.x, width - p.x), std::min(p.y, height - p.y));
+    const double stride = std::min(double(freeDist[idx(c, r)]) - kHalfDiagonals, border);
+    if (stride >= kMinStride) {
+      t += stride;
+      continue;
+    }
+    const double t1 = std::min(L, t + kExactPiece);
+    if (!segmentFree(p, t1 >= L ? b : Point{a.x + t1 * ux, a.y + t1 * uy})) return false;
+    t = t1;
+  }
+  return true;
 }
 
 bool CSpace::segmentFree(const Point& a, const Point& b) const {
@@ -114,6 +171,10 @@ double minClearance(const CSpace& cs, const Polyline& p) {
     }
   }
   return m;
+}
+
+double msSince(const std::chrono::steady_clock::time_point& t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 Polyline removeCollinear(const Polyline& p) {

@@ -18,6 +18,7 @@
 #include <boost/polygon/voronoi.hpp>
 
 #include "amr/maps/distance_transform.hpp"
+#include "amr/planning/graph_search.hpp"
 #include "amr/planning/retraction.hpp"
 #include "amr/planning/trapezoidal_decomposition.hpp"
 
@@ -349,7 +350,8 @@ class ExactRetractionPlanner : public Planner {
     return h;
   }
 
-  Plan solve(const Query& q) override {
+  using Planner::solve;
+  Plan solve(const Query& q, const SolveOptions& /*opt*/) override {
     const auto t0 = std::chrono::steady_clock::now();
     Plan plan;
     auto done = [&] {
@@ -398,35 +400,11 @@ class ExactRetractionPlanner : public Planner {
       bestMid = mid;
     }
     const size_t N = g_.nodes.size();
-    std::vector<double> d(N, INFINITY);
-    std::vector<int> from(N, -1), via(N, -1);
-    std::vector<int> srcSide(N, -1);
-    using It = std::pair<double, int>;
-    std::priority_queue<It, std::vector<It>, std::greater<It>> pq;
-    auto seed = [&](int node, double c, int side) {
-      if (c < d[size_t(node)]) {
-        d[size_t(node)] = c;
-        srcSide[size_t(node)] = side;
-        pq.push({c, node});
-      }
-    };
-    seed(as.a, pathLength(sA), 0);
-    seed(as.b, pathLength(sB), 1);
-    while (!pq.empty()) {
-      const auto [du, u] = pq.top();
-      pq.pop();
-      if (du > d[size_t(u)]) continue;
-      for (const auto& [v, arc] : adj_[size_t(u)]) {
-        const double nd = du + g_.arcs[size_t(arc)].length;
-        if (nd < d[size_t(v)]) {
-          d[size_t(v)] = nd;
-          from[size_t(v)] = u;
-          via[size_t(v)] = arc;
-          srcSide[size_t(v)] = -1;
-          pq.push({nd, v});
-        }
-      }
-    }
+    const double costA = pathLength(sA), costB = pathLength(sB);
+    const SearchResult sr = graphSearch(N, {{as.a, costA}, {as.b, costB}}, [&](int u, auto&& relax) {
+      for (const auto& [v, arc] : adj_[size_t(u)]) relax(v, g_.arcs[size_t(arc)].length, arc);
+    });
+    const std::vector<double>& d = sr.cost;
     const double cA = d[size_t(ag.a)] + pathLength(gA), cB = d[size_t(ag.b)] + pathLength(gB);
     int endSide = -1;
     if (cA < best) {
@@ -447,14 +425,16 @@ class ExactRetractionPlanner : public Planner {
     } else {
       int v = endSide == 0 ? ag.a : ag.b;
       std::vector<Polyline> pieces;
-      while (srcSide[size_t(v)] < 0) {
-        const auto& arc = g_.arcs[size_t(via[size_t(v)])];
+      while (sr.parent[size_t(v)] >= 0) {
+        const auto& arc = g_.arcs[size_t(sr.via[size_t(v)])];
         Polyline p = arc.points;
-        if (!(arc.a == from[size_t(v)] && arc.b == v)) std::reverse(p.begin(), p.end());
+        if (!(arc.a == sr.parent[size_t(v)] && arc.b == v)) std::reverse(p.begin(), p.end());
         pieces.push_back(std::move(p));
-        v = from[size_t(v)];
+        v = sr.parent[size_t(v)];
       }
-      mid = srcSide[size_t(v)] == 0 ? sA : sB;
+      // The search was seeded at both ends of the start's arc; v is the one the path leaves from.
+      const bool fromA = v == as.a && (as.a != as.b || costA <= costB);
+      mid = fromA ? sA : sB;
       for (auto it = pieces.rbegin(); it != pieces.rend(); ++it) mid.insert(mid.end(), it->begin(), it->end());
       const Polyline& ge = endSide == 0 ? gA : gB;
       mid.insert(mid.end(), ge.rbegin(), ge.rend());

@@ -77,6 +77,8 @@ void drawPlan(const CSpace& cs, const Plan& plan, const Query& q, const std::fil
   }
   for (const auto& c : plan.cells) canvas.polyline(world(c), cv::Scalar(200, 160, 60), thin);
   for (const auto& r : plan.roadmap) canvas.polyline(world(r), cv::Scalar(220, 80, 200), thin);
+  for (const auto& t : plan.tree) canvas.polyline(world(t), cv::Scalar(230, 170, 90), thin);
+  if (plan.found && !plan.rawWaypoints.empty()) canvas.polyline(world(plan.rawWaypoints), cv::Scalar(90, 160, 250), 1);
   if (plan.found) canvas.polyline(world(plan.waypoints), cv::Scalar(30, 30, 230), 2);
   const Point s = cs.toWorld(q.start), g = cs.toWorld(q.goal);
   canvas.circle(s.x, s.y, 5, cv::Scalar(0, 170, 0));
@@ -84,6 +86,8 @@ void drawPlan(const CSpace& cs, const Plan& plan, const Query& q, const std::fil
   std::vector<std::pair<std::string, cv::Scalar>> legend{{"start", cv::Scalar(0, 170, 0)}, {"goal", cv::Scalar(0, 0, 200)}};
   if (plan.found) legend.push_back({"path", cv::Scalar(30, 30, 230)});
   if (!plan.roadmap.empty()) legend.push_back({"roadmap (GVD arcs)", cv::Scalar(220, 80, 200)});
+  if (!plan.tree.empty()) legend.push_back({"tree / roadmap edges", cv::Scalar(230, 170, 90)});
+  if (plan.found && !plan.rawWaypoints.empty()) legend.push_back({"raw path", cv::Scalar(90, 160, 250)});
   if (!plan.cells.empty()) legend.push_back({"cells", cv::Scalar(200, 160, 60)});
   if (!plan.channel.empty()) legend.push_back({"channel", cv::Scalar(120, 230, 120)});
   canvas.legend(legend);

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
+#include "amr/planning/graph_search.hpp"
 
 namespace amr::planning::detail {
 
@@ -21,19 +21,10 @@ PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<s
   }
   const int P = int(portals.size());
   const int S = P, G = P + 1;  // virtual nodes
-  std::vector<double> d(size_t(P) + 2, INFINITY);
-  std::vector<int> par(size_t(P) + 2, -1), parCell(size_t(P) + 2, -1);
-  std::vector<char> viaCentre(size_t(P) + 2, 0);  // reached through its cell's centre
   auto pos = [&](int v) { return v == S ? start : v == G ? goal : portals[size_t(v)].mid(); };
-  using It = std::pair<double, int>;
-  std::priority_queue<It, std::vector<It>, std::greater<It>> pq;
-  d[size_t(S)] = 0;
-  pq.push({0, S});
-  auto relax = [&](int u, int v, int cell) {
+  // Edge ids: 2 * cell + (1 when the edge goes through the cell's centre).
+  auto edge = [&](int u, int v, int cell, auto&& relax) {
     const Point a = pos(u), b = pos(v), c = cellCentre[size_t(cell)];
-    double nd = d[size_t(u)] + dist(a, b);
-    bool via = false;
-    if (nd >= d[size_t(v)] - 1e-12) return;
     // Two portals on one straight side of the cell: the segment between them runs along the cell's
     // border (touching the obstacle there), so go through the cell's interior instead.
     auto onLine = [](const Portal& p, const Portal& q) {
@@ -41,38 +32,30 @@ PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<s
              (p.a.y == p.b.y && q.a.y == q.b.y && std::abs(p.a.y - q.a.y) < 1e-12);
     };
     const bool sameSide = u < P && v < P && onLine(portals[size_t(u)], portals[size_t(v)]);
-    if (sameSide || !segmentOk(a, b)) {
-      nd = d[size_t(u)] + dist(a, c) + dist(c, b);
-      if (nd >= d[size_t(v)] - 1e-12 || !segmentOk(a, c) || !segmentOk(c, b)) return;
-      via = true;
-    }
-    d[size_t(v)] = nd;
-    par[size_t(v)] = u;
-    parCell[size_t(v)] = cell;
-    viaCentre[size_t(v)] = via;
-    pq.push({nd, v});
+    if (!sameSide && segmentOk(a, b)) relax(v, dist(a, b), 2 * cell);
+    else if (segmentOk(a, c) && segmentOk(c, b)) relax(v, dist(a, c) + dist(c, b), 2 * cell + 1);
   };
-  while (!pq.empty()) {
-    const auto [du, u] = pq.top();
-    pq.pop();
-    if (du > d[size_t(u)]) continue;
-    if (u == G) break;
-    if (u == S) {
-      for (int v : cellPortals[size_t(startCell)]) relax(u, v, startCell);
-      continue;
-    }
-    for (int cell : {portals[size_t(u)].cellA, portals[size_t(u)].cellB}) {
-      for (int v : cellPortals[size_t(cell)])
-        if (v != u) relax(u, v, cell);
-      if (cell == goalCell) relax(u, G, cell);
-    }
-  }
-  if (!std::isfinite(d[size_t(G)])) return out;
+  const SearchResult r = graphSearch(
+      size_t(P) + 2, {{S, 0.0}},
+      [&](int u, auto&& relax) {
+        if (u == S) {
+          for (int v : cellPortals[size_t(startCell)]) edge(u, v, startCell, relax);
+          return;
+        }
+        for (int cell : {portals[size_t(u)].cellA, portals[size_t(u)].cellB}) {
+          for (int v : cellPortals[size_t(cell)])
+            if (v != u) edge(u, v, cell, relax);
+          if (cell == goalCell) edge(u, G, cell, relax);
+        }
+      },
+      NoHeuristic{}, [G](int v) { return v == G; });
+  if (!r.found()) return out;
   out.found = true;
-  for (int v = G; v != -1; v = par[size_t(v)]) {
+  for (int v = G; v != -1; v = r.parent[size_t(v)]) {
     out.points.push_back(pos(v));
-    if (viaCentre[size_t(v)]) out.points.push_back(cellCentre[size_t(parCell[size_t(v)])]);
-    if (parCell[size_t(v)] >= 0) out.cells.push_back(parCell[size_t(v)]);
+    const int e = r.via[size_t(v)];
+    if (e >= 0 && (e & 1)) out.points.push_back(cellCentre[size_t(e / 2)]);
+    if (e >= 0) out.cells.push_back(e / 2);
   }
   std::reverse(out.points.begin(), out.points.end());
   std::reverse(out.cells.begin(), out.cells.end());

@@ -143,7 +143,8 @@ class QuadtreePlanner : public Planner {
     const double x0 = l.x, y0 = l.y, x1 = l.x + l.size, y1 = l.y + l.size;
     return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}};
   }
-  Plan solve(const Query& q) override {
+  using Planner::solve;
+  Plan solve(const Query& q, const SolveOptions& /*opt*/) override {
     const auto t0 = std::chrono::steady_clock::now();
     const CSpace& cs = *cs_;
     Plan plan;

@@ -19,6 +19,7 @@
 #include <queue>
 
 #include "amr/maps/distance_transform.hpp"
+#include "amr/planning/graph_search.hpp"
 #include "amr/planning/retraction.hpp"
 
 namespace amr::planning {
@@ -410,7 +411,8 @@ class RetractionPlanner : public Planner {
              wf, fwd}};
   }
 
-  Plan solve(const Query& q) override {
+  using Planner::solve;
+  Plan solve(const Query& q, const SolveOptions& /*opt*/) override {
     const auto t0 = std::chrono::steady_clock::now();
     const CSpace& cs = *cs_;
     const int W = cs.width;
@@ -443,37 +445,18 @@ class RetractionPlanner : public Planner {
       }
       // Dijkstra over nodes from the start attachments.
       const size_t N = gvd_.graph.nodes.size();
-      std::vector<double> d(N, INFINITY);
-      std::vector<int> viaArc(N, -1), from(N, -1), srcAtt(N, -1);
-      using It = std::pair<double, int>;
-      std::priority_queue<It, std::vector<It>, std::greater<It>> pq;
-      for (size_t k = 0; k < as.size(); ++k)
-        if (as[k].node >= 0 && as[k].cost < d[size_t(as[k].node)]) {
-          d[size_t(as[k].node)] = as[k].cost;
-          srcAtt[size_t(as[k].node)] = int(k);
-          pq.push({as[k].cost, as[k].node});
-        }
       if (adj_.size() != N) buildAdjacency();
-      while (!pq.empty()) {
-        const auto [du, u] = pq.top();
-        pq.pop();
-        if (du > d[size_t(u)]) continue;
-        for (const auto& [v, arc] : adj_[size_t(u)]) {
-          const double nd = du + weight_[size_t(arc)];
-          if (nd < d[size_t(v)]) {
-            d[size_t(v)] = nd;
-            viaArc[size_t(v)] = arc;
-            from[size_t(v)] = u;
-            srcAtt[size_t(v)] = -1;
-            pq.push({nd, v});
-          }
-        }
-      }
+      std::vector<std::pair<int, double>> sources;
+      for (const auto& a : as)
+        if (a.node >= 0) sources.push_back({a.node, a.cost});
+      const SearchResult sr = graphSearch(N, sources, [&](int u, auto&& relax) {
+        for (const auto& [v, arc] : adj_[size_t(u)]) relax(v, weight_[size_t(arc)], arc);
+      });
       double best = bestDirect;
       int bestG = -1;
       for (size_t k = 0; k < ag.size(); ++k)
-        if (ag[k].node >= 0 && d[size_t(ag[k].node)] + ag[k].cost < best) {
-          best = d[size_t(ag[k].node)] + ag[k].cost;
+        if (ag[k].node >= 0 && sr.cost[size_t(ag[k].node)] + ag[k].cost < best) {
+          best = sr.cost[size_t(ag[k].node)] + ag[k].cost;
           bestG = int(k);
         }
       if (!std::isfinite(best)) {
@@ -489,10 +472,10 @@ class RetractionPlanner : public Planner {
         // Walk back from the goal node to a start attachment.
         std::vector<std::vector<int32_t>> pieces;
         int v = ag[size_t(bestG)].node;
-        while (srcAtt[size_t(v)] < 0) {
-          const int arc = viaArc[size_t(v)];
+        while (sr.parent[size_t(v)] >= 0) {
+          const int arc = sr.via[size_t(v)];
           const auto& ch = gvd_.arcCells[size_t(arc)];
-          const int u = from[size_t(v)];
+          const int u = sr.parent[size_t(v)];
           std::vector<int32_t> piece(ch);
           // Orient the arc from u to v.
           const int na = gvd_.nodeOf[size_t(ch.front())];
@@ -502,7 +485,11 @@ class RetractionPlanner : public Planner {
           pieces.push_back(std::move(piece));
           v = u;
         }
-        const auto& sa = as[size_t(srcAtt[size_t(v)])].cells;
+        // The cheapest start attachment at that source node (the one the search was seeded with).
+        size_t k0 = as.size();
+        for (size_t k = 0; k < as.size(); ++k)
+          if (as[k].node == v && (k0 == as.size() || as[k].cost < as[k0].cost)) k0 = k;
+        const auto& sa = as[k0].cells;
         cells.insert(cells.end(), sa.begin(), sa.end());
         for (auto it = pieces.rbegin(); it != pieces.rend(); ++it) cells.insert(cells.end(), it->begin(), it->end());
         const auto& ga = ag[size_t(bestG)].cells;

@@ -318,7 +318,8 @@ class TrapezoidPlanner : public Planner {
       }
     return best;
   }
-  Plan solve(const Query& q) override {
+  using Planner::solve;
+  Plan solve(const Query& q, const SolveOptions& /*opt*/) override {
     const auto t0 = std::chrono::steady_clock::now();
     const CSpace& cs = *cs_;
     Plan plan;
