@@ -152,8 +152,15 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
   validateCommon(opt);
   if (mapFile.empty()) throw BadInput("--map is required (or use the 'bench' subcommand)");
   if (startText.empty() || goalText.empty()) throw BadInput("--start and --goal are required");
-  const auto s = app::parseNumbers(startText, 2, "--start");
-  const auto g = app::parseNumbers(goalText, 2, "--goal");
+  // x,y or x,y,heading (rad; used by rrt-unicycle)
+  auto pose = [](const std::string& text, const std::string& what) {
+    const size_t n = size_t(std::count(text.begin(), text.end(), ',')) + 1;
+    std::vector<double> v = app::parseNumbers(text, n == 3 ? 3 : 2, what);
+    if (v.size() == 2) v.push_back(0);
+    return v;
+  };
+  const auto s = pose(startText, "--start");
+  const auto g = pose(goalText, "--goal");
   RunLog log("amr-plan", argc, argv, opt.outDir);
   return logged(log, [&] {
     log.config() = {{"map", mapFile},          {"method", opt.method},   {"start", s},
@@ -162,12 +169,13 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
                     {"max_time_ms", opt.maxTimeMs}, {"max_iterations", opt.maxIterations}, {"smooth", opt.smooth},
                     {"roadmap", opt.roadmap}};
     log.addInput(mapFile);
-    if (s == g) throw BadInput("--start and --goal are the same point (" + startText + ")");
+    if (s[0] == g[0] && s[1] == g[1]) throw BadInput("--start and --goal are the same point (" + startText + ")");
     LoadedMap m = loadAnyMap(mapFile, opt);
     const CSpace cs = buildCSpace(m.grid, opt.robotRadius, opt.unknown == "free");
     checkQueryPoint(cs, {s[0], s[1]}, "--start");
     checkQueryPoint(cs, {g[0], g[1]}, "--goal");
-    const Query q{cs.toGrid({s[0], s[1]}), cs.toGrid({g[0], g[1]})};
+    const double yaw = m.grid.origin().yaw;  // headings are in the world frame, the grid may be rotated
+    const Query q{cs.toGrid({s[0], s[1]}), cs.toGrid({g[0], g[1]}), s[2] - yaw, g[2] - yaw};
     auto planner = makeFor(opt.method, opt, m);
     auto* prm = dynamic_cast<PrmPlanner*>(planner.get());
     if (!opt.roadmap.empty() && !prm) throw BadInput("--roadmap is for --method prm");
@@ -189,7 +197,7 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
       prm->saveRoadmap(opt.roadmap);
     }
     nlohmann::json j = planToJson(cs, plan, opt.method);
-    if (plan.found && opt.smooth) {
+    if (plan.found && opt.smooth && plan.controls.empty()) {
       // The raw path stays in the statistics; plan.json/csv/png carry the smoothed one.
       const auto t1 = std::chrono::steady_clock::now();
       const Polyline sm = shortcutPath(cs, plan.waypoints, opt.seed);

@@ -108,6 +108,7 @@ TEST_F(AppTest, BadInputsExitTwo) {
   expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt --seed x12", "--seed");
   expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt --seed -3", "--seed");
   expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt --step -1", "--step");
+  expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method rrt-unicycle --turn-rate 0", "cannot turn");
   expect2("--map " + map + " --start 0.5,0.5 --goal 1,1 --method astar --roadmap r.json", "--roadmap");
   // An empty map file.
   std::ofstream(dir / "plan_empty.pgm").close();

@@ -21,6 +21,17 @@ nlohmann::json planToJson(const CSpace& cs, const Plan& plan, const std::string&
     wp.push_back({w.x, w.y});
   }
   j["waypoints"] = wp;
+  if (!plan.headings.empty()) {
+    const double yaw = cs.map.origin().yaw;
+    nlohmann::json h = nlohmann::json::array();
+    for (double t : plan.headings) h.push_back(std::atan2(std::sin(t + yaw), std::cos(t + yaw)));
+    j["headings"] = h;
+  }
+  if (!plan.controls.empty()) {  // v in m/s
+    nlohmann::json c = nlohmann::json::array();
+    for (const auto& u : plan.controls) c.push_back({{"v", u.v * cs.resolution}, {"omega", u.omega}, {"duration", u.duration}});
+    j["controls"] = c;
+  }
   j["length"] = plan.found ? pathLength(plan.waypoints) * cs.resolution : 0.0;
   j["min_clearance"] = plan.found ? minClearance(cs, plan.waypoints) * cs.resolution : 0.0;
   j["time_ms"] = plan.timeMs;

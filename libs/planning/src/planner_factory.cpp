@@ -8,12 +8,14 @@
 #include "amr/planning/quadtree.hpp"
 #include "amr/planning/retraction.hpp"
 #include "amr/planning/rrt.hpp"
+#include "amr/planning/rrt_unicycle.hpp"
 #include "amr/planning/trapezoidal_decomposition.hpp"
 
 namespace amr::planning {
 
 namespace {
 const PlannerParam kStep{"step", 0.5, "rrt, birrt: step delta (m)"};
+const PlannerParam kGoalBias{"goal-bias", 0.05, "rrt, rrt-unicycle: probability of sampling the goal"};
 }
 
 const std::vector<PlannerInfo>& plannerRegistry() {
@@ -43,10 +45,27 @@ const std::vector<PlannerInfo>& plannerRegistry() {
          return makePrmPlanner(o);
        }},
       {"rrt", "rapidly-exploring random tree (step delta, goal bias)",
-       {kStep, {"goal-bias", 0.05, "rrt: probability of sampling the goal"}},
+       {kStep, kGoalBias},
        [](const PlannerParams& p) { return makeRrtPlanner(p.at("step"), p.at("goal-bias")); }},
       {"birrt", "bidirectional RRT (RRT-Connect: alternate extend and connect)", {kStep},
        [](const PlannerParams& p) { return makeBiRrtPlanner(p.at("step")); }},
+      {"rrt-unicycle", "RRT for a unicycle: primitives v, omega in {-w, 0, w} for a duration; goal pose tolerance",
+       {{"speed", 0.5, "rrt-unicycle: forward speed v (m/s)"},
+        {"turn-rate", 1.0, "rrt-unicycle: turn rate omega (rad/s), > 0"},
+        {"duration", 1.0, "rrt-unicycle: duration Delta of a primitive (s)"},
+        {"goal-tolerance", 0.3, "rrt-unicycle: goal region radius (m)"},
+        {"heading-tolerance", 3.2, "rrt-unicycle: goal heading tolerance (rad; >= pi: any)"},
+        kGoalBias},
+       [](const PlannerParams& p) {
+         UnicycleOptions o;
+         o.speed = p.at("speed");
+         o.turnRate = p.at("turn-rate");
+         o.duration = p.at("duration");
+         o.goalTolerance = p.at("goal-tolerance");
+         o.headingTolerance = p.at("heading-tolerance");
+         o.goalBias = p.at("goal-bias");
+         return makeUnicycleRrtPlanner(o);
+       }},
   };
   return reg;
 }

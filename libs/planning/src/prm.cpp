@@ -40,6 +40,7 @@ class Prm : public PrmPlanner {
     clear();
   }
   size_t roadmapNodes() const override { return pts_.size(); }
+  void clearRoadmap() override { clear(); }
 
   using Planner::solve;
   Plan solve(const Query& q, const SolveOptions& opt) override {

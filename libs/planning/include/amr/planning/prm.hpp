@@ -17,6 +17,8 @@ struct PrmOptions {
 class PrmPlanner : public Planner {
  public:
   virtual size_t roadmapNodes() const = 0;
+  /// Forgets the roadmap (the next query learns a new one).
+  virtual void clearRoadmap() = 0;
   /// Writes the roadmap with the identity of its C-space (size, resolution, origin, robot radius, free cells).
   virtual void saveRoadmap(const std::filesystem::path& file) const = 0;
   /// Loads a roadmap saved for the same C-space (after setup()); BadInput naming the file otherwise.
