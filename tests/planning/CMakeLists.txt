@@ -5,3 +5,4 @@ amr_add_test(test_planning_gvd SOURCES test_gvd.cpp DEPS amr::planning amr::maps
 amr_add_test(test_planning_app SOURCES test_app.cpp DEPS amr::planning amr::maps opencv_imgcodecs nlohmann_json::nlohmann_json)
 amr_add_test(test_planning_sampling SOURCES test_sampling.cpp DEPS amr::planning amr::maps)
 amr_add_test(test_planning_unicycle SOURCES test_unicycle.cpp DEPS amr::planning amr::maps)
+amr_add_test(test_planning_potential SOURCES test_potential.cpp DEPS amr::planning amr::maps)

@@ -223,3 +223,17 @@ TEST_F(AppTest, BenchQueriesSeveralMethodsAndSeedsInOneOmplLog) {
   ASSERT_EQ(conv.code, 0) << conv.out;
   EXPECT_NE(conv.out.find("amr_birrt|6|6|3\namr_prm|6|6|3\namr_rrt|6|6|3"), std::string::npos) << conv.out;
 }
+
+TEST_F(AppTest, PlainApfStuckInTheUTrapExitsThreeWithTheMinimum) {
+  const std::string u = std::string(AMR_SOURCE_DIR) + "/maps/u_trap.yaml";
+  const Result r = run("--map " + u + " --start 5.5,5 --goal 10.5,5 --method apf -o " + (dir / "apf").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("local minimum of the potential at (6."), std::string::npos) << r.out;
+  const auto plan = readJson(dir / "apf" / "plan.json");
+  EXPECT_TRUE(plan["stats"]["local_minimum"].get<bool>());
+  for (const char* m : {"apf-bestfirst", "navfn", "vortex"}) {
+    const Result ok = run("--map " + u + " --start 5.5,5 --goal 10.5,5 --method " + m + " -o " + (dir / m).string());
+    EXPECT_EQ(ok.code, 0) << m << ": " << ok.out;
+    EXPECT_TRUE(fs::exists(dir / m / "plan.png"));
+  }
+}

@@ -24,17 +24,7 @@ GridPath astarGrid(const CSpace& cs, int sc, int sr, int gc, int gr, size_t* exp
     const double dx = std::abs(v % W - gc), dy = std::abs(v / W - gr);
     return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
   };
-  static const int dc[8] = {1, 0, -1, 0, 1, -1, -1, 1};
-  static const int dr[8] = {0, 1, 0, -1, 1, 1, -1, -1};
-  auto neighbours = [&](int u, auto&& relax) {
-    const int uc = u % W, ur = u / W;
-    for (int k = 0; k < 8; ++k) {
-      const int vc = uc + dc[k], vr = ur + dr[k];
-      if (!cs.isFree(vc, vr)) continue;
-      if (k >= 4 && (!cs.isFree(uc + dc[k], ur) || !cs.isFree(uc, ur + dr[k]))) continue;
-      relax(int(cs.idx(vc, vr)), k >= 4 ? kSqrt2 : 1.0, -1);
-    }
-  };
+  auto neighbours = [&](int u, auto&& relax) { forEachGridMove(cs, u, relax); };
   const int t = int(cs.idx(gc, gr));
   const SearchResult r = graphSearch(cs.freeMask.size(), {{int(cs.idx(sc, sr)), 0.0}}, neighbours, h,
                                      [t](int v) { return v == t; });

@@ -4,6 +4,7 @@
 
 #include "amr/core/error.hpp"
 #include "amr/planning/astar.hpp"
+#include "amr/planning/potential_field.hpp"
 #include "amr/planning/prm.hpp"
 #include "amr/planning/quadtree.hpp"
 #include "amr/planning/retraction.hpp"
@@ -15,6 +16,41 @@ namespace amr::planning {
 
 namespace {
 const PlannerParam kStep{"step", 0.5, "rrt, birrt: step delta (m)"};
+const PlannerParam kGoalTolerance{"goal-tolerance", 0.3, "rrt-unicycle, apf, vortex: goal region radius (m)"};
+const std::vector<PlannerParam> kFieldParams = {
+    {"attractive", 2, "apf, apf-bestfirst, vortex: 0 paraboloidal, 1 conical, 2 combined"},
+    {"k-att", 1.0, "potential fields: attractive gain k_a"},
+    {"rho", 1.0, "potential fields: combined attractive switches to the cone beyond rho (m)"},
+    {"k-rep", 0.05, "potential fields: repulsive gain k_r"},
+    {"gamma", 2.0, "potential fields: repulsive exponent gamma"},
+    {"eta0", 1.0, "potential fields: repulsive influence distance eta_0 (m)"},
+    {"motion", 0, "apf, vortex: the force is 0 velocity (gradient method), 1 acceleration, 2 force on a point mass"},
+    {"dt", 0.05, "apf, vortex: integration step (s)"},
+    {"mass", 1.0, "apf, vortex: point mass for --motion 2 (kg)"},
+    {"damping", 2.0, "apf, vortex: damping b for --motion 1 and 2"},
+    {"max-speed", 1.0, "apf, vortex: speed limit (m/s)"},
+    kGoalTolerance,
+    {"vortex-clockwise", 0, "vortex: 0 rotate the repulsive force counter-clockwise, 1 clockwise"}};
+std::unique_ptr<Planner> makeField(FieldMethod m, const PlannerParams& p) {
+  PotentialOptions o;
+  const int a = int(p.at("attractive")), mo = int(p.at("motion"));
+  if (a < 0 || a > 2) throw BadInput("--attractive must be 0, 1 or 2");
+  if (mo < 0 || mo > 2) throw BadInput("--motion must be 0, 1 or 2");
+  o.attractive = Attractive(a);
+  o.motion = Motion(mo);
+  o.kAtt = p.at("k-att");
+  o.rho = p.at("rho");
+  o.kRep = p.at("k-rep");
+  o.gamma = p.at("gamma");
+  o.eta0 = p.at("eta0");
+  o.dt = p.at("dt");
+  o.mass = p.at("mass");
+  o.damping = p.at("damping");
+  o.maxSpeed = p.at("max-speed");
+  o.goalTolerance = p.at("goal-tolerance");
+  o.vortexDirection = p.at("vortex-clockwise") > 0 ? -1 : 1;
+  return makePotentialFieldPlanner(m, o);
+}
 const PlannerParam kGoalBias{"goal-bias", 0.05, "rrt, rrt-unicycle: probability of sampling the goal"};
 }
 
@@ -53,7 +89,7 @@ const std::vector<PlannerInfo>& plannerRegistry() {
        {{"speed", 0.5, "rrt-unicycle: forward speed v (m/s)"},
         {"turn-rate", 1.0, "rrt-unicycle: turn rate omega (rad/s), > 0"},
         {"duration", 1.0, "rrt-unicycle: duration Delta of a primitive (s)"},
-        {"goal-tolerance", 0.3, "rrt-unicycle: goal region radius (m)"},
+        kGoalTolerance,
         {"heading-tolerance", 3.2, "rrt-unicycle: goal heading tolerance (rad; >= pi: any)"},
         kGoalBias},
        [](const PlannerParams& p) {
@@ -66,6 +102,14 @@ const std::vector<PlannerInfo>& plannerRegistry() {
          o.goalBias = p.at("goal-bias");
          return makeUnicycleRrtPlanner(o);
        }},
+      {"apf", "artificial potential field, gradient motion (exit 3 in a local minimum, its position reported)",
+       kFieldParams, [](const PlannerParams& p) { return makeField(FieldMethod::Gradient, p); }},
+      {"apf-bestfirst", "best-first search on the potential grid", kFieldParams,
+       [](const PlannerParams& p) { return makeField(FieldMethod::BestFirst, p); }},
+      {"navfn", "numerical navigation function (wavefront from the goal), steepest descent", {},
+       [](const PlannerParams&) { return makePotentialFieldPlanner(FieldMethod::NavigationFunction, {}); }},
+      {"vortex", "potential field with a vortex (rotated) repulsive component", kFieldParams,
+       [](const PlannerParams& p) { return makeField(FieldMethod::Vortex, p); }},
   };
   return reg;
 }

@@ -1,0 +1,280 @@
+// Artificial potential fields (O. Khatib, "Real-time obstacle avoidance for manipulators and mobile robots",
+// IJRR 5(1), 1986; Latombe 1991 ch. 7; Siegwart, Nourbakhsh, Scaramuzza ch. 6):
+//   attractive  paraboloid U_a = k_a rho^2 / 2, cone U_a = k_a rho, combined: paraboloid for rho <= rho_0, cone
+//               with k_b = rho_0 k_a beyond (continuous force);
+//   repulsive   U_r = k_r / gamma (1/eta - 1/eta_0)^gamma for eta <= eta_0 (eta: clearance of the robot from the
+//               nearest C-obstacle, bilinearly interpolated distance transform), F_r = k_r (1/eta - 1/eta_0)^(gamma-1)
+//               / eta^2 grad(eta);
+//   motion      q' = F (gradient method), q'' = F - b q' (acceleration), m q'' = F - b q' (force, point mass);
+//               a local minimum is detected when the robot moves less than 2 cells in 2 s of motion.
+// Workarounds: best-first search on the potential grid (J. Barraquand, J.-C. Latombe, "Robot motion planning:
+// a distributed representation approach", IJRR 10(6), 1991), the numerical navigation function (a wavefront
+// from the goal: its only local minimum is the goal; Latombe ch. 7.4) descended from the start, and vortex
+// fields (A. De Luca, G. Oriolo, "Local incremental planning for nonholonomic mobile robots", ICRA 1994: the
+// repulsive gradient rotated by 90 degrees; here switched on when a local minimum is detected, with a spring on
+// the clearance, so the robot slides around the obstacle until it is closer to the goal than at the minimum
+// and the attraction points away from the obstacle, then descends again).
+#include "amr/planning/potential_field.hpp"
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+#include "amr/core/csv.hpp"
+#include "amr/core/error.hpp"
+#include "amr/planning/astar.hpp"
+#include "amr/planning/graph_search.hpp"
+
+namespace amr::planning {
+
+namespace {
+/// Clearance of the robot's centre from the C-obstacles (m) and its gradient (workspace EDT minus the radius).
+double eta(const CSpace& cs, const Point& g, Point* grad) {
+  if (grad) *grad = cs.clearanceGradient(g);
+  return cs.clearanceSmooth(g) * cs.resolution - cs.robotRadius;
+}
+}  // namespace
+
+Point potentialForce(const CSpace& cs, const PotentialOptions& o, const Point& g, const Point& goal) {
+  const double res = cs.resolution;
+  const double dx = (g.x - goal.x) * res, dy = (g.y - goal.y) * res, rho = std::hypot(dx, dy);
+  Point f{0, 0};
+  if (rho > 1e-12) {
+    double s;  // force = -s (q - q_g)
+    switch (o.attractive) {
+      case Attractive::Paraboloidal: s = o.kAtt; break;
+      case Attractive::Conical: s = o.kAtt / rho; break;
+      default: s = rho <= o.rho ? o.kAtt : o.rho * o.kAtt / rho; break;
+    }
+    f = {-s * dx, -s * dy};
+  }
+  Point grad;
+  const double e = std::max(eta(cs, g, &grad), 1e-3);
+  if (e < o.eta0) {
+    const double m = o.kRep * std::pow(1.0 / e - 1.0 / o.eta0, o.gamma - 1) / (e * e);
+    // grad is in cells per cell = metres per metre.
+    f.x += m * grad.x;
+    f.y += m * grad.y;
+  }
+  return f;
+}
+
+double potentialValue(const CSpace& cs, const PotentialOptions& o, const Point& g, const Point& goal) {
+  if (!cs.pointFree(g)) return INFINITY;
+  const double rho = dist(g, goal) * cs.resolution;
+  double u;
+  switch (o.attractive) {
+    case Attractive::Paraboloidal: u = 0.5 * o.kAtt * rho * rho; break;
+    case Attractive::Conical: u = o.kAtt * rho; break;
+    default: u = rho <= o.rho ? 0.5 * o.kAtt * rho * rho : o.rho * o.kAtt * rho - 0.5 * o.kAtt * o.rho * o.rho; break;
+  }
+  const double e = std::max(eta(cs, g, nullptr), 1e-3);
+  if (e < o.eta0) u += o.kRep / o.gamma * std::pow(1.0 / e - 1.0 / o.eta0, o.gamma);
+  return u;
+}
+
+std::vector<double> navigationFunction(const CSpace& cs, int goalCell) {
+  return graphSearch(cs.freeMask.size(), {{goalCell, 0.0}},
+                     [&](int u, auto&& relax) { forEachGridMove(cs, u, relax); })
+      .cost;
+}
+
+namespace {
+
+class PotentialFieldPlanner : public Planner {
+ public:
+  PotentialFieldPlanner(FieldMethod m, const PotentialOptions& o) : m_(m), o_(o) {}
+  std::string name() const override {
+    switch (m_) {
+      case FieldMethod::BestFirst: return "apf-bestfirst";
+      case FieldMethod::NavigationFunction: return "navfn";
+      case FieldMethod::Vortex: return "vortex";
+      default: return "apf";
+    }
+  }
+  void setup(const CSpace& cs) override { cs_ = &cs; }
+  using Planner::solve;
+  Plan solve(const Query& q, const SolveOptions& opt) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    Plan plan;
+    if (m_ == FieldMethod::NavigationFunction) navfn(q, plan);
+    else if (m_ == FieldMethod::BestFirst) bestFirst(q, plan);
+    else descend(q, opt, plan);
+    plan.timeMs = msSince(t0);
+    return plan;
+  }
+
+ private:
+  std::string where(const Point& g) const {
+    const Point w = cs_->toWorld(g);
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(3) << "(" << w.x << ", " << w.y << ") m";
+    return o.str();
+  }
+  void heatOfPotential(const Query& q, Plan& plan) const {
+    const CSpace& cs = *cs_;
+    plan.heat.assign(cs.freeMask.size(), NAN);
+    for (int r = 0; r < cs.height; ++r)
+      for (int c = 0; c < cs.width; ++c)
+        if (cs.isFree(c, r)) plan.heat[cs.idx(c, r)] = float(potentialValue(cs, o_, {c + 0.5, r + 0.5}, q.goal));
+  }
+
+  /// Motion in the force field until the goal tolerance, a local minimum, or the step budget.
+  void descend(const Query& q, const SolveOptions& opt, Plan& plan) {
+    const CSpace& cs = *cs_;
+    const bool vortex = m_ == FieldMethod::Vortex;
+    const double res = cs.resolution, tol = o_.goalTolerance / res;
+    const size_t maxSteps = opt.maxIterations ? opt.maxIterations : 200000;
+    const size_t window = size_t(std::ceil(2.0 / o_.dt));  // 2 s of motion
+    Point p = q.start, v{0, 0};  // v in m/s
+    plan.waypoints = {p};
+    size_t k = 0;
+    bool stuck = false, following = false;
+    std::string fail;
+    constexpr int kMaxEscapes = 20;
+    int escapes = 0;
+    double followEta = 0, leaveDist = 0;
+    size_t lastSwitch = 0;
+    PotentialOptions attractOnly = o_;
+    attractOnly.kRep = 0;
+    nlohmann::json minima = nlohmann::json::array();
+    for (; k < maxSteps; ++k) {
+      if (dist(p, q.goal) <= tol && cs.segmentFreeFast(p, q.goal)) {
+        plan.waypoints.push_back(q.goal);
+        plan.found = true;
+        break;
+      }
+      Point f;
+      if (following) {
+        // Vortex field: the clearance gradient rotated by 90 degrees (slides along the obstacle) plus a spring
+        // keeping the clearance at the value where the minimum was found.
+        Point g;
+        const double e = eta(cs, p, &g);
+        const double gn = std::max(std::hypot(g.x, g.y), 1e-9);
+        g = {g.x / gn, g.y / gn};
+        const double keep = 4.0 * (followEta - e);
+        f = {o_.maxSpeed * -o_.vortexDirection * g.y + keep * g.x, o_.maxSpeed * o_.vortexDirection * g.x + keep * g.y};
+        // Leave when closer to the goal than at the minimum and the attraction points away from the obstacle.
+        const Point fa = potentialForce(cs, attractOnly, p, q.goal);
+        if (dist(p, q.goal) < leaveDist && fa.x * g.x + fa.y * g.y > 0) following = false, lastSwitch = plan.waypoints.size();
+      } else {
+        f = potentialForce(cs, o_, p, q.goal);
+      }
+      if (o_.motion == Motion::Velocity || following) {
+        v = f;
+      } else {
+        const double m = o_.motion == Motion::Force ? o_.mass : 1.0;
+        v.x += o_.dt * (f.x - o_.damping * v.x) / m;
+        v.y += o_.dt * (f.y - o_.damping * v.y) / m;
+      }
+      const double sp = std::hypot(v.x, v.y);
+      if (sp > o_.maxSpeed) v = {v.x * o_.maxSpeed / sp, v.y * o_.maxSpeed / sp};
+      const Point n{p.x + o_.dt * v.x / res, p.y + o_.dt * v.y / res};
+      if (!cs.segmentFreeFast(p, n)) {
+        fail = "the motion would enter a C-obstacle at " + where(n);
+        break;
+      }
+      p = n;
+      plan.waypoints.push_back(p);
+      const size_t sz = plan.waypoints.size();
+      if (!following && sz > lastSwitch + window && dist(p, plan.waypoints[sz - 1 - window]) < 2.0) {
+        if (!vortex || escapes >= kMaxEscapes) {
+          stuck = true;
+          break;
+        }
+        // Local minimum: follow the vortex field around the obstacle until the leave condition.
+        ++escapes;
+        following = true;
+        followEta = std::max(eta(cs, p, nullptr), 0.5 * cs.resolution);
+        leaveDist = dist(p, q.goal) - 1.0;
+        const Point w = cs.toWorld(p);
+        minima.push_back({w.x, w.y});
+        lastSwitch = sz;
+      }
+    }
+    plan.stats = {{"steps", k}, {"local_minimum", stuck}};
+    if (vortex) plan.stats["vortex_escapes"] = escapes, plan.stats["minima_escaped"] = minima;
+    if (!plan.found) {
+      if (stuck) {
+        const Point w = cs.toWorld(p);
+        plan.stats["local_minimum_at"] = {w.x, w.y};
+        plan.reason = "stuck in a local minimum of the potential at " + where(p) + " (" +
+                      formatNumber(std::round(dist(p, q.goal) * res * 1000) / 1000) + " m from the goal)";
+      } else {
+        plan.reason = fail.empty() ? "the goal was not reached within " + std::to_string(maxSteps) + " steps" : fail;
+      }
+      plan.waypoints.clear();
+    }
+    heatOfPotential(q, plan);
+  }
+
+  /// Best-first search on the potential of the cell centres (the local minima are filled by the search).
+  void bestFirst(const Query& q, Plan& plan) {
+    const CSpace& cs = *cs_;
+    const int s = int(cs.idx(int(q.start.x), int(q.start.y))), t = int(cs.idx(int(q.goal.x), int(q.goal.y)));
+    std::vector<double> u(cs.freeMask.size(), INFINITY);
+    auto U = [&](int v) {
+      if (std::isinf(u[size_t(v)])) u[size_t(v)] = potentialValue(cs, o_, {v % cs.width + 0.5, v / cs.width + 0.5}, q.goal);
+      return u[size_t(v)];
+    };
+    // Zero edge costs and the potential as the priority: expands the open cell of lowest potential.
+    const SearchResult r = graphSearch(
+        cs.freeMask.size(), {{s, 0.0}}, [&](int v, auto&& relax) { forEachGridMove(cs, v, [&](int w, double, int) { relax(w, 0.0, -1); }); },
+        U, [t](int v) { return v == t; });
+    plan.stats = {{"expanded", r.expanded}};
+    heatOfPotential(q, plan);
+    if (!r.found()) {
+      plan.reason = "the goal cell is not reachable from the start cell";
+      return;
+    }
+    cellPath(q, r.pathTo(t), plan);
+  }
+
+  void navfn(const Query& q, Plan& plan) {
+    const CSpace& cs = *cs_;
+    const int s = int(cs.idx(int(q.start.x), int(q.start.y))), t = int(cs.idx(int(q.goal.x), int(q.goal.y)));
+    const std::vector<double> nf = navigationFunction(cs, t);
+    plan.heat.assign(nf.begin(), nf.end());
+    for (auto& h : plan.heat)
+      if (std::isinf(h)) h = NAN;
+    if (!std::isfinite(nf[size_t(s)])) {
+      plan.reason = "the goal cell is not reachable from the start cell (navigation function infinite there)";
+      return;
+    }
+    // Steepest descent: each cell but the goal has a neighbour of lower value.
+    std::vector<int> cells{s};
+    while (cells.back() != t) {
+      int best = -1;
+      double bv = nf[size_t(cells.back())];
+      forEachGridMove(cs, cells.back(), [&](int w, double, int) {
+        if (nf[size_t(w)] < bv) bv = nf[size_t(w)], best = w;
+      });
+      if (best < 0) throw std::logic_error("navigation function has a local minimum");
+      cells.push_back(best);
+    }
+    plan.stats = {{"cells", cells.size()}, {"nf_start", nf[size_t(s)]}};
+    cellPath(q, cells, plan);
+  }
+
+  void cellPath(const Query& q, const std::vector<int>& cells, Plan& plan) const {
+    Polyline p{q.start};
+    for (int v : cells) p.push_back({v % cs_->width + 0.5, v / cs_->width + 0.5});
+    p.push_back(q.goal);
+    plan.found = true;
+    plan.waypoints = removeCollinear(p);
+  }
+
+  FieldMethod m_;
+  PotentialOptions o_;
+  const CSpace* cs_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> makePotentialFieldPlanner(FieldMethod m, const PotentialOptions& o) {
+  if (!(o.dt > 0) || !(o.maxSpeed > 0) || !(o.eta0 > 0) || !(o.gamma >= 1) || !(o.mass > 0) || !(o.goalTolerance > 0))
+    throw BadInput("potential field: --dt, --max-speed, --eta0, --mass and --goal-tolerance must be > 0, --gamma >= 1");
+  return std::make_unique<PotentialFieldPlanner>(m, o);
+}
+
+}  // namespace amr::planning

@@ -1,0 +1,106 @@
+// Potential fields: the force is minus the gradient of the potential (each attractive form), plain apf is
+// caught in the U trap's local minimum (its position inside the U), apf-bestfirst / navfn / vortex reach the
+// goal collision-free, and the navigation function has no local minimum but the goal.
+#include <gtest/gtest.h>
+
+#include "amr/core/random.hpp"
+#include "amr/maps/map_io.hpp"
+#include "amr/planning/astar.hpp"
+#include "amr/planning/potential_field.hpp"
+
+using namespace amr;
+using namespace amr::planning;
+namespace fs = std::filesystem;
+
+namespace {
+
+CSpace mapCs(const char* name, double radius = 0) {
+  return buildCSpace(maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / name), radius, false);
+}
+
+TEST(PotentialField, ForceIsMinusTheGradientOfThePotential) {
+  const CSpace cs = mapCs("u_trap.yaml");
+  const Point goal = cs.toGrid({10.5, 5.0});
+  Random rng(3);
+  for (int a = 0; a < 3; ++a) {
+    PotentialOptions o;
+    o.attractive = Attractive(a);
+    int checked = 0;
+    for (int k = 0; k < 400 && checked < 60; ++k) {
+      const Point p{rng.uniform(0, cs.width), rng.uniform(0, cs.height)};
+      const double e = cs.clearanceSmooth(p) * cs.resolution;
+      if (!cs.pointFree(p) || e < 0.2) continue;
+      // Central differences of the potential (per metre); skip points near the EDT's ridges (gradient kinks).
+      const double h = 0.05;  // cells
+      const double ux = (potentialValue(cs, o, {p.x + h, p.y}, goal) - potentialValue(cs, o, {p.x - h, p.y}, goal)) /
+                        (2 * h * cs.resolution);
+      const double uy = (potentialValue(cs, o, {p.x, p.y + h}, goal) - potentialValue(cs, o, {p.x, p.y - h}, goal)) /
+                        (2 * h * cs.resolution);
+      const Point f = potentialForce(cs, o, p, goal);
+      const double scale = std::max(1.0, std::hypot(f.x, f.y));
+      const Point gr = cs.clearanceGradient(p);
+      if (std::abs(std::hypot(gr.x, gr.y) - 1) > 0.05) continue;  // near a ridge of the distance transform
+      EXPECT_NEAR(f.x, -ux, 0.05 * scale) << "attractive " << a << " at " << p.x << "," << p.y;
+      EXPECT_NEAR(f.y, -uy, 0.05 * scale) << "attractive " << a << " at " << p.x << "," << p.y;
+      ++checked;
+    }
+    EXPECT_GE(checked, 30);
+  }
+  // Combined: continuous at rho (k_b = rho k_a), paraboloid inside, cone beyond.
+  PotentialOptions o;
+  o.kRep = 0;
+  const double r = o.rho / cs.resolution;
+  const Point in = potentialForce(cs, o, {goal.x - r + 1e-6, goal.y}, goal);
+  const Point out = potentialForce(cs, o, {goal.x - r - 1e-6, goal.y}, goal);
+  EXPECT_NEAR(in.x, out.x, 1e-6);
+  EXPECT_NEAR(potentialForce(cs, o, {goal.x - 3 * r, goal.y}, goal).x, o.rho * o.kAtt, 1e-9);      // cone: |F| = k_b
+  EXPECT_NEAR(potentialForce(cs, o, {goal.x - 0.5 * r, goal.y}, goal).x, 0.5 * o.rho * o.kAtt, 1e-9);  // k_a rho
+}
+
+TEST(PotentialField, PlainApfIsCaughtInTheUTrapTheOthersReachTheGoal) {
+  const CSpace cs = mapCs("u_trap.yaml");
+  const Query q{cs.toGrid({5.5, 5.0}), cs.toGrid({10.5, 5.0})};
+  {
+    auto apf = makePlanner("apf");
+    apf->setup(cs);
+    const Plan p = apf->solve(q);
+    ASSERT_FALSE(p.found);
+    EXPECT_TRUE(p.stats["local_minimum"].get<bool>());
+    const double x = p.stats["local_minimum_at"][0], y = p.stats["local_minimum_at"][1];
+    // Inside the U (arms y 2.5-3.0 and 7.0-7.5, base x 7.0-7.45), in front of the base.
+    EXPECT_GT(x, 5.5);
+    EXPECT_LT(x, 7.0);
+    EXPECT_NEAR(y, 5.0, 1.0);
+    EXPECT_NE(p.reason.find("local minimum"), std::string::npos);
+  }
+  for (const char* m : {"apf-bestfirst", "navfn", "vortex"}) {
+    auto pl = makePlanner(m);
+    pl->setup(cs);
+    const Plan p = pl->solve(q);
+    ASSERT_TRUE(p.found) << m << ": " << p.reason;
+    EXPECT_EQ(firstCollision(cs, p.waypoints), -1) << m;
+    EXPECT_NEAR(dist(p.waypoints.back(), q.goal), 0, 1e-12) << m;
+    EXPECT_NEAR(dist(p.waypoints.front(), q.start), 0, 1e-12) << m;
+  }
+}
+
+TEST(PotentialField, NavigationFunctionHasNoLocalMinimumButTheGoal) {
+  for (const char* name : {"u_trap.yaml", "maze.yaml", "office.yaml"}) {
+    const CSpace cs = mapCs(name, 0.1);
+    const Point goal = cs.toGrid({cs.width * cs.resolution * 0.8, cs.height * cs.resolution * 0.5});
+    int g = int(cs.idx(int(goal.x), int(goal.y)));
+    while (!cs.freeMask[size_t(g)]) ++g;  // a free goal cell
+    const std::vector<double> nf = navigationFunction(cs, g);
+    size_t reachable = 0;
+    for (int v = 0; v < int(nf.size()); ++v) {
+      if (!std::isfinite(nf[size_t(v)]) || v == g) continue;
+      ++reachable;
+      bool lower = false;
+      forEachGridMove(cs, v, [&](int w, double, int) { lower = lower || nf[size_t(w)] < nf[size_t(v)]; });
+      ASSERT_TRUE(lower) << name << ": local minimum at cell " << v % cs.width << "," << v / cs.width;
+    }
+    EXPECT_GT(reachable, 1000u) << name;
+  }
+}
+
+}  // namespace
