@@ -380,6 +380,7 @@ int main(int argc, char** argv) {
                "query list with one or several methods and seeds",
                "amr-plan"};
   app::setupApp(app);
+  keepFreedMemory();  // full-grid buffers reuse freed pages (fewer page faults in the GVD build)
   Common opt;
   std::string mapFile, start, goal;
   std::string methodHelp = "planner:";

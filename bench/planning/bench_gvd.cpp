@@ -2,6 +2,8 @@
 // OpenCV's cv::ximgproc::thinning (Zhang-Suen and Guo-Hall) on the same free-space images. scikit-image's
 // medial_axis is timed by bench/planning/skimage_medial_axis.py on the PGM this program writes.
 // Usage: bench_planning_gvd MAP [MAP...]   (prints a table; writes /tmp/amr_gvd_free_<i>.pgm)
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <opencv2/ximgproc.hpp>
 
 #include "amr/maps/map_io.hpp"
+#include "amr/maps/distance_transform.hpp"
 #include "amr/planning/retraction.hpp"
 
 using namespace amr;
@@ -34,6 +37,46 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s MAP [MAP...]\n", argv[0]);
     return 2;
   }
+  // --app MAP RADIUS: what amr-plan --method retraction runs (C-space of the robot, then the planner's setup),
+  // cold first run and warm runs, against the exact EDT of the same C-space.
+  if (std::string(argv[1]) == "--app" && argc >= 4) {
+    const maps::OccupancyGrid grid = maps::loadMap(argv[2]);
+    const double radius = std::atof(argv[3]);
+    const planning::CSpace cs = planning::buildCSpace(grid, radius, false);
+    std::vector<uint8_t> seed(cs.freeMask.size());
+    for (size_t k = 0; k < seed.size(); ++k) seed[k] = !cs.freeMask[k];
+    if (argc >= 5 && std::string(argv[4]) == "keep-heap") planning::keepFreedMemory();
+    auto cpuMs = [] {
+      rusage u{};
+      getrusage(RUSAGE_SELF, &u);
+      return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e3;
+    };
+    auto faults = [] {
+      rusage u{};
+      getrusage(RUSAGE_SELF, &u);
+      return long(u.ru_minflt);
+    };
+    for (int i = 0; i < 5; ++i) {
+      const double c0 = cpuMs();
+      const long f0 = faults();
+      auto t0 = Clock::now();
+      auto planner = planning::makePlanner("retraction");
+      planner->setup(cs);
+      const double setupMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      const double setupCpu = cpuMs() - c0;
+      const long setupFaults = faults() - f0;
+      const double gvdMs = planner->setupStats()["gvd_build_ms"].get<double>();
+      const double e0 = cpuMs();
+      t0 = Clock::now();
+      const auto df = maps::euclideanDistanceTransform(seed, cs.width, cs.height, false);
+      const double edtMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      const double edtCpu = cpuMs() - e0;
+      std::printf("run %d: setup %.1f ms wall / %.1f ms cpu, %ld page faults (gvd_build %.1f ms); exact EDT %.1f ms "
+                  "wall / %.1f ms cpu; cpu ratio %.2f\n",
+                  i, setupMs, setupCpu, setupFaults, gvdMs, edtMs, edtCpu, setupCpu / std::max(edtCpu, 1e-3));
+    }
+    return 0;
+  }
   // --amr-only: skip OpenCV (for profiling).
   const bool amrOnly = std::string(argv[1]) == "--amr-only";
   if (amrOnly) {
@@ -46,7 +89,11 @@ int main(int argc, char** argv) {
     const maps::OccupancyGrid grid = maps::loadMap(argv[i]);
     const planning::CSpace cs = planning::buildCSpace(grid, 0.0, false);
     planning::RasterGvd gvd;
-    const double amrMs = bestOf(5, [&] { gvd = planning::buildRasterGvd(cs); });
+    const double amrMs = bestOf(5, [&] {
+      const auto t0 = Clock::now();
+      gvd = planning::buildRasterGvd(cs);
+      if (amrOnly) std::printf("  run %.1f ms\n", std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    });
     // The same free mask as an 8-bit image (row 0 at the top, as the PGM).
     cv::Mat img(cs.height, cs.width, CV_8U);
     for (int r = 0; r < cs.height; ++r)
@@ -60,13 +107,7 @@ int main(int argc, char** argv) {
     }
     const double zs = bestOf(3, [&] { cv::ximgproc::thinning(img, out, cv::ximgproc::THINNING_ZHANGSUEN); });
     const double gh = bestOf(3, [&] { cv::ximgproc::thinning(img, out, cv::ximgproc::THINNING_GUOHALL); });
-    // --amr-only: skip OpenCV (for profiling).
-  const bool amrOnly = std::string(argv[1]) == "--amr-only";
-  if (amrOnly) {
-    ++argv;
-    --argc;
-  }
-  std::printf("%-40s %10zu %10.1f %12.1f %12.1f %8zu %8zu %8d\n", argv[i], cs.freeMask.size(), amrMs, zs, gh,
+    std::printf("%-40s %10zu %10.1f %12.1f %12.1f %8zu %8zu %8d\n", argv[i], cs.freeMask.size(), amrMs, zs, gh,
                 gvd.graph.arcs.size(), gvd.graph.nodes.size(), gvd.graph.components());
     std::printf("  free mask written to %s\n", pgm.c_str());
   }

@@ -1,6 +1,8 @@
 // Configuration space of a disc robot on an occupancy grid (Lozano-Pérez, "Spatial planning: a
 // configuration space approach", IEEE Trans. Computers 32(2), 1983): obstacles grown by the robot radius
 // (amr::maps::inflate), plus the workspace clearance from the exact EDT.
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -171,6 +173,14 @@ double minClearance(const CSpace& cs, const Polyline& p) {
     }
   }
   return m;
+}
+
+void keepFreedMemory() {
+  // glibc serves blocks >= M_MMAP_THRESHOLD by mmap and unmaps them on free, so every full-grid buffer of a
+  // build starts on fresh pages and pays one page fault per 4 kB touched; from the heap, freed buffers are
+  // reused by the next ones and the pages stay mapped.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 double msSince(const std::chrono::steady_clock::time_point& t0) {

@@ -41,30 +41,37 @@ struct Tree {
   }
 };
 
-/// Iterations when the caller gives no budget (an unsolvable query must end).
-constexpr size_t kDefaultIterations = 100000;
-
 Point steer(const Point& from, const Point& to, double step) {
   const double d = dist(from, to);
   if (d <= step) return to;
   return {from.x + (to.x - from.x) * step / d, from.y + (to.y - from.y) * step / d};
 }
 
-class RrtPlanner : public Planner {
+class RrtPlanner : public detail::SamplingPlanner {
  public:
   RrtPlanner(double stepM, double goalBias, bool bidirectional)
       : stepM_(stepM), goalBias_(goalBias), bi_(bidirectional) {}
   std::string name() const override { return bi_ ? "birrt" : "rrt"; }
-  void setup(const CSpace& cs) override {
-    cs_ = &cs;
-    sampler_ = std::make_unique<FreeSampler>(cs);
-  }
   using Planner::solve;
   Plan solve(const Query& q, const SolveOptions& given) override {
     const auto t0 = std::chrono::steady_clock::now();
-    SolveOptions opt = given;
-    if (!opt.maxIterations && !(opt.maxTimeMs > 0)) opt.maxIterations = kDefaultIterations;
-    Plan plan = bi_ ? solveConnect(q, opt) : solveRrt(q, opt);
+    const SolveOptions opt = budget(given);
+    Plan plan;
+    a_.clear();
+    b_.clear();
+    Random rng(opt.seed);
+    BudgetClock clock(opt);
+    a_.add(q.start, -1);
+    if (bi_) b_.add(q.goal, -1);
+    if (cs_->segmentFreeFast(q.start, q.goal)) {
+      plan.found = true;
+      plan.waypoints = {q.start, q.goal};
+    }
+    const size_t it = bi_ ? growConnect(q, rng, clock, plan) : growRrt(q, rng, clock, plan);
+    plan.stats = {{"iterations", it}, {"nodes", a_.parent.size() + b_.parent.size()}, {"seed", opt.seed}};
+    if (!plan.found)
+      plan.reason = std::string(bi_ ? "the trees did not connect" : "no path") + " within the budget (" +
+                    std::to_string(it) + " iterations)";
     plan.timeMs = msSince(t0);
     return plan;
   }
@@ -76,20 +83,11 @@ class RrtPlanner : public Planner {
  private:
   double step() const { return std::max(stepM_ / cs_->resolution, 1e-3); }
 
-  Plan solveRrt(const Query& q, const SolveOptions& opt) {
-    Plan plan;
-    a_.clear();
-    b_.clear();
+  /// Returns the iterations used.
+  size_t growRrt(const Query& q, Random& rng, const BudgetClock& clock, Plan& plan) {
     const CSpace& cs = *cs_;
-    Random rng(opt.seed);
-    BudgetClock clock(opt);
-    a_.add(q.start, -1);
     const double delta = step();
     size_t it = 0;
-    if (cs.segmentFreeFast(q.start, q.goal)) {
-      plan.found = true;
-      plan.waypoints = {q.start, q.goal};
-    }
     for (; !plan.found && !clock.exhausted(it); ++it) {
       const Point rand = rng.uniform() < goalBias_ ? q.goal : sampler_->sample(rng);
       const int near = a_.pts.nearest(rand);
@@ -102,9 +100,7 @@ class RrtPlanner : public Planner {
         if (dist(plan.waypoints.back(), q.goal) > 0) plan.waypoints.push_back(q.goal);
       }
     }
-    plan.stats = {{"iterations", it}, {"nodes", a_.parent.size()}, {"seed", opt.seed}};
-    if (!plan.found) plan.reason = "no path within the budget (" + std::to_string(it) + " iterations)";
-    return plan;
+    return it;
   }
 
   /// Extends `t` from its nearest node towards `target` by one step; -1 when trapped.
@@ -129,21 +125,9 @@ class RrtPlanner : public Planner {
     }
   }
 
-  Plan solveConnect(const Query& q, const SolveOptions& opt) {
-    Plan plan;
-    a_.clear();
-    b_.clear();
-    const CSpace& cs = *cs_;
-    Random rng(opt.seed);
-    BudgetClock clock(opt);
-    a_.add(q.start, -1);
-    b_.add(q.goal, -1);
+  size_t growConnect(const Query&, Random& rng, const BudgetClock& clock, Plan& plan) {
     const double delta = step();
     size_t it = 0;
-    if (cs.segmentFreeFast(q.start, q.goal)) {
-      plan.found = true;
-      plan.waypoints = {q.start, q.goal};
-    }
     Tree* ta = &a_;
     Tree* tb = &b_;
     for (; !plan.found && !clock.exhausted(it); ++it) {
@@ -163,15 +147,11 @@ class RrtPlanner : public Planner {
       }
       std::swap(ta, tb);
     }
-    plan.stats = {{"iterations", it}, {"nodes", a_.parent.size() + b_.parent.size()}, {"seed", opt.seed}};
-    if (!plan.found) plan.reason = "the trees did not connect within the budget (" + std::to_string(it) + " iterations)";
-    return plan;
+    return it;
   }
 
   double stepM_, goalBias_;
   bool bi_;
-  const CSpace* cs_ = nullptr;
-  std::unique_ptr<FreeSampler> sampler_;
   Tree a_, b_;
 };
 

@@ -22,23 +22,17 @@ using detail::FreeSampler;
 using detail::PointIndex;
 
 constexpr int kSamples = 8;
-constexpr size_t kDefaultIterations = 100000;
 
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
-class UnicycleRrt : public Planner {
+class UnicycleRrt : public detail::SamplingPlanner {
  public:
   explicit UnicycleRrt(const UnicycleOptions& o) : o_(o) {}
   std::string name() const override { return "rrt-unicycle"; }
-  void setup(const CSpace& cs) override {
-    cs_ = &cs;
-    sampler_ = std::make_unique<FreeSampler>(cs);
-  }
   using Planner::solve;
   Plan solve(const Query& q, const SolveOptions& given) override {
     const auto t0 = std::chrono::steady_clock::now();
-    SolveOptions opt = given;
-    if (!opt.maxIterations && !(opt.maxTimeMs > 0)) opt.maxIterations = kDefaultIterations;
+    const SolveOptions opt = budget(given);
     const CSpace& cs = *cs_;
     const double v = o_.speed / cs.resolution, tol = o_.goalTolerance / cs.resolution;
     Random rng(opt.seed);
@@ -116,8 +110,6 @@ class UnicycleRrt : public Planner {
   PointIndex pts_;
   std::vector<Node> nodes_;
   UnicycleOptions o_;
-  const CSpace* cs_ = nullptr;
-  std::unique_ptr<FreeSampler> sampler_;
 };
 
 }  // namespace

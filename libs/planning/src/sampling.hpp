@@ -84,6 +84,27 @@ class PointIndex {
   std::unique_ptr<Index> index_;
 };
 
+/// Iterations when the caller gives no budget (an unsolvable query must end).
+constexpr size_t kDefaultIterations = 100000;
+
+/// Base of the tree planners: keeps the C-space and a sampler of C_free; `budget` fills the default.
+class SamplingPlanner : public Planner {
+ public:
+  void setup(const CSpace& cs) override {
+    cs_ = &cs;
+    sampler_ = std::make_unique<FreeSampler>(cs);
+  }
+
+ protected:
+  static SolveOptions budget(const SolveOptions& given) {
+    SolveOptions opt = given;
+    if (!opt.maxIterations && !(opt.maxTimeMs > 0)) opt.maxIterations = kDefaultIterations;
+    return opt;
+  }
+  const CSpace* cs_ = nullptr;
+  std::unique_ptr<FreeSampler> sampler_;
+};
+
 /// Stops at the first of the budget's limits.
 struct BudgetClock {
   explicit BudgetClock(const SolveOptions& o) : opt(o), t0(std::chrono::steady_clock::now()) {}

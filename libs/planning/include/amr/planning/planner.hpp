@@ -143,6 +143,9 @@ int firstCollision(const CSpace& cs, const Polyline& p);
 double minClearance(const CSpace& cs, const Polyline& p);
 /// Drops vertices that are collinear with their neighbours (same direction).
 Polyline removeCollinear(const Polyline& p);
+/// Process-wide: keep freed memory mapped (glibc mallopt), so the full-grid buffers of C-space, distance
+/// transforms and GVD reuse pages instead of faulting fresh ones (amr-plan calls it at start).
+void keepFreedMemory();
 /// Milliseconds since `t0` (steady clock).
 double msSince(const std::chrono::steady_clock::time_point& t0);
 
