@@ -411,8 +411,8 @@ int main(int argc, char** argv) {
     a.add_option("-o,--output", opt.outDir, "output directory")->capture_default_str();
   };
   app.add_option("--map", mapFile, "map: image (.png/.pgm), ROS .yaml, MRPT .gridmap(.gz), Moving AI .map, .poly");
-  app.add_option("--start", start, "start x,y (m)");
-  app.add_option("--goal", goal, "goal x,y (m)");
+  app.add_option("--start", start, "start x,y (m) or x,y,heading (m, rad; heading used by rrt-unicycle)");
+  app.add_option("--goal", goal, "goal x,y (m) or x,y,heading (m, rad)");
   app.add_option("--roadmap", opt.roadmap,
                  "prm: roadmap file, loaded when it exists (it must be of the same map and robot), saved after the "
                  "query (grown when the query needed more nodes)");

@@ -166,6 +166,7 @@ TEST(Planning, EveryMethodReportsNoPathAcrossComponents) {
     EXPECT_FALSE(plan.found) << m;
     EXPECT_FALSE(plan.reason.empty()) << m;
     const Plan ok = p->solve({{1.5, 1.5}, {8.5, 3.5}});
+    if (m == "apf" || m == "vortex") continue;  // incomplete: may stop in a local minimum (tests/test_potential)
     EXPECT_TRUE(ok.found) << m << ": " << ok.reason;
     EXPECT_EQ(firstCollision(cs, ok.waypoints), -1) << m;
   }

@@ -30,7 +30,7 @@ const std::vector<PlannerParam> kFieldParams = {
     {"damping", 2.0, "apf, vortex: damping b for --motion 1 and 2"},
     {"max-speed", 1.0, "apf, vortex: speed limit (m/s)"},
     kGoalTolerance,
-    {"vortex-clockwise", 0, "vortex: 0 rotate the repulsive force counter-clockwise, 1 clockwise"}};
+    {"vortex-clockwise", 0, "vortex: 0 rotate the clearance gradient counter-clockwise, 1 clockwise"}};
 std::unique_ptr<Planner> makeField(FieldMethod m, const PlannerParams& p) {
   PotentialOptions o;
   const int a = int(p.at("attractive")), mo = int(p.at("motion"));
@@ -108,7 +108,7 @@ const std::vector<PlannerInfo>& plannerRegistry() {
        [](const PlannerParams& p) { return makeField(FieldMethod::BestFirst, p); }},
       {"navfn", "numerical navigation function (wavefront from the goal), steepest descent", {},
        [](const PlannerParams&) { return makePotentialFieldPlanner(FieldMethod::NavigationFunction, {}); }},
-      {"vortex", "potential field with a vortex (rotated) repulsive component", kFieldParams,
+      {"vortex", "potential field that, at a detected local minimum, follows the vortex field (clearance gradient rotated 90 deg) around the obstacle", kFieldParams,
        [](const PlannerParams& p) { return makeField(FieldMethod::Vortex, p); }},
   };
   return reg;

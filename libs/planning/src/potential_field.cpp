@@ -28,10 +28,19 @@
 namespace amr::planning {
 
 namespace {
-/// Clearance of the robot's centre from the C-obstacles (m) and its gradient (workspace EDT minus the radius).
+/// Clearance of the robot's centre from the C-obstacles (m) and its gradient: the workspace EDT minus the
+/// radius, or the distance to the map border when that is smaller (outside the map is not free either).
 double eta(const CSpace& cs, const Point& g, Point* grad) {
+  const double e = cs.clearanceSmooth(g) * cs.resolution - cs.robotRadius;
+  const double b[4] = {g.x, cs.width - g.x, g.y, cs.height - g.y};
+  const Point inward[4] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  const int k = int(std::min_element(b, b + 4) - b);
+  if (b[k] * cs.resolution < e) {
+    if (grad) *grad = inward[k];
+    return b[k] * cs.resolution;
+  }
   if (grad) *grad = cs.clearanceGradient(g);
-  return cs.clearanceSmooth(g) * cs.resolution - cs.robotRadius;
+  return e;
 }
 }  // namespace
 
