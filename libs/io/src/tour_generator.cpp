@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "amr/core/error.hpp"
+#include "amr/core/random.hpp"
 #include "amr/io/simulator.hpp"
 #include "amr/maps/distance_transform.hpp"
 
@@ -19,11 +20,8 @@ double Rng::normal() {
   }
   double u1 = uniform();
   while (u1 <= 1e-300) u1 = uniform();
-  const double u2 = uniform();
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  spare_ = r * std::sin(2.0 * kPi * u2);
   hasSpare_ = true;
-  return r * std::cos(2.0 * kPi * u2);
+  return Random::boxMuller(u1, uniform(), &spare_);
 }
 
 namespace {

@@ -29,10 +29,14 @@ class Random {
     }
     double u1 = uniform();
     while (u1 <= 1e-300) u1 = uniform();
-    const double u2 = uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * M_PI * u2);
     hasSpare_ = true;
+    return boxMuller(u1, uniform(), &spare_);
+  }
+  /// Box-Muller transform: from u1 in (0, 1] and u2 in [0, 1) two independent standard normals, the first
+  /// returned, the second stored in `second`.
+  static double boxMuller(double u1, double u2, double* second) {
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    *second = r * std::sin(2.0 * M_PI * u2);
     return r * std::cos(2.0 * M_PI * u2);
   }
   std::mt19937_64& engine() { return gen_; }
