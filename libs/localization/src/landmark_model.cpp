@@ -1,6 +1,9 @@
 // Range-bearing landmark model: Thrun, Burgard, Fox, "Probabilistic Robotics" (2005), eq. 6.40
 // (r = sqrt(q), phi = atan2(dy, dx) - theta) and its Jacobian, Table 7.2 line 12. Here the sensor
 // may be mounted off the robot's origin: s = x (+) sensorPose, so d(s)/d(theta) adds a lever arm.
+// Inverse model m = s + r (cos(theta_s + b), sin(theta_s + b)) (Table 10.1 line 17) and the SE(2)
+// composition Jacobians (Smith, Self, Cheeseman 1990; Blanco, "A tutorial on SE(3) transformation
+// parameterizations and on-manifold optimization", 2010, sec. 5.1 for the planar case).
 #include "amr/localization/landmark_model.hpp"
 
 #include <cmath>
@@ -17,7 +20,7 @@ int LandmarkMap::indexOf(int id) const {
 
 LandmarkMap readLandmarks(const std::filesystem::path& file) {
   LandmarkMap m;
-  for (const Landmark& l : io::readLandmarksCsv(file)) {
+  for (const Landmark& l : readLandmarksCsv(file)) {
     if (m.indexOf(l.id) >= 0) throwBadInput(file.string(), "duplicate landmark id " + std::to_string(l.id));
     m.landmarks.push_back(l);
   }
@@ -26,7 +29,7 @@ LandmarkMap readLandmarks(const std::filesystem::path& file) {
 }
 
 Eigen::Vector2d predictRangeBearing(const Pose2& x, const Pose2& sensor, double mx, double my,
-                                    Eigen::Matrix<double, 2, 3>* H) {
+                                    Eigen::Matrix<double, 2, 3>* H, Eigen::Matrix2d* Hm) {
   double sx, sy;
   x.transformPoint(sensor.x, sensor.y, sx, sy);
   const double dx = mx - sx, dy = my - sy;
@@ -42,7 +45,25 @@ Eigen::Vector2d predictRangeBearing(const Pose2& x, const Pose2& sensor, double 
     (*H)(1, 1) = -dx / q;
     (*H)(1, 2) = (dy * dsx - dx * dsy) / q - 1.0;
   }
+  if (Hm) *Hm << dx / r, dy / r, -dy / q, dx / q;
   return z;
+}
+
+Eigen::Vector2d inverseRangeBearing(const Pose2& x, const Pose2& sensor, double range, double bearing,
+                                    Eigen::Matrix<double, 2, 3>* Gx, Eigen::Matrix2d* Gz) {
+  double sx, sy;
+  x.transformPoint(sensor.x, sensor.y, sx, sy);
+  const double a = x.yaw + sensor.yaw + bearing, c = std::cos(a), s = std::sin(a);
+  const Eigen::Vector2d m(sx + range * c, sy + range * s);
+  if (Gx) *Gx << 1, 0, -(m(1) - x.y), 0, 1, m(0) - x.x;  // d/dtheta: the lever arm robot -> landmark
+  if (Gz) *Gz << c, -range * s, s, range * c;
+  return m;
+}
+
+void composeJacobians(const Pose2& a, const Pose2& b, Eigen::Matrix3d* Ja, Eigen::Matrix3d* Jb) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  if (Ja) *Ja << 1, 0, -s * b.x - c * b.y, 0, 1, c * b.x - s * b.y, 0, 0, 1;
+  if (Jb) *Jb << c, -s, 0, s, c, 0, 0, 0, 1;
 }
 
 Eigen::Vector2d rangeBearingInnovation(const RangeBearingObs& z, const Eigen::Vector2d& p) {

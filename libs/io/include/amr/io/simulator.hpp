@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "amr/core/landmark.hpp"
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/maps/occupancy_grid.hpp"
 
@@ -57,10 +58,7 @@ struct LaserSimOptions {
   TourOptions tour;
 };
 
-struct Landmark {
-  int id = 0;
-  double x = 0, y = 0;
-};
+using amr::Landmark;  // moved to amr/core/landmark.hpp
 
 struct LandmarkSimOptions {
   size_t steps = 500;
@@ -90,8 +88,7 @@ SimulatedLog simulateLandmarks(const std::vector<Landmark>& landmarks, const dou
 /// N landmarks uniform in the area, ids 0..N-1.
 std::vector<Landmark> randomLandmarks(size_t n, const double area[4], Rng& rng);
 
-/// Landmark CSV "id,x,y" (header line optional on reading). Errors name file and line.
-std::vector<Landmark> readLandmarksCsv(const std::filesystem::path& file);
-void writeLandmarksCsv(const std::filesystem::path& file, const std::vector<Landmark>& lms);
+using amr::readLandmarksCsv;  // Landmark CSV "id,x,y": amr/core/landmark.hpp
+using amr::writeLandmarksCsv;
 
 }  // namespace amr::io

@@ -1,16 +1,18 @@
 #pragma once
-// Range-bearing measurement model to known point landmarks (Probabilistic Robotics, ch. 6.6 and
-// Table 7.2 / 7.3: EKF localization with known and unknown correspondences).
+// Range-bearing measurement model to point landmarks (Probabilistic Robotics, ch. 6.6 and
+// Table 7.2 / 7.3: EKF localization with known and unknown correspondences; Table 10.1: EKF SLAM),
+// with its Jacobians with respect to the robot pose and the landmark, the inverse observation model
+// (landmark initialisation) and the SE(2) composition Jacobians used by both filters.
 #include <Eigen/Core>
 #include <filesystem>
 #include <vector>
 
 #include "amr/core/pose2.hpp"
-#include "amr/io/simulator.hpp"
+#include "amr/core/landmark.hpp"
 
 namespace amr::localization {
 
-using io::Landmark;  // the project's one landmark type and CSV format (amr/io)
+using amr::Landmark;  // the project's one landmark type and CSV format (amr/core/landmark.hpp)
 
 struct LandmarkMap {
   std::vector<Landmark> landmarks;
@@ -18,7 +20,7 @@ struct LandmarkMap {
   int indexOf(int id) const;
 };
 
-/// Reads a landmark CSV with io::readLandmarksCsv ("id,x,y", optional header, '#' comments) and
+/// Reads a landmark CSV with readLandmarksCsv ("id,x,y", optional header, '#' comments) and
 /// also rejects an empty map and duplicate ids. Throws BadInput naming the file (and line).
 LandmarkMap readLandmarks(const std::filesystem::path& file);
 
@@ -29,9 +31,17 @@ struct RangeBearingObs {
 };
 
 /// Predicted [range, bearing] of landmark (mx, my) from robot pose x with the sensor at `sensor` on
-/// the robot, and H = dh/d(x, y, theta).
+/// the robot, H = dh/d(x, y, theta) and Hm = dh/d(mx, my) (= -H's first two columns).
 Eigen::Vector2d predictRangeBearing(const Pose2& x, const Pose2& sensor, double mx, double my,
-                                    Eigen::Matrix<double, 2, 3>* H = nullptr);
+                                    Eigen::Matrix<double, 2, 3>* H = nullptr, Eigen::Matrix2d* Hm = nullptr);
+
+/// Inverse observation model: the landmark m = g(x, z) seen at z = (range, bearing) from robot pose x
+/// with the sensor at `sensor`, with Gx = dg/d(x, y, theta) and Gz = dg/d(range, bearing).
+Eigen::Vector2d inverseRangeBearing(const Pose2& x, const Pose2& sensor, double range, double bearing,
+                                    Eigen::Matrix<double, 2, 3>* Gx = nullptr, Eigen::Matrix2d* Gz = nullptr);
+
+/// Jacobians of the SE(2) composition c = a (+) b: Ja = dc/da, Jb = dc/db (yaw last).
+void composeJacobians(const Pose2& a, const Pose2& b, Eigen::Matrix3d* Ja, Eigen::Matrix3d* Jb);
 
 /// z - h with the bearing wrapped to (-pi, pi].
 Eigen::Vector2d rangeBearingInnovation(const RangeBearingObs& z, const Eigen::Vector2d& predicted);

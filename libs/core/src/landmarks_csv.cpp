@@ -1,3 +1,4 @@
+// Landmark CSV reading and writing (amr/core/landmark.hpp).
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -5,9 +6,9 @@
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/csv.hpp"
 #include "amr/core/error.hpp"
-#include "amr/io/simulator.hpp"
+#include "amr/core/landmark.hpp"
 
-namespace amr::io {
+namespace amr {
 
 std::vector<Landmark> readLandmarksCsv(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -47,4 +48,4 @@ void writeLandmarksCsv(const std::filesystem::path& file, const std::vector<Land
   f.commit();
 }
 
-}  // namespace amr::io
+}  // namespace amr
