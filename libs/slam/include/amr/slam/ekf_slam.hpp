@@ -1,0 +1,126 @@
+#pragma once
+// Landmark EKF-SLAM: the state is the robot (pose x, y, theta for the unicycle with odometry, or position
+// x, y for the omnidirectional point robot) followed by the 2-D landmark positions, with their full joint
+// covariance. Range-bearing observations from a sensor mounted on the robot; data association by known ids,
+// Mahalanobis-gated nearest neighbour or JCBB (amr/localization/data_association.hpp), with a new-landmark
+// hypothesis and predicted visibility from the sensor's field of view and range.
+#include <Eigen/Core>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+#include "amr/core/pose2.hpp"
+#include "amr/localization/data_association.hpp"
+#include "amr/localization/landmark_model.hpp"
+#include "amr/localization/unicycle.hpp"
+
+namespace amr::slam {
+
+using localization::Association;
+using localization::RangeBearingObs;
+
+enum class RobotModel { Unicycle, Point };
+RobotModel parseRobotModel(const std::string& s);  ///< "unicycle" | "point"; BadInput otherwise
+const char* robotModelName(RobotModel m);
+
+struct EkfSlamConfig {
+  RobotModel robot = RobotModel::Unicycle;
+  /// Motion noise when the odometry increment carries no covariance (or useOdometryCovariance is off).
+  localization::MotionNoise motion;
+  bool useOdometryCovariance = true;
+  /// A step without odometry: zero motion with this noise (sigmas per step, as MRPT's stdXY_no_odo).
+  double noOdometryStdXY = 0.1, noOdometryStdYawDeg = 2.0;
+  /// Observation noise when the observation carries none (or useObservationNoise is off).
+  double rangeStd = 0.1, bearingStdDeg = 2.0;
+  bool useObservationNoise = true;
+  Association association = Association::Known;
+  /// Gate chi2_2(0.9999), new landmark beyond chi2_2(0.999999), JCBB limits (newLandmarks is forced on). The
+  /// gates are wider than localization's 0.99: EKF-SLAM grows over-confident over a long loop (its NEES runs
+  /// above the dimension), and a re-observation missed by a narrow gate becomes a duplicate landmark.
+  localization::AssociationOptions da{0.9999, true, 0.999999};
+  /// Known ids: each pairing still has to pass chi2_2(knownGateProb) (a wrong id must not pull the map);
+  /// <= 0 disables that gate.
+  double knownGateProb = 0.9999;
+  /// Predicted visibility: a landmark is a candidate when its predicted range is within the sensor's range and
+  /// its bearing within the field of view, each widened by this many predicted sigmas.
+  double visibilitySigmas = 3.0;
+  /// Sensor range and field of view when the observation carries none (0: unlimited / all around).
+  double maxRange = 0, fieldOfView = 0;
+  double minRange = 1e-3;  ///< observations closer than this are rejected (the bearing is undefined)
+};
+
+struct SlamStepStats {
+  int observations = 0;   ///< in the step
+  int rejected = 0;       ///< invalid (non-finite, negative or too short range, non-finite bearing)
+  int associated = 0;     ///< updates applied with an existing landmark
+  int newLandmarks = 0;   ///< landmarks added
+  int unassociated = 0;   ///< ambiguous (between the gate and the new-landmark bound) or failing the known-id gate
+  double nis = std::numeric_limits<double>::quiet_NaN();  ///< sum of the applied updates' NIS
+  int dof = 0;
+  size_t jcbbNodes = 0;
+  bool jcbbNodeLimit = false;
+  /// Per observation of the input: the id of the map landmark it was fused into or started, -1 if none.
+  std::vector<int> landmarkIds;
+};
+
+class EkfSlam {
+ public:
+  explicit EkfSlam(EkfSlamConfig cfg = {});
+
+  /// Starts with the robot at x (point robot: x.yaw is the known initial heading) with covariance P0 and no landmarks.
+  void reset(const Pose2& x, const Eigen::Matrix3d& P0 = Eigen::Matrix3d::Zero());
+
+  /// Prediction by an odometry increment (robot frame at the previous step) with its covariance in that frame
+  /// when known. nullptr: a step without odometry (zero motion, the no-odometry noise). A non-finite increment
+  /// is treated as missing. Returns false when the step had no usable odometry.
+  bool predict(const Pose2* delta, const Eigen::Matrix3d* incrementCov = nullptr);
+
+  /// Update with the observations of one sensor reading. rangeStd / bearingStd > 0 override the configured noise
+  /// (when useObservationNoise); maxRange / fov > 0 override the configured sensor limits.
+  SlamStepStats update(const std::vector<RangeBearingObs>& obs, const Pose2& sensorPose, double rangeStd = 0,
+                       double bearingStd = 0, double maxRange = 0, double fov = 0);
+
+  Pose2 pose() const;                     ///< point robot: yaw is the known (odometry) heading
+  Eigen::Matrix3d poseCovariance() const; ///< point robot: yaw row/column zero
+  int robotDim() const { return rd_; }
+  size_t landmarkCount() const { return ids_.size(); }
+  size_t stateDim() const { return size_t(n_); }
+  struct MapLandmark {
+    int id;
+    Eigen::Vector2d m;
+    Eigen::Matrix2d P;
+  };
+  std::vector<MapLandmark> landmarks() const;
+  /// The full covariance (stateDim x stateDim).
+  Eigen::MatrixXd covariance() const { return P_.topLeftCorner(n_, n_); }
+  const EkfSlamConfig& config() const { return cfg_; }
+  /// True when the state and covariance are finite, P symmetric with a non-negative diagonal.
+  bool healthy() const;
+
+ private:
+  struct Predicted {  // h, Jacobians and S of one landmark from the current state
+    int idx;
+    Eigen::Vector2d z;
+    Eigen::Matrix<double, 2, 3> Hr;
+    Eigen::Matrix2d Hl, Sinv;
+  };
+  Pose2 robotPose() const;
+  void predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2d& R, Predicted& p) const;
+  bool fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis);
+  void addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R);
+  void reserve(int n);
+  void symmetrise();
+
+  EkfSlamConfig cfg_;
+  localization::DataAssociator da_;
+  int rd_ = 3;          // robot block dimension
+  int n_ = 3;           // state dimension
+  Eigen::VectorXd x_;   // state (capacity >= n_)
+  Eigen::MatrixXd P_;   // covariance (capacity >= n_)
+  double heading_ = 0;  // point robot: the known heading
+  std::vector<int> ids_;                 // landmark index -> id
+  std::unordered_map<int, int> indexOf_; // id -> landmark index
+  int nextId_ = 0;                       // ids given to landmarks of unknown id
+};
+
+}  // namespace amr::slam

@@ -1,0 +1,356 @@
+// EKF-SLAM with point landmarks: Thrun, Burgard, Fox, "Probabilistic Robotics" (2005), Table 10.1 (known
+// correspondences) and Table 10.2 (maximum likelihood correspondences with a new-landmark hypothesis); the
+// omnidirectional point robot keeps its heading out of the state (taken from odometry).
+// Costs per step: prediction O(n) (only the robot rows and columns change: P_rr = F P_rr F^T + Q,
+// P_rm = F P_rm); per observation O(n^2): A = P H^T from the robot's and the landmark's columns (H is sparse),
+// S = H A + R, K = A S^-1 and the Joseph form P' = (I-KH) P (I-KH)^T + K R K^T, which for any gain K expands to
+//   P' = P - K A^T - A K^T + K S K^T = P - (K M^T + M K^T),  M = A - K S / 2,
+// one rank-4 update (no n x n Jacobian products); P is symmetrised after each step. Landmark initialisation by
+// the inverse observation model m = g(x, z): P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)).
+#include "amr/slam/ekf_slam.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "amr/core/consistency.hpp"
+#include "amr/core/error.hpp"
+
+namespace amr::slam {
+
+using namespace amr::localization;
+
+RobotModel parseRobotModel(const std::string& s) {
+  if (s == "unicycle") return RobotModel::Unicycle;
+  if (s == "point") return RobotModel::Point;
+  throw BadInput("--robot: '" + s + "' is not one of unicycle, point");
+}
+
+const char* robotModelName(RobotModel m) { return m == RobotModel::Unicycle ? "unicycle" : "point"; }
+
+namespace {
+AssociationOptions withNewLandmarks(AssociationOptions o) {
+  o.newLandmarks = true;
+  return o;
+}
+bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+}  // namespace
+
+EkfSlam::EkfSlam(EkfSlamConfig cfg) : cfg_(cfg), da_(withNewLandmarks(cfg.da)) { reset(Pose2{}); }
+
+void EkfSlam::reset(const Pose2& x, const Eigen::Matrix3d& P0) {
+  rd_ = cfg_.robot == RobotModel::Unicycle ? 3 : 2;
+  n_ = rd_;
+  x_ = Eigen::VectorXd::Zero(64);
+  P_ = Eigen::MatrixXd::Zero(64, 64);
+  x_(0) = x.x;
+  x_(1) = x.y;
+  if (rd_ == 3) x_(2) = wrapAngle(x.yaw);
+  heading_ = wrapAngle(x.yaw);
+  P_.topLeftCorner(rd_, rd_) = 0.5 * (P0 + P0.transpose()).topLeftCorner(rd_, rd_);
+  ids_.clear();
+  indexOf_.clear();
+  nextId_ = 0;
+}
+
+void EkfSlam::reserve(int n) {
+  if (n <= x_.size()) return;
+  int cap = int(x_.size());
+  while (cap < n) cap *= 2;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(cap);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(cap, cap);
+  x.head(n_) = x_.head(n_);
+  P.topLeftCorner(n_, n_) = P_.topLeftCorner(n_, n_);
+  x_.swap(x);
+  P_.swap(P);
+}
+
+Pose2 EkfSlam::robotPose() const { return {x_(0), x_(1), rd_ == 3 ? x_(2) : heading_}; }
+Pose2 EkfSlam::pose() const { return robotPose(); }
+
+Eigen::Matrix3d EkfSlam::poseCovariance() const {
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  C.topLeftCorner(rd_, rd_) = P_.topLeftCorner(rd_, rd_);
+  return C;
+}
+
+std::vector<EkfSlam::MapLandmark> EkfSlam::landmarks() const {
+  std::vector<MapLandmark> out;
+  for (size_t i = 0; i < ids_.size(); ++i) {
+    const int c = rd_ + 2 * int(i);
+    out.push_back({ids_[i], x_.segment<2>(c), P_.block<2, 2>(c, c)});
+  }
+  return out;
+}
+
+bool EkfSlam::healthy() const {
+  if (!x_.head(n_).allFinite() || !P_.topLeftCorner(n_, n_).allFinite()) return false;
+  for (int i = 0; i < n_; ++i)
+    if (!(P_(i, i) >= 0)) return false;
+  return (P_.topLeftCorner(n_, n_) - P_.topLeftCorner(n_, n_).transpose()).cwiseAbs().maxCoeff() <=
+         1e-9 * P_.topLeftCorner(n_, n_).diagonal().maxCoeff();
+}
+
+bool EkfSlam::predict(const Pose2* delta, const Eigen::Matrix3d* C) {
+  const bool have = delta && finitePose(*delta);
+  const Pose2 d = have ? *delta : Pose2{};
+  const Pose2 x = robotPose();
+  // Motion noise in the robot frame at the previous step.
+  Eigen::Matrix3d Cr;
+  if (!have) {
+    const double s = cfg_.noOdometryStdXY, p = deg2rad(cfg_.noOdometryStdYawDeg);
+    Cr = Eigen::Vector3d(s * s, s * s, p * p).asDiagonal();
+  } else if (cfg_.useOdometryCovariance && C && C->allFinite()) {
+    Cr = 0.5 * (*C + C->transpose());
+  } else {  // the odometry model, in the world frame, mapped back to the robot frame
+    const Eigen::Matrix3d Qw = composeCovariance(x, Eigen::Matrix3d::Zero(), d, cfg_.motion);
+    Eigen::Matrix3d Jb;
+    composeJacobians(x, d, nullptr, &Jb);
+    Cr = Jb.transpose() * Qw * Jb;  // Jb is a rotation
+  }
+  const int m = n_ - rd_;
+  if (rd_ == 3) {
+    Eigen::Matrix3d F, Jb;
+    composeJacobians(x, d, &F, &Jb);
+    const Pose2 xn = x.compose(d);
+    x_(0) = xn.x;
+    x_(1) = xn.y;
+    x_(2) = xn.yaw;
+    const Eigen::Matrix3d Prr = P_.topLeftCorner<3, 3>();
+    P_.topLeftCorner<3, 3>() = F * Prr * F.transpose() + Jb * Cr * Jb.transpose();
+    if (m > 0) {
+      const Eigen::MatrixXd Prm = F * P_.block(0, 3, 3, m);
+      P_.block(0, 3, 3, m) = Prm;
+      P_.block(3, 0, m, 3) = Prm.transpose();
+    }
+  } else {  // point robot: translation by the increment rotated by the known heading
+    const double c = std::cos(heading_), s = std::sin(heading_);
+    Eigen::Matrix2d Rot;
+    Rot << c, -s, s, c;
+    x_.head<2>() += Rot * Eigen::Vector2d(d.x, d.y);
+    heading_ = wrapAngle(heading_ + d.yaw);
+    P_.topLeftCorner<2, 2>() += Rot * Cr.topLeftCorner<2, 2>() * Rot.transpose();
+  }
+  P_.topLeftCorner(rd_, rd_) = (0.5 * (P_.topLeftCorner(rd_, rd_) + P_.topLeftCorner(rd_, rd_).transpose())).eval();
+  return have;
+}
+
+void EkfSlam::predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2d& R, Predicted& p) const {
+  const int c = rd_ + 2 * idx;
+  p.idx = idx;
+  p.z = predictRangeBearing(robotPose(), sensor, x_(c), x_(c + 1), &p.Hr, &p.Hl);
+  Pairing q;
+  q.Hr = p.Hr;
+  q.Hl = p.Hl;
+  q.landmarkCol = c;
+  AssociationCovariance cov;
+  const Eigen::MatrixXd& P = P_;
+  cov.P = &P;
+  cov.robotDim = rd_;
+  cov.R = R;
+  p.Sinv = cov.innovationCov(q).inverse();
+}
+
+bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis) {
+  const int c = rd_ + 2 * idx, n = n_, rd = rd_;
+  Eigen::Matrix<double, 2, 3> Hr;
+  Eigen::Matrix2d Hl;
+  const Eigen::Vector2d zp = predictRangeBearing(robotPose(), sensor, x_(c), x_(c + 1), &Hr, &Hl);
+  const Eigen::Vector2d nu = rangeBearingInnovation(z, zp);
+  auto Pn = P_.topLeftCorner(n, n);
+  // A = P H^T (n x 2) from the robot's and the landmark's columns.
+  Eigen::Matrix<double, Eigen::Dynamic, 2> A = Pn.leftCols(rd) * Hr.leftCols(rd).transpose();
+  A.noalias() += Pn.middleCols(c, 2) * Hl.transpose();
+  const Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2) + R;
+  Eigen::LLT<Eigen::Matrix2d> llt(S);
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::Matrix2d Sinv = llt.solve(Eigen::Matrix2d::Identity());
+  const double d2 = nu.dot(Sinv * nu);
+  if (!std::isfinite(d2)) return false;
+  const Eigen::Matrix<double, Eigen::Dynamic, 2> K = A * Sinv;
+  const Eigen::VectorXd dx = K * nu;
+  if (!dx.allFinite()) return false;
+  // Joseph form as one rank-4 update: P -= K M^T + M K^T, M = A - K S / 2.
+  Eigen::Matrix<double, Eigen::Dynamic, 4> U(n, 4), V(n, 4);
+  U.leftCols<2>() = K;
+  U.rightCols<2>() = A - 0.5 * K * S;
+  V.leftCols<2>() = U.rightCols<2>();
+  V.rightCols<2>() = K;
+  Pn.noalias() -= U * V.transpose();
+  x_.head(n) += dx;
+  if (rd == 3) x_(2) = wrapAngle(x_(2));
+  if (nis) *nis = d2;
+  return true;
+}
+
+void EkfSlam::addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R) {
+  Eigen::Matrix<double, 2, 3> Gx;
+  Eigen::Matrix2d Gz;
+  const Eigen::Vector2d m = inverseRangeBearing(robotPose(), sensor, z.range, z.bearing, &Gx, &Gz);
+  if (!m.allFinite()) return;
+  const int n = n_, rd = rd_;
+  reserve(n + 2);
+  const Eigen::Matrix<double, 2, Eigen::Dynamic> Gr = Gx.leftCols(rd);
+  const Eigen::MatrixXd Pmx = Gr * P_.topRows(rd).leftCols(n);  // 2 x n
+  const Eigen::Matrix2d Pmm = Gr * P_.topLeftCorner(rd, rd) * Gr.transpose() + Gz * R * Gz.transpose();
+  x_.segment<2>(n) = m;
+  P_.block(n, 0, 2, n) = Pmx;
+  P_.block(0, n, n, 2) = Pmx.transpose();
+  P_.block<2, 2>(n, n) = 0.5 * (Pmm + Pmm.transpose());
+  n_ = n + 2;
+  indexOf_[id] = int(ids_.size());
+  ids_.push_back(id);
+}
+
+void EkfSlam::symmetrise() {
+  for (int j = 0; j < n_; ++j)
+    for (int i = j + 1; i < n_; ++i) {
+      const double v = 0.5 * (P_(i, j) + P_(j, i));
+      P_(i, j) = P_(j, i) = v;
+    }
+}
+
+SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const Pose2& sensor, double rangeStd,
+                              double bearingStd, double maxRange, double fov) {
+  SlamStepStats st;
+  st.observations = int(obsIn.size());
+  st.landmarkIds.assign(obsIn.size(), -1);
+  const double sr = (cfg_.useObservationNoise && rangeStd > 0) ? rangeStd : cfg_.rangeStd;
+  const double sb = (cfg_.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(cfg_.bearingStdDeg);
+  Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
+  const double rMax = maxRange > 0 ? maxRange : cfg_.maxRange;
+  const double halfFov = 0.5 * (fov > 0 ? fov : cfg_.fieldOfView);
+
+  // Valid observations only (counted rejections otherwise).
+  std::vector<size_t> valid;
+  for (size_t j = 0; j < obsIn.size(); ++j) {
+    const auto& o = obsIn[j];
+    if (std::isfinite(o.range) && std::isfinite(o.bearing) && o.range >= cfg_.minRange && o.range < 1e6)
+      valid.push_back(j);
+    else
+      ++st.rejected;
+  }
+  if (valid.empty() || !finitePose(sensor)) {
+    if (!finitePose(sensor)) st.rejected = st.observations;
+    return st;
+  }
+
+  // Association at the predicted state. assoc: landmark index, kUnassociated or kNewLandmark.
+  std::vector<int> assoc(valid.size(), kUnassociated);
+  if (cfg_.association == Association::Known) {
+    const double gate = cfg_.knownGateProb > 0 ? chi2Quantile(cfg_.knownGateProb, 2) : 0;
+    for (size_t k = 0; k < valid.size(); ++k) {
+      const auto& o = obsIn[valid[k]];
+      auto it = indexOf_.find(o.id);
+      if (it == indexOf_.end()) {
+        assoc[k] = kNewLandmark;
+        continue;
+      }
+      if (gate > 0) {
+        Predicted p;
+        predictLandmark(it->second, sensor, R, p);
+        const Eigen::Vector2d nu = rangeBearingInnovation(o, p.z);
+        if (!(nu.dot(p.Sinv * nu) <= gate)) continue;
+      }
+      assoc[k] = it->second;
+    }
+  } else {
+    // Predicted visibility: landmarks whose predicted measurement is within range and field of view (widened by
+    // visibilitySigmas predicted sigmas). Landmarks behind the robot or out of range are no candidates, and an
+    // observation is new only when it is far from every candidate.
+    std::vector<Predicted> vis;
+    const double k = cfg_.visibilitySigmas;
+    for (int l = 0; l < int(ids_.size()); ++l) {
+      Predicted p;
+      predictLandmark(l, sensor, R, p);
+      const Eigen::Matrix2d S = p.Sinv.inverse();
+      const double sR = std::sqrt(std::max(S(0, 0), 0.0)), sB = std::sqrt(std::max(S(1, 1), 0.0));
+      if (rMax > 0 && p.z(0) - k * sR > rMax) continue;
+      if (halfFov > 0 && halfFov < kPi && std::abs(p.z(1)) - k * sB > halfFov) continue;
+      vis.push_back(p);
+    }
+    std::vector<std::vector<Pairing>> cand(valid.size());
+    std::vector<double> ranges(valid.size());
+    for (size_t j = 0; j < valid.size(); ++j) {
+      const auto& o = obsIn[valid[j]];
+      ranges[j] = o.range;
+      cand[j].reserve(vis.size());
+      for (const Predicted& p : vis) {
+        Pairing q;
+        q.landmark = p.idx;
+        q.nu = rangeBearingInnovation(o, p.z);
+        q.Hr = p.Hr;
+        q.Hl = p.Hl;
+        q.landmarkCol = rd_ + 2 * p.idx;
+        q.d2 = q.nu.dot(p.Sinv * q.nu);
+        if (!std::isfinite(q.d2)) q.d2 = std::numeric_limits<double>::infinity();
+        cand[j].push_back(q);
+      }
+    }
+    AssociationCovariance cov;
+    const Eigen::MatrixXd& P = P_;
+    cov.P = &P;
+    cov.robotDim = rd_;
+    cov.R = R;
+    const AssociationResult r = cfg_.association == Association::Jcbb ? da_.jcbb(cand, cov, &ranges)
+                                                                      : da_.nearestNeighbour(cand, cov);
+    assoc = r.assoc;
+    st.jcbbNodes = r.nodes;
+    st.jcbbNodeLimit = r.nodeLimitHit;
+  }
+
+  // Updates with the associated landmarks (sequential EKF, each re-linearised at the current estimate),
+  // then the new landmarks from the updated pose.
+  double nisSum = 0;
+  for (size_t k = 0; k < valid.size(); ++k) {
+    if (assoc[k] < 0) continue;
+    double nis = 0;
+    if (fuse(assoc[k], obsIn[valid[k]], sensor, R, &nis)) {
+      ++st.associated;
+      nisSum += nis;
+      st.dof += 2;
+      st.landmarkIds[valid[k]] = ids_[size_t(assoc[k])];
+    } else {
+      ++st.unassociated;
+    }
+  }
+  for (size_t k = 0; k < valid.size(); ++k) {
+    if (assoc[k] == kUnassociated) ++st.unassociated;
+    if (assoc[k] != kNewLandmark) continue;
+    const auto& o = obsIn[valid[k]];
+    int id = o.id;
+    if (cfg_.association == Association::Known && id < 0) {  // known association needs an id
+      ++st.unassociated;
+      continue;
+    }
+    if (cfg_.association == Association::Known && indexOf_.count(id)) {  // added earlier in this step
+      double nis = 0;
+      if (fuse(indexOf_[id], o, sensor, R, &nis)) {
+        ++st.associated;
+        nisSum += nis;
+        st.dof += 2;
+        st.landmarkIds[valid[k]] = id;
+      } else {
+        ++st.unassociated;
+      }
+      continue;
+    }
+    if (cfg_.association != Association::Known) {  // unknown ids: our own labels
+      while (indexOf_.count(nextId_)) ++nextId_;
+      id = nextId_++;
+    }
+    const size_t before = ids_.size();
+    addLandmark(id, o, sensor, R);
+    if (ids_.size() > before) {
+      ++st.newLandmarks;
+      st.landmarkIds[valid[k]] = id;
+    } else {
+      ++st.unassociated;
+    }
+  }
+  if (st.dof > 0) st.nis = nisSum;
+  if (st.associated > 0) symmetrise();
+  return st;
+}
+
+}  // namespace amr::slam

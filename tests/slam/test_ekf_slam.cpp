@@ -1,0 +1,274 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "amr/core/consistency.hpp"
+#include "amr/core/tum.hpp"
+#include "amr/io/rawlog_reader.hpp"
+#include "amr/eval/landmark_metrics.hpp"
+#include "amr/io/simulator.hpp"
+#include "amr/slam/association_scoring.hpp"
+#include "amr/slam/ekf_slam.hpp"
+
+using namespace amr;
+using namespace amr::slam;
+using localization::RangeBearingObs;
+
+namespace {
+
+struct RunResult {
+  double lmRmse = 0, ateRmse = 0, meanNees = 0, minEig = 1;
+  AssociationScore score;
+  size_t mapSize = 0;
+  bool healthy = true;
+  int nodeLimits = 0;
+};
+
+struct Log {
+  std::vector<io::RawlogStep> steps;
+  std::vector<StampedPose2> truth;
+  std::vector<Landmark> landmarks;
+};
+
+// Simulated 40-landmark world (as `amr-simulate landmarks --random 40 --area 0,20,0,14`), seeded; landmarks at
+// least `minSeparation` apart (closer pairs are not resolvable with 5 cm / 1 deg noise at 6 m).
+Log simLog(bool knownIds, size_t steps = 800, uint64_t seed = 7, double minSeparation = 0.8) {
+  const double area[4] = {0, 20, 0, 14};
+  io::Rng lr(seed ^ 0x9e3779b97f4a7c15ull);
+  Log L;
+  while (L.landmarks.size() < 40) {
+    const Landmark c = io::randomLandmarks(1, area, lr).front();
+    bool ok = true;
+    for (const auto& l : L.landmarks) ok = ok && std::hypot(l.x - c.x, l.y - c.y) >= minSeparation;
+    if (ok) L.landmarks.push_back({int(L.landmarks.size()), c.x, c.y});
+  }
+  io::LandmarkSimOptions o;
+  o.steps = steps;
+  o.seed = seed;
+  o.knownIds = knownIds;
+  o.sensorPose = {0.1, 0.05, 0};
+  auto sim = io::simulateLandmarks(L.landmarks, area, o);
+  L.steps = std::move(sim.steps);
+  L.truth = std::move(sim.truth);
+  return L;
+}
+
+// The bundled `amr-simulate landmarks --ids unknown` dataset (datasets/README.md).
+Log bundledUnknown() {
+  const std::string d = std::string(AMR_SOURCE_DIR) + "/datasets/landmarks_unknown_ids";
+  return {io::readRawlog(d + ".rawlog"), readTum(d + ".gt.tum"), readLandmarksCsv(d + ".landmarks.csv")};
+}
+
+RunResult runLog(const Log& log, Association assoc, RobotModel robot = RobotModel::Unicycle) {
+  const auto& truth = log.landmarks;
+  bool knownIds = false;
+  for (const auto& s : log.steps)
+    for (const auto& sc : s.landmarks)
+      for (const auto& it : sc.items) knownIds = knownIds || it.id >= 0;
+  EkfSlamConfig cfg;
+  cfg.robot = robot;
+  cfg.association = assoc;
+  EkfSlam slam(cfg);
+  slam.reset(log.truth.front().pose);
+  RunResult r;
+  double se = 0, nees = 0;
+  size_t n = 0;
+  std::vector<ObservationRecord> recs;
+  for (size_t k = 0; k < log.steps.size(); ++k) {
+    const auto& s = log.steps[k];
+    if (k > 0) {
+      const auto& od = s.odometry;
+      slam.predict(od ? &od->delta : nullptr, od && od->covariance ? &*od->covariance : nullptr);
+    }
+    for (const auto& sc : s.landmarks) {
+      std::vector<RangeBearingObs> obs;
+      for (const auto& it : sc.items) obs.push_back({it.id, it.range, it.bearing});
+      const SlamStepStats st = slam.update(obs, sc.sensorPose, sc.rangeStd, sc.bearingStd, sc.maxRange, sc.fieldOfView);
+      r.nodeLimits += st.jcbbNodeLimit;
+      for (size_t j = 0; j < obs.size(); ++j)
+        recs.push_back({trueLandmarkOf(obs[j], log.truth[k].pose, sc.sensorPose, truth, 0.5), st.landmarkIds[j]});
+    }
+    const Pose2 e = slam.pose(), t = log.truth[k].pose;
+    se += std::pow(e.x - t.x, 2) + std::pow(e.y - t.y, 2);
+    if (robot == RobotModel::Unicycle && k > 0) nees += poseNees(e, t, slam.poseCovariance());
+    ++n;
+    r.healthy = r.healthy && slam.healthy();
+  }
+  r.ateRmse = std::sqrt(se / double(n));
+  r.meanNees = nees / double(n - 1);
+  std::vector<Landmark> est;
+  for (const auto& l : slam.landmarks()) est.push_back({l.id, l.m(0), l.m(1)});
+  eval::LandmarkOptions lo;
+  lo.align = eval::Alignment::None;
+  lo.useIds = knownIds;
+  r.lmRmse = eval::evaluateLandmarks(est, truth, lo).rmse;
+  r.score = scoreAssociation(recs);
+  r.mapSize = est.size();
+  const Eigen::MatrixXd P = slam.covariance();
+  r.minEig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues().minCoeff();
+  return r;
+}
+
+}  // namespace
+
+TEST(LandmarkModel, InverseModelAndJacobiansMatchNumeric) {
+  const Pose2 x{1, 2, 0.7}, sensor{0.3, -0.1, 0.2};
+  const double r = 4.2, b = -0.6;
+  Eigen::Matrix<double, 2, 3> Gx;
+  Eigen::Matrix2d Gz, Hm;
+  const Eigen::Vector2d m = localization::inverseRangeBearing(x, sensor, r, b, &Gx, &Gz);
+  // Round trip through the forward model.
+  Eigen::Matrix<double, 2, 3> H;
+  const Eigen::Vector2d z = localization::predictRangeBearing(x, sensor, m(0), m(1), &H, &Hm);
+  EXPECT_NEAR(z(0), r, 1e-12);
+  EXPECT_NEAR(z(1), b, 1e-12);
+  const double h = 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    Pose2 a = x, c = x;
+    (i == 0 ? a.x : i == 1 ? a.y : a.yaw) += h;
+    (i == 0 ? c.x : i == 1 ? c.y : c.yaw) -= h;
+    const Eigen::Vector2d d = (localization::inverseRangeBearing(a, sensor, r, b) -
+                               localization::inverseRangeBearing(c, sensor, r, b)) / (2 * h);
+    EXPECT_NEAR(d(0), Gx(0, i), 1e-6);
+    EXPECT_NEAR(d(1), Gx(1, i), 1e-6);
+  }
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector2d d = (localization::inverseRangeBearing(x, sensor, r + (i == 0) * h, b + (i == 1) * h) -
+                               localization::inverseRangeBearing(x, sensor, r - (i == 0) * h, b - (i == 1) * h)) / (2 * h);
+    EXPECT_NEAR(d(0), Gz(0, i), 1e-6);
+    EXPECT_NEAR(d(1), Gz(1, i), 1e-6);
+    const Eigen::Vector2d zp = localization::predictRangeBearing(x, sensor, m(0) + (i == 0) * h, m(1) + (i == 1) * h);
+    const Eigen::Vector2d zm = localization::predictRangeBearing(x, sensor, m(0) - (i == 0) * h, m(1) - (i == 1) * h);
+    EXPECT_NEAR((zp(0) - zm(0)) / (2 * h), Hm(0, i), 1e-6);
+    EXPECT_NEAR(wrapAngle(zp(1) - zm(1)) / (2 * h), Hm(1, i), 1e-6);
+  }
+  // SE(2) composition Jacobians.
+  const Pose2 d{0.4, -0.2, 0.3};
+  Eigen::Matrix3d Ja, Jb;
+  localization::composeJacobians(x, d, &Ja, &Jb);
+  for (int i = 0; i < 3; ++i) {
+    Pose2 a = x, c = x, da = d, dc = d;
+    (i == 0 ? a.x : i == 1 ? a.y : a.yaw) += h;
+    (i == 0 ? c.x : i == 1 ? c.y : c.yaw) -= h;
+    (i == 0 ? da.x : i == 1 ? da.y : da.yaw) += h;
+    (i == 0 ? dc.x : i == 1 ? dc.y : dc.yaw) -= h;
+    const Pose2 pa = a.compose(d), pc = c.compose(d), qa = x.compose(da), qc = x.compose(dc);
+    EXPECT_NEAR((pa.x - pc.x) / (2 * h), Ja(0, i), 1e-6);
+    EXPECT_NEAR((pa.y - pc.y) / (2 * h), Ja(1, i), 1e-6);
+    EXPECT_NEAR(wrapAngle(pa.yaw - pc.yaw) / (2 * h), Ja(2, i), 1e-6);
+    EXPECT_NEAR((qa.x - qc.x) / (2 * h), Jb(0, i), 1e-6);
+    EXPECT_NEAR((qa.y - qc.y) / (2 * h), Jb(1, i), 1e-6);
+    EXPECT_NEAR(wrapAngle(qa.yaw - qc.yaw) / (2 * h), Jb(2, i), 1e-6);
+  }
+}
+
+TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
+  // Two landmarks in the map; one more observation of the first: the O(n^2) update equals the dense
+  // textbook EKF update (I-KH) P (I-KH)^T + K R K^T with the full 7-column H.
+  EkfSlamConfig cfg;
+  EkfSlam slam(cfg);
+  slam.reset({0, 0, 0.1}, Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal());
+  const Pose2 sensor{0.2, 0, 0};
+  slam.update({{5, 3.0, 0.4}, {9, 4.0, -0.5}}, sensor, 0.05, 0.02);
+  const Pose2 d{0.5, 0.05, 0.1};
+  const Eigen::Matrix3d C = Eigen::Vector3d(1e-3, 2e-3, 5e-4).asDiagonal();
+  slam.predict(&d, &C);
+  const Eigen::MatrixXd P0 = slam.covariance();
+  const Pose2 x0 = slam.pose();
+  const auto lm = slam.landmarks();
+  ASSERT_EQ(lm.size(), 2u);
+  const RangeBearingObs z{5, 2.6, 0.35};
+  Eigen::Matrix<double, 2, 3> Hr;
+  Eigen::Matrix2d Hl;
+  const Eigen::Vector2d zp = localization::predictRangeBearing(x0, sensor, lm[0].m(0), lm[0].m(1), &Hr, &Hl);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, 7);
+  H.leftCols(3) = Hr;
+  H.block(0, 3, 2, 2) = Hl;
+  const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.02 * 0.02).asDiagonal();
+  const Eigen::MatrixXd S = H * P0 * H.transpose() + R;
+  const Eigen::MatrixXd K = P0 * H.transpose() * S.inverse();
+  const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(7, 7) - K * H;
+  const Eigen::MatrixXd Pd = IKH * P0 * IKH.transpose() + K * R * K.transpose();
+  const Eigen::VectorXd dx = K * localization::rangeBearingInnovation(z, zp);
+  slam.update({z}, sensor, 0.05, 0.02);
+  EXPECT_LT((slam.covariance() - Pd).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(slam.pose().x, x0.x + dx(0), 1e-12);
+  EXPECT_NEAR(slam.pose().yaw, x0.yaw + dx(2), 1e-12);
+  EXPECT_NEAR(slam.landmarks()[1].m(1), lm[1].m(1) + dx(6), 1e-12);
+  // Initialisation: the new landmark's covariance is Gx P_rr Gx^T + Gz R Gz^T.
+  EkfSlam s2(cfg);
+  const Eigen::Matrix3d P3 = Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal();
+  s2.reset({1, 2, 0.3}, P3);
+  s2.update({{1, 2.0, 0.5}}, sensor, 0.05, 0.02);
+  Eigen::Matrix<double, 2, 3> Gx;
+  Eigen::Matrix2d Gz;
+  localization::inverseRangeBearing({1, 2, 0.3}, sensor, 2.0, 0.5, &Gx, &Gz);
+  EXPECT_LT((s2.landmarks()[0].P - (Gx * P3 * Gx.transpose() + Gz * R * Gz.transpose())).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((s2.covariance().block(3, 0, 2, 3) - Gx * P3).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(EkfSlam, KnownIdsMapsTheSimulatedWorld) {
+  const RunResult r = runLog(simLog(true), Association::Known);
+  std::cout << "known: landmark RMSE " << r.lmRmse << " ATE " << r.ateRmse << " NEES " << r.meanNees << " map "
+            << r.mapSize << " min eig " << r.minEig << "\n";
+  EXPECT_TRUE(r.healthy);
+  EXPECT_GT(r.minEig, 0);
+  EXPECT_LT(r.lmRmse, 0.15);
+  EXPECT_LT(r.ateRmse, 0.15);
+  // 3 dof; EKF-SLAM is over-confident over long runs (Bailey et al., "Consistency of the EKF-SLAM algorithm",
+  // IROS 2006), so a loose bound that still catches a broken covariance (orders of magnitude off).
+  EXPECT_LT(r.meanNees, 8.0);
+  EXPECT_GE(r.score.precision, 0.999);
+}
+
+TEST(EkfSlam, UnknownIdsNearestNeighbourAndJcbb) {
+  for (Association a : {Association::NearestNeighbour, Association::Jcbb}) {
+    const RunResult r = runLog(simLog(false), a);
+    std::cout << localization::associationName(a) << ": precision " << r.score.precision << " recall "
+              << r.score.recall << " map " << r.mapSize << " duplicates " << r.score.duplicates << " landmark RMSE "
+              << r.lmRmse << " ATE " << r.ateRmse << "\n";
+    EXPECT_TRUE(r.healthy);
+    EXPECT_GE(r.score.precision, 0.99);
+    EXPECT_GE(r.score.recall, 0.99);
+    EXPECT_EQ(r.score.duplicates, 0u);
+    EXPECT_LT(r.lmRmse, 0.2);
+    EXPECT_EQ(r.nodeLimits, 0);
+  }
+  // The bundled dataset made by `amr-simulate landmarks --ids unknown` (300 steps, 40 landmarks).
+  for (Association a : {Association::NearestNeighbour, Association::Jcbb}) {
+    const RunResult r = runLog(bundledUnknown(), a);
+    std::cout << "bundled " << localization::associationName(a) << ": precision " << r.score.precision << " recall "
+              << r.score.recall << " map " << r.mapSize << " duplicates " << r.score.duplicates << " landmark RMSE "
+              << r.lmRmse << " ATE " << r.ateRmse << "\n";
+    EXPECT_GE(r.score.precision, 0.99);
+    EXPECT_GE(r.score.recall, 0.99);
+  }
+}
+
+TEST(EkfSlam, PointRobotTracks) {
+  const RunResult r = runLog(simLog(true), Association::Known, RobotModel::Point);
+  std::cout << "point: landmark RMSE " << r.lmRmse << " ATE " << r.ateRmse << "\n";
+  EXPECT_TRUE(r.healthy);
+  EXPECT_LT(r.ateRmse, 1.0);  // its heading is dead reckoning (not estimated): drifts
+}
+
+TEST(EkfSlam, BadObservationsAreCountedNotFused) {
+  EkfSlam slam;
+  slam.reset({0, 0, 0});
+  const SlamStepStats a = slam.update({{1, std::nan(""), 0.1}, {2, 3.0, std::nan("")}, {3, -1.0, 0}, {4, 2.0, 0.2}},
+                                      {}, 0.05, 0.02);
+  EXPECT_EQ(a.rejected, 3);
+  EXPECT_EQ(a.newLandmarks, 1);
+  // An id that jumps to 1e9 is one more landmark, no huge allocation.
+  const SlamStepStats b = slam.update({{1000000000, 2.5, -0.3}, {4, 2.0, 0.2}}, {}, 0.05, 0.02);
+  EXPECT_EQ(b.newLandmarks, 1);
+  EXPECT_EQ(b.associated, 1);
+  EXPECT_EQ(slam.landmarkCount(), 2u);
+  // No odometry: the step is a zero motion with the no-odometry noise, the state stays finite.
+  EXPECT_FALSE(slam.predict(nullptr));
+  const Pose2 nanDelta{std::nan(""), 0, 0};
+  EXPECT_FALSE(slam.predict(&nanDelta));
+  EXPECT_TRUE(slam.healthy());
+  EXPECT_NEAR(slam.poseCovariance()(0, 0), 0.02, 1e-9);  // two steps of 0.1^2
+}
