@@ -1,0 +1,92 @@
+// amr-slam end to end: MRPT's kf-slam demo (against kf-slam's own figure), the bundled unknown-id dataset, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "amr/io/rawlog_writer.hpp"
+#include "amr_test_util.hpp"
+
+using namespace amr;
+namespace fs = std::filesystem;
+
+namespace {
+nlohmann::json metrics(const fs::path& dir) {
+  std::ifstream in(dir / "run.json");
+  return nlohmann::json::parse(in)["metrics"];
+}
+const std::string kMrpt = "/usr/share/mrpt/datasets/";
+}  // namespace
+
+TEST(SlamApp, KfSlamDemoLandmarksAtLeastAsGoodAsMrpt) {
+  if (!fs::exists(kMrpt + "kf-slam_demo.rawlog")) GTEST_SKIP() << "MRPT dataset not found at " << kMrpt;
+  const auto d = test::tempDir("slam_kfdemo");
+  const auto r = test::runApp("amr-slam", "--rawlog " + kMrpt + "kf-slam_demo.rawlog -o " + d.string() + " --gt " + kMrpt +
+                                              "kf-slam_demo_ground_truth_robot_path.txt --gt-landmarks " + kMrpt +
+                                              "kf-slam_demo_ground_truth.txt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = metrics(d);
+  EXPECT_EQ(m["landmarks"], 70);
+  // MRPT 2.5.8 kf-slam with EKF-SLAM_test_2d.ini on this file prints "Mean Error: 0.003680 meters".
+  EXPECT_LE(m["landmark_rmse_m"].get<double>(), 0.00368);
+  EXPECT_LT(m["ate_rmse_unaligned_m"].get<double>(), 0.01);
+  EXPECT_EQ(m["association_precision"], 1.0);
+  for (const char* f : {"trajectory.tum", "landmarks.csv", "steps.csv", "slam.png"}) EXPECT_TRUE(fs::exists(d / f)) << f;
+  EXPECT_EQ(test::slurp(d / "landmarks.csv").substr(0, 28), "id,x,y,var_xx,var_xy,var_yy\n");
+}
+
+TEST(SlamApp, UnknownIdsPrecisionRecall) {
+  const std::string ds = std::string(AMR_SOURCE_DIR) + "/datasets/landmarks_unknown_ids";
+  for (const char* a : {"nn", "jcbb"}) {
+    const auto d = test::tempDir(std::string("slam_unknown_") + a);
+    const auto r = test::runApp("amr-slam", "--rawlog " + ds + ".rawlog -o " + d.string() + " --association " + a +
+                                                " --gt " + ds + ".gt.tum --gt-landmarks " + ds + ".landmarks.csv");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto m = metrics(d);
+    EXPECT_GE(m["association_precision"].get<double>(), 0.99) << a;
+    EXPECT_GE(m["association_recall"].get<double>(), 0.99) << a;
+    EXPECT_EQ(m["duplicate_landmarks"], 0) << a;
+    EXPECT_LT(m["landmark_rmse_m"].get<double>(), 0.1) << a;
+    EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.1) << a;
+  }
+  // Known association on a log without ids is bad input.
+  const auto d = test::tempDir("slam_unknown_known");
+  EXPECT_EQ(test::runApp("amr-slam", "--rawlog " + ds + ".rawlog -o " + d.string()).code, 2);
+}
+
+TEST(SlamApp, BadInputIsCountedOrRefused) {
+  const auto d = test::tempDir("slam_bad");
+  // NaN range, an id jumping to 1e9, and no odometry at all.
+  {
+    io::RawlogWriter w(d / "bad.rawlog");
+    for (int k = 0; k < 20; ++k) {
+      io::RawlogStep s;
+      s.t = 100 + k;
+      io::RangeBearingScan sc;
+      sc.t = s.t;
+      sc.rangeStd = 0.05;
+      sc.bearingStd = 0.02;
+      sc.items = {{1, 3.0, 0.5}, {2, 4.0, -0.5}, {3, std::nan(""), 0.1}};
+      if (k == 10) sc.items.push_back({1000000000, 2.0, 0.0});
+      s.landmarks.push_back(sc);
+      w.write(s);
+    }
+    w.commit();
+  }
+  const auto r = test::runApp("amr-slam", "--rawlog " + (d / "bad.rawlog").string() + " -o " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = metrics(d / "out");
+  EXPECT_EQ(m["rejected_observations"], 20);
+  EXPECT_EQ(m["landmarks"], 3);  // 1, 2 and 1e9
+  EXPECT_EQ(m["unhealthy_steps"], 0);
+  for (double v : m["final_pose"]) EXPECT_TRUE(std::isfinite(v));
+  // Missing file, no range-bearing observations, a bad option: exit 2 with one line naming the problem.
+  EXPECT_EQ(test::runApp("amr-slam", "--rawlog " + (d / "missing.rawlog").string() + " -o " + (d / "o2").string()).code, 2);
+  const auto laser = test::runApp("amr-slam", "--rawlog " + std::string(AMR_SOURCE_DIR) +
+                                                  "/datasets/office_laser_obs.rawlog -o " + (d / "o3").string());
+  EXPECT_EQ(laser.code, 2);
+  EXPECT_NE(laser.output.find("no range-bearing observations"), std::string::npos) << laser.output;
+  EXPECT_EQ(test::runApp("amr-slam", "--rawlog " + (d / "bad.rawlog").string() + " -o " + (d / "o4").string() +
+                                         " --association foo").code, 2);
+}
