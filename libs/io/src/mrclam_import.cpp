@@ -91,6 +91,10 @@ ImportedLog importMrclam(const std::filesystem::path& dir, const MrclamOptions& 
     sc.t = t;
     sc.maxRange = 0;
     sc.fieldOfView = kPi;
+    // Noise of the camera measurements against Vicon over Dataset 6 (robots 1-5, robust sigmas 0.08-0.18 m and
+    // 0.3-0.7 deg; plain std 0.12-0.21 m, 0.6-5 deg with outliers).
+    sc.rangeStd = 0.15;
+    sc.bearingStd = deg2rad(1.0);
     while (mi < meas.size() && meas[mi][0] <= t) {
       const auto& m = meas[mi++];
       auto it = subjectOfBarcode.find(int(m[1]));
@@ -101,7 +105,8 @@ ImportedLog importMrclam(const std::filesystem::path& dir, const MrclamOptions& 
       sc.items.push_back({it->second, m[2], wrapAngle(m[3])});
       sc.maxRange = std::max(sc.maxRange, m[2]);
     }
-    if (!sc.items.empty()) s.landmarks.push_back(std::move(sc));
+    // Every step carries its (possibly empty) observation: MRPT's kf-slam requires one per sensory frame.
+    s.landmarks.push_back(std::move(sc));
     // Vicon pose interpolated at t (when inside the ground-truth span).
     while (gi + 1 < gt.size() && gt[gi + 1][0] < t) ++gi;
     if (gi + 1 < gt.size() && gt[gi][0] <= t) {
