@@ -38,9 +38,10 @@ struct EkfSlamConfig {
   /// gates are wider than localization's 0.99: EKF-SLAM grows over-confident over a long loop (its NEES runs
   /// above the dimension), and a re-observation missed by a narrow gate becomes a duplicate landmark.
   localization::AssociationOptions da{0.9999, true, 0.999999};
-  /// Known ids: each pairing still has to pass chi2_2(knownGateProb) (a wrong id must not pull the map);
-  /// <= 0 disables that gate.
-  double knownGateProb = 0.9999;
+  /// Known ids: with knownGateProb > 0 each pairing has to pass chi2_2(knownGateProb). Off by default, as in
+  /// MRPT's kf-slam: on MRCLAM a gate makes a robot whose estimate drifted in a stretch without landmarks reject
+  /// every re-observation and never recover.
+  double knownGateProb = 0;
   /// Predicted visibility: a landmark is a candidate when its predicted range is within the sensor's range and
   /// its bearing within the field of view, each widened by this many predicted sigmas.
   double visibilitySigmas = 3.0;
