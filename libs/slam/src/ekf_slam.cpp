@@ -203,10 +203,14 @@ void EkfSlam::addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor,
 }
 
 void EkfSlam::symmetrise() {
-  for (int j = 0; j < n_; ++j)
-    for (int i = j + 1; i < n_; ++i) {
-      const double v = 0.5 * (P_(i, j) + P_(j, i));
-      P_(i, j) = P_(j, i) = v;
+  // P = (P + P^T) / 2 by 32 x 32 tiles (a column-major transpose walk is cache-hostile for large n).
+  constexpr int T = 32;
+  for (int j = 0; j < n_; j += T)
+    for (int i = j; i < n_; i += T) {
+      const int h = std::min(T, n_ - i), w = std::min(T, n_ - j);
+      const Eigen::MatrixXd B = 0.5 * (P_.block(i, j, h, w) + P_.block(j, i, w, h).transpose());
+      P_.block(i, j, h, w) = B;
+      P_.block(j, i, w, h) = B.transpose();
     }
 }
 
