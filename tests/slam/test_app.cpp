@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "amr/io/rawlog_reader.hpp"
 #include "amr/io/rawlog_writer.hpp"
 #include "amr_test_util.hpp"
 
@@ -89,4 +90,23 @@ TEST(SlamApp, BadInputIsCountedOrRefused) {
   EXPECT_NE(laser.output.find("no range-bearing observations"), std::string::npos) << laser.output;
   EXPECT_EQ(test::runApp("amr-slam", "--rawlog " + (d / "bad.rawlog").string() + " -o " + (d / "o4").string() +
                                          " --association foo").code, 2);
+}
+
+TEST(SlamApp, MrclamRobotKeepsTrackAndKfSlamCanReadTheRawlog) {
+  const fs::path ds = test::sharedDatasets() / "mrclam-utias" / "MRCLAM_Dataset6";
+  if (!fs::exists(ds)) GTEST_SKIP() << "dataset MRCLAM_Dataset6 not found at " << ds;
+  const auto d = test::tempDir("slam_mrclam");
+  ASSERT_EQ(test::runApp("amr-import", "mrclam " + ds.string() + " --robot 2 -o " + (d / "r2.rawlog").string()).code, 0);
+  // MRPT's kf-slam needs a CObservationBearingRange in every sensory frame, empty or not.
+  const auto steps = io::readRawlog(d / "r2.rawlog");
+  for (const auto& s : steps) ASSERT_EQ(s.landmarks.size(), 1u);
+  const auto r = test::runApp("amr-slam", "--rawlog " + (d / "r2.rawlog").string() + " -o " + (d / "out").string() +
+                                              " --gt " + (d / "r2.gt.tum").string() + " --gt-landmarks " +
+                                              (d / "r2.landmarks.csv").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = metrics(d / "out");
+  // kf-slam on the same rawlog: ATE 0.264 m (SE(2)-aligned, docs/slam.md).
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.264);
+  EXPECT_LT(m["landmark_rmse_aligned_m"].get<double>(), 0.15);
+  EXPECT_EQ(m["association_recall"], 1.0);
 }
