@@ -1,5 +1,5 @@
 find_package(mrpt-maps REQUIRED)
 amr_add_test(test_maps_io SOURCES test_map_io.cpp DEPS amr::maps mrpt::maps)
 amr_add_test(test_maps_distance_transform SOURCES test_distance_transform.cpp DEPS amr::maps)
-amr_add_test(test_maps_cli SOURCES test_amr_map_cli.cpp DEPS amr::maps)
+amr_add_test(test_maps_cli SOURCES test_amr_map_cli.cpp DEPS amr::maps APPS amr-map)
 add_dependencies(test_maps_cli amr-map)
