@@ -90,6 +90,11 @@ void makeInputs(const fs::path& d) {
   write(d / "empty.scen", "");
   write(d / "noise.scen", "version 1\n0 arena.map 49 49 1 1 x y 3\n");
   write(d / "cfg_unknown_key.ini", "bogus-key = 3\n");
+  write(d / "one_point_plan.json", R"({"found": true, "waypoints": [[1, 1]]})");
+  write(d / "no_path_plan.json", R"({"found": false})");
+  write(d / "overlap_footsteps.csv", "t_start,foot,x,y,yaw\n0,left,0,0.1,0\n0.8,right,0,0.1,0\n1.6,left,0.2,0.1,0\n");
+  write(d / "far_footsteps.csv", "t_start,foot,x,y,yaw\n0,left,0,0.1,0\n0.8,right,5,-0.1,0\n1.6,left,10,0.1,0\n");
+  write(d / "text_gt_landmarks.txt", "a b c\n");
 }
 
 // clang-format off
@@ -146,6 +151,20 @@ const std::vector<Case> kCases = {
   {"plan_start_not_numbers","amr-plan", "--map {S}/maps/office.yaml --start one,two --goal 2,2 -o {D}/plan4", 2, "start", ""},
   {"plan_scen_empty",       "amr-plan", "bench --scen {D}/empty.scen --method astar -o {D}/plan5", 2, "empty\\.scen", "plan5"},
   {"plan_scen_noise",       "amr-plan", "bench --scen {D}/noise.scen --method astar -o {D}/plan6", 2, "noise\\.scen", "plan6"},
+  // amr-slam
+  {"slam_noise_rawlog",     "amr-slam", "--rawlog {D}/noise.rawlog -o {D}/slam", 2, "noise\\.rawlog", "slam"},
+  {"slam_no_observations",  "amr-slam", "--rawlog {S}/datasets/office_laser.rawlog -o {D}/slam2", 2, "office_laser\\.rawlog.*range-bearing", "slam2"},
+  {"slam_bad_association",  "amr-slam", "--rawlog {S}/datasets/landmarks.rawlog --association magic -o {D}/slam3", 2, "association", ""},
+  {"slam_bad_gt_landmarks", "amr-slam", "--rawlog {S}/datasets/landmarks.rawlog --gt-landmarks {D}/text_gt_landmarks.txt -o {D}/slam4", 2, "text_gt_landmarks\\.txt", "slam4"},
+  {"slam_negative_std",     "amr-slam", "--rawlog {S}/datasets/landmarks.rawlog --range-std -1 -o {D}/slam5", 2, "range-std", ""},
+  // amr-gait
+  {"gait_no_source",        "amr-gait", "-o {D}/gait", 2, "--goal", ""},
+  {"gait_com_height",       "amr-gait", "--goal 2,0,0 --com-height -0.5 -o {D}/gait2", 2, "com-height", ""},
+  {"gait_one_point_path",   "amr-gait", "--path {D}/one_point_plan.json -o {D}/gait3", 2, "one_point_plan\\.json.*two distinct points", ""},
+  {"gait_no_path",          "amr-gait", "--path {D}/no_path_plan.json -o {D}/gait4", 2, "no_path_plan\\.json", ""},
+  {"gait_overlapping_steps","amr-gait", "--footsteps {D}/overlap_footsteps.csv -o {D}/gait5", 2, "overlap_footsteps\\.csv", ""},
+  {"gait_steps_too_long",   "amr-gait", "--footsteps {D}/far_footsteps.csv -o {D}/gait6", 2, "far_footsteps\\.csv", ""},
+  {"gait_noise_footsteps",  "amr-gait", "--footsteps {D}/noise.rawlog -o {D}/gait7", 2, "noise\\.rawlog", ""},
   // amr-eval
   {"eval_empty_tum",        "amr-eval", "traj --est {D}/empty.tum --gt {S}/datasets/office_laser.gt.tum -o {D}/ev", 2, "empty\\.tum", "ev"},
   {"eval_text_tum",         "amr-eval", "traj --est {D}/text.tum --gt {S}/datasets/office_laser.gt.tum -o {D}/ev2", 2, "text\\.tum", "ev2"},

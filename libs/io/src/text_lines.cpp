@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "amr/core/csv.hpp"
 #include "amr/core/error.hpp"
 
 namespace amr::io {
@@ -42,23 +43,13 @@ bool TextLines::next(std::string& line) {
 
 void TextLines::fail(const std::string& what) const { throwBadInput(file_, line_, what); }
 
+// The importers' fields go through the project's one CSV reader (amr/core/csv.hpp).
 std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream ss(line);
-  std::string f;
-  while (ss >> f) out.push_back(f);
-  return out;
+  return splitCsvLine(line, CsvOptions{' ', false, '\0'});
 }
 
 double parseField(const TextLines& src, const std::string& s, const char* what) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size() || !std::isfinite(v)) throw 0;
-    return v;
-  } catch (...) {
-    src.fail(std::string("field ") + what + " '" + s + "' is not a number");
-  }
+  return parseCsvNumber(s, src.file(), src.lineNumber(), what);
 }
 
 std::filesystem::path existingPlainOrGz(const std::filesystem::path& base) {
