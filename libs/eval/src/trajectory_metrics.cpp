@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "amr/core/error.hpp"
+#include "amr/core/time_matching.hpp"
 
 namespace amr::eval {
 
@@ -18,34 +19,10 @@ Alignment parseAlignment(const std::string& s) {
 
 std::vector<std::pair<size_t, size_t>> associateByTime(const std::vector<StampedPose2>& est,
                                                        const std::vector<StampedPose2>& gt, double maxDt) {
-  std::vector<size_t> order(gt.size());
-  for (size_t i = 0; i < gt.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return gt[a].t < gt[b].t; });
-  struct Cand {
-    double dt;
-    size_t e, g;
-  };
-  std::vector<Cand> cands;
-  for (size_t e = 0; e < est.size(); ++e) {
-    const double t = est[e].t;
-    auto it = std::lower_bound(order.begin(), order.end(), t, [&](size_t g, double v) { return gt[g].t < v; });
-    // Both neighbours in time are candidates (one of them may be taken by another estimate).
-    for (auto jt : {it, it == order.begin() ? order.end() : it - 1}) {
-      if (jt == order.end()) continue;
-      const double dt = std::abs(gt[*jt].t - t);
-      if (dt <= maxDt) cands.push_back({dt, e, *jt});
-    }
-  }
-  std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.dt < b.dt; });
-  std::vector<uint8_t> usedE(est.size(), 0), usedG(gt.size(), 0);
-  std::vector<std::pair<size_t, size_t>> out;
-  for (const auto& c : cands) {
-    if (usedE[c.e] || usedG[c.g]) continue;
-    usedE[c.e] = usedG[c.g] = 1;
-    out.push_back({c.e, c.g});
-  }
-  std::sort(out.begin(), out.end());
-  return out;
+  std::vector<double> te(est.size()), tg(gt.size());
+  for (size_t i = 0; i < est.size(); ++i) te[i] = est[i].t;
+  for (size_t i = 0; i < gt.size(); ++i) tg[i] = gt[i].t;
+  return associateNearest(te, tg, maxDt, "matching the estimate to the ground truth by time");
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "amr/core/error.hpp"
+#include "amr/core/time_matching.hpp"
 
 namespace amr::io {
 
@@ -143,25 +144,11 @@ maps::OccupancyGrid buildOccupancyMap(const std::vector<RawlogStep>& steps, cons
 
 std::vector<std::optional<Pose2>> posesAtSteps(const std::vector<RawlogStep>& steps,
                                                const std::vector<StampedPose2>& traj, double maxDt) {
-  std::vector<std::optional<Pose2>> out(steps.size());
-  if (traj.empty()) return out;
-  for (size_t k = 0; k < steps.size(); ++k) {
-    const double t = steps[k].t;
-    auto it = std::lower_bound(traj.begin(), traj.end(), t, [](const StampedPose2& p, double v) { return p.t < v; });
-    const StampedPose2* best = nullptr;
-    double bd = 1e300;
-    for (auto jt : {it, it == traj.begin() ? traj.end() : it - 1})
-      if (jt != traj.end() && std::abs(jt->t - t) < bd) bd = std::abs(jt->t - t), best = &*jt;
-    if (best && bd <= maxDt) {
-      out[k] = best->pose;
-    } else if (it != traj.begin() && it != traj.end()) {
-      const auto &a = *(it - 1), &b = *it;
-      const double u = (t - a.t) / (b.t - a.t);
-      out[k] = Pose2{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
-                     wrapAngle(a.pose.yaw + u * wrapAngle(b.pose.yaw - a.pose.yaw))};
-    }
-  }
-  return out;
+  std::vector<double> t(steps.size());
+  for (size_t k = 0; k < steps.size(); ++k) t[k] = steps[k].t;
+  TimeMatchOptions opt;
+  opt.snapDt = maxDt;
+  return posesAtTimes(t, traj, opt, "matching the rawlog's steps to the poses by time");
 }
 
 double endpointHitRatio(const maps::OccupancyGrid& map, const std::vector<RawlogStep>& steps,

@@ -22,10 +22,13 @@ struct CarmenOptions {
   /// Beam k at -fov/2 + k * fov/n (n = 180, 360 beams) or fov/(n-1) (181, 361), fov = 180 deg.
   /// centred = true puts n = 180/360 beams symmetric (-89.5 .. 89.5 deg) instead.
   bool centredBeams = false;
+  /// When the FLASER timestamps do not increase (constant, zero, low precision, garbled), scan k gets
+  /// t = k x nominalPeriod (s), the reference poses too, and a note says so.
+  double nominalPeriod = 1.0;
 };
 
 /// CARMEN log (ODOM/FLASER/RLASER): one step per FLASER with the odometry increment of the ODOM
-/// lines since the previous scan (ODOM lines with timestamp 0 re-base the odometry, no increment).
+/// lines since the previous scan (the ODOM line repeating a FLASER's pose re-bases the odometry, no increment).
 ImportedLog importCarmen(const std::filesystem::path& log, const CarmenOptions& opt = {});
 
 struct MrclamOptions {

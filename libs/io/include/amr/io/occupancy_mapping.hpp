@@ -42,8 +42,9 @@ class OccupancyMapper {
 maps::OccupancyGrid buildOccupancyMap(const std::vector<RawlogStep>& steps, const std::vector<Pose2>& poses,
                                       const OccupancyMappingOptions& opt = {}, size_t* beamsUsed = nullptr);
 
-/// For each step, the pose at its time from a stamped trajectory (nearest within maxDt, else
-/// linear interpolation between neighbours); steps outside the trajectory get no pose.
+/// For each step, the pose at its time from a stamped trajectory (amr::posesAtTimes: the nearest sample
+/// within maxDt, else linear interpolation between neighbours); steps outside the trajectory get no pose.
+/// Steps sharing one time (a many-to-one matching) or repeated trajectory times throw BadInput.
 std::vector<std::optional<Pose2>> posesAtSteps(const std::vector<RawlogStep>& steps,
                                                const std::vector<StampedPose2>& traj, double maxDt = 0.05);
 
