@@ -17,32 +17,12 @@
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/core/consistency.hpp"
 #include "amr/localization/ekf_localization.hpp"
-#include "amr/localization/rawlog_scan.hpp"
+#include "amr/localization/localization_run.hpp"
 #include "amr/maps/map_canvas.hpp"
 #include "amr/maps/map_io.hpp"
 
 using namespace amr;
 using namespace amr::localization;
-
-namespace {
-
-// Ground-truth pose at time t by linear interpolation (nullopt outside the covered span +- 0.05 s).
-std::optional<Pose2> gtAt(const std::vector<StampedPose2>& gt, double t) {
-  if (gt.empty()) return std::nullopt;
-  if (t < gt.front().t - 0.05 || t > gt.back().t + 0.05) return std::nullopt;
-  auto it = std::lower_bound(gt.begin(), gt.end(), t, [](const StampedPose2& a, double v) { return a.t < v; });
-  if (it == gt.begin()) return it->pose;
-  if (it == gt.end()) return gt.back().pose;
-  const StampedPose2& b = *it;
-  const StampedPose2& a = *(it - 1);
-  const double dt = b.t - a.t;
-  if (dt > 1.0) return std::abs(t - a.t) < std::abs(t - b.t) ? a.pose : b.pose;  // gap: nearest
-  const double f = dt > 0 ? (t - a.t) / dt : 0;
-  return Pose2{a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
-               wrapAngle(a.pose.yaw + f * wrapAngle(b.pose.yaw - a.pose.yaw))};
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"EKF localization of a rawlog on an occupancy grid (laser scans) and/or a landmark map"};
@@ -163,6 +143,7 @@ int main(int argc, char** argv) {
     }
     const std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
     if (steps.empty()) throwBadInput(rawlog, "no steps");
+    const auto gtAtSteps = groundTruthAtSteps(steps, gt, gtByIndex, gtFile + " against " + rawlog);
     size_t nScans = 0, nLm = 0;
     for (const auto& s : steps) {
       nScans += s.scans.size();
@@ -177,8 +158,7 @@ int main(int argc, char** argv) {
       const auto v = app::parseNumbers(initText, 3, "--init");
       x0 = {v[0], v[1], wrapAngle(v[2])};
     } else if (!gt.empty()) {
-      auto g = gtByIndex ? std::optional<Pose2>(gt.front().pose) : gtAt(gt, steps.front().t);
-      x0 = g ? *g : gt.front().pose;
+      x0 = gtAtSteps.front() ? *gtAtSteps.front() : gt.front().pose;
     } else {
       throw BadInput("--init x,y,yaw is required without --gt");
     }
@@ -208,104 +188,28 @@ int main(int argc, char** argv) {
 
     std::vector<StampedPose2> traj;
     std::vector<Eigen::Matrix3d> covs;
-    std::vector<Pose2> gtMatched;
-    double sumSq = 0, sumNees = 0, sumMs = 0, maxMs = 0;
-    size_t odoCovSteps = 0;
-    size_t nGt = 0, nNees = 0, divergenceEpisodes = 0, beamsUsed = 0, beamsRejected = 0, scansUpdated = 0;
-    double lastNisBoundRatio = 0;
-    bool wasDiverging = false;
     Progress progress("amr-localize", steps.size());
-    Scan scan;
-    for (size_t k = 0; k < steps.size(); ++k) {
-      const io::RawlogStep& s = steps[k];
-      const auto t0 = std::chrono::steady_clock::now();
-      // The initial pose is the pose at the first step's time: that step's increment (motion before it) is not applied.
-      if (s.odometry && k > 0) {
-        const Eigen::Matrix3d* C = nullptr;
-        if (useOdoCov && s.odometry->covariance) {
-          const Eigen::Matrix3d& c = *s.odometry->covariance;
-          if (c.allFinite() && c(0, 0) >= 0 && c(1, 1) >= 0 && c(2, 2) > 0) C = &c;
-        }
-        odoCovSteps += C != nullptr;
-        ekf.predictOdometry(s.odometry->delta, C);
-      }
-      UpdateStats scanSt, lmSt;
-      if (caster)
-        for (const auto& r : s.scans) {
-          scan = scanFromRawlog(r);
-          const UpdateStats u = ekf.updateScan(scan);
-          if (!scanSt.applied || u.applied) {
-            // Sum beam counts over the step's scans; keep the last applied NIS.
-            for (size_t i = 0; i < u.byStatus.size(); ++i) scanSt.byStatus[i] += u.byStatus[i];
-            scanSt.used += u.used;
-            scanSt.rejected += u.rejected;
-            if (u.applied) {
-              scanSt.applied = true;
-              scanSt.nis = u.nis;
-              scanSt.dof = u.dof;
-            }
-          }
-          scansUpdated += u.applied;
-        }
-      if (lms)
-        for (const auto& o : s.landmarks) {
-          std::vector<RangeBearingObs> obs;
-          for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
-          const UpdateStats u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
-          lmSt.used += u.used;
-          lmSt.rejected += u.rejected;
-          if (u.applied) {
-            lmSt.applied = true;
-            lmSt.nis = u.nis;
-            lmSt.dof = u.dof;
-          }
-        }
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      sumMs += ms;
-      maxMs = std::max(maxMs, ms);
-      beamsUsed += size_t(scanSt.used);
-      beamsRejected += size_t(scanSt.rejected);
-      const Pose2 x = ekf.pose();
-      const Eigen::Matrix3d& P = ekf.covariance();
-      traj.push_back({s.t, x});
-      covs.push_back(P);
-      const bool div = ekf.diverging();
-      if (div && !wasDiverging) {
-        ++divergenceEpisodes;
-        const std::string msg = "t=" + formatNumber(s.t) + " (step " + std::to_string(k) + "): NIS above its " +
-                                formatNumber(cfg.nisBoundProb) + " bound for " + std::to_string(ekf.nisAboveCount()) +
-                                " consecutive updates: the filter may be diverging";
-        run.warn(msg);  // also to stderr
-      }
-      wasDiverging = div;
-      const UpdateStats& main = scanSt.applied ? scanSt : lmSt;
+    LocalizationRunOptions ro;
+    ro.useOdometryCovariance = useOdoCov;
+    const auto sum = runLocalization(ekf, steps, gtAtSteps, ro, [&](size_t k, const StepRecord& r) {
+      traj.push_back({r.t, r.x});
+      covs.push_back(r.P);
+      if (r.divergenceStarted)
+        run.warn("t=" + formatNumber(r.t) + " (step " + std::to_string(k) + "): NIS above its " +
+                 formatNumber(cfg.nisBoundProb) + " bound for " + std::to_string(ekf.nisAboveCount()) +
+                 " consecutive updates: the filter may be diverging");  // also to stderr
+      const UpdateStats& main = r.scan.applied ? r.scan : r.landmarks;
       const double bound = main.dof > 0 ? chi2Quantile(cfg.nisBoundProb, main.dof) : std::nan("");
-      if (main.dof > 0) lastNisBoundRatio = main.nis / bound;
-      double gtErr = std::nan(""), ne = std::nan("");
-      if (!gt.empty())
-        if (auto g = gtByIndex ? (k < gt.size() ? std::optional<Pose2>(gt[k].pose) : std::nullopt) : gtAt(gt, s.t)) {
-          gtErr = std::hypot(x.x - g->x, x.y - g->y);
-          sumSq += gtErr * gtErr;
-          ++nGt;
-          try {
-            ne = poseNees(x, *g, P);
-          } catch (const std::invalid_argument&) {  // a covariance that is not SPD has no NEES
-          }
-          if (std::isfinite(ne)) {
-            sumNees += ne;
-            ++nNees;
-          }
-          gtMatched.push_back(*g);
-        }
-      std::vector<double> row = {s.t, x.x, x.y, x.yaw, P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2),
-                                 main.nis, double(main.dof), bound, double(scanSt.used), double(scanSt.rejected)};
-      for (int st = 1; st < int(BeamStatus::kCount); ++st) row.push_back(scanSt.byStatus[size_t(st)]);
-      row.insert(row.end(), {double(lmSt.used), double(lmSt.rejected), div ? 1.0 : 0.0, gtErr, ne, ms});
+      const Eigen::Matrix3d& P = r.P;
+      std::vector<double> row = {r.t, r.x.x, r.x.y, r.x.yaw, P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2),
+                                 main.nis, double(main.dof), bound, double(r.scan.used), double(r.scan.rejected)};
+      for (int st = 1; st < int(BeamStatus::kCount); ++st) row.push_back(r.scan.byStatus[size_t(st)]);
+      row.insert(row.end(), {double(r.landmarks.used), double(r.landmarks.rejected), r.diverging ? 1.0 : 0.0,
+                             r.gtErr, r.nees, r.ms});
       csv.row(row);
       progress.update(k + 1);
-    }
+    });
     progress.finish();
-    (void)lastNisBoundRatio;
 
     // Outputs.
     writeTum(run.path("trajectory.tum"), traj);
@@ -315,34 +219,35 @@ int main(int argc, char** argv) {
     auto& m = run.metrics();
     m["steps"] = steps.size();
     m["scans"] = nScans;
-    m["scans_updated"] = scansUpdated;
-    m["beams_used"] = beamsUsed;
-    m["beams_rejected"] = beamsRejected;
-    m["step_ms_mean"] = sumMs / double(steps.size());
-    m["step_ms_max"] = maxMs;
-    m["divergence_episodes"] = divergenceEpisodes;
+    m["scans_updated"] = sum.scansUpdated;
+    m["beams_used"] = sum.beamsUsed;
+    m["beams_rejected"] = sum.beamsRejected;
+    m["step_ms_mean"] = sum.sumMs / double(steps.size());
+    m["step_ms_max"] = sum.maxMs;
+    m["divergence_episodes"] = sum.divergenceEpisodes;
     if (useOdoCov) {
-      m["odometry_covariance_steps"] = odoCovSteps;
-      if (odoCovSteps == 0) run.warn("--odo-cov: the rawlog carries no odometry covariance; --odo-alpha/--odo-floor were used");
+      m["odometry_covariance_steps"] = sum.odometryCovarianceSteps;
+      if (sum.odometryCovarianceSteps == 0) run.warn("--odo-cov: the rawlog carries no odometry covariance; --odo-alpha/--odo-floor were used");
     }
     m["final_pose"] = {traj.back().pose.x, traj.back().pose.y, traj.back().pose.yaw};
-    if (nGt > 0) {
-      const double ate = std::sqrt(sumSq / double(nGt));
+    const TrackingError& err = sum.error;
+    if (err.count() > 0) {
+      const double ate = err.ateRmse();
       m["ate_rmse_m"] = ate;
-      m["gt_matched_steps"] = nGt;
-      if (nNees > 0) {
-        const double avg = sumNees / double(nNees);
-        const auto band = averageNeesBand(3, nNees, 0.05);
+      m["gt_matched_steps"] = err.count();
+      if (err.neesCount() > 0) {
+        const double avg = err.neesMean();
+        const auto band = averageNeesBand(3, err.neesCount(), 0.05);
         m["nees_mean"] = avg;
         m["nees_band95"] = {band.first, band.second};
         m["nees_in_band"] = avg >= band.first && avg <= band.second;
       }
-      std::cout << "ATE RMSE " << ate << " m over " << nGt << " steps";
-      if (nNees > 0) std::cout << ", mean NEES " << sumNees / double(nNees);
+      std::cout << "ATE RMSE " << ate << " m over " << err.count() << " steps";
+      if (err.neesCount() > 0) std::cout << ", mean NEES " << err.neesMean();
       std::cout << "\n";
     }
-    std::cout << "steps " << steps.size() << ", mean step " << sumMs / double(steps.size()) << " ms, beams used "
-              << beamsUsed << ", rejected " << beamsRejected << "\n";
+    std::cout << "steps " << steps.size() << ", mean step " << sum.sumMs / double(steps.size()) << " ms, beams used "
+              << sum.beamsUsed << ", rejected " << sum.beamsRejected << "\n";
 
     // Picture: the map (or a blank canvas around the landmarks and the path).
     maps::OccupancyGrid canvasGrid;

@@ -9,7 +9,7 @@
 #include "amr/io/importers.hpp"
 #include "amr/io/occupancy_mapping.hpp"
 #include "amr/localization/ekf_localization.hpp"
-#include "amr/localization/rawlog_scan.hpp"
+#include "amr/localization/localization_run.hpp"
 
 using namespace amr;
 using namespace amr::localization;
@@ -45,18 +45,14 @@ TEST_P(RealCarmen, TracksWithinTenCentimetres) {
   const Pose2 p0 = poses[0];
   ekf.reset(Pose2{p0.x + 0.3, p0.y, p0.yaw + deg2rad(10)},
             Eigen::Vector3d(0.09, 0.09, std::pow(deg2rad(10), 2)).asDiagonal());
-  double sumSq = 0;
-  for (size_t k = 0; k < imp.steps.size(); ++k) {
-    const auto& s = imp.steps[k];
-    if (k > 0 && s.odometry) ekf.predictOdometry(s.odometry->delta);
-    for (const auto& r : s.scans) {
-      ekf.updateScan(scanFromRawlog(r));
-    }
-    const Pose2& e = ekf.pose();
-    ASSERT_TRUE(std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.yaw));
-    sumSq += std::pow(e.x - poses[k].x, 2) + std::pow(e.y - poses[k].y, 2);
-  }
-  const double ate = std::sqrt(sumSq / double(imp.steps.size()));
+  const auto gt = groundTruthAtSteps(imp.steps, imp.reference, false, L.file);
+  bool finite = true;
+  const auto sum = runLocalization(ekf, imp.steps, gt, {}, [&](size_t, const StepRecord& r) {
+    finite = finite && std::isfinite(r.x.x) && std::isfinite(r.x.y) && std::isfinite(r.x.yaw);
+  });
+  EXPECT_TRUE(finite);
+  ASSERT_EQ(sum.error.count(), imp.steps.size());
+  const double ate = sum.error.ateRmse();
   std::cout << L.file << ": ATE RMSE " << ate << " m over " << imp.steps.size() << " steps\n";
   EXPECT_LT(ate, L.ateBound);
 }

@@ -53,6 +53,8 @@ class EkfLocalizer {
   const Pose2& pose() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
   const EkfConfig& config() const { return cfg_; }
+  bool hasMap() const { return rc_ != nullptr; }
+  bool hasLandmarks() const { return lm_ != nullptr; }
 
   /// Prediction by an odometry increment (robot frame at the previous step). With `incrementCov` (the
   /// increment's covariance in the robot frame, as a rawlog stores it) that is the step's motion noise,
