@@ -18,6 +18,7 @@
 #include "amr/core/consistency.hpp"
 #include "amr/localization/ekf_localization.hpp"
 #include "amr/localization/localization_run.hpp"
+#include "amr/localization/rawlog_scan.hpp"
 #include "amr/maps/map_canvas.hpp"
 #include "amr/maps/map_io.hpp"
 
@@ -36,7 +37,9 @@ int main(int argc, char** argv) {
   int ellipseEvery = 0;
   double unknownGap = 0;
   int minBlob = 0;
-  std::string otherFile, otherLabel = "other";
+  std::string otherFile, otherLabel = "other", modelText = "raycast";
+  double fieldMax = 0.5;
+  bool noRecovery = false;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
   app.add_option("-o,--output", outDir, "Output directory")->required();
@@ -51,6 +54,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--odo-floor", floorText, "Per-step odometry noise floor sxy_m,syaw_deg")->capture_default_str();
   app.add_flag("--odo-cov", useOdoCov, "Motion noise from the rawlog's odometry covariance (instead of --odo-alpha/--odo-floor) where present");
+  app.add_option("--model", modelText, "Scan measurement model: field (endpoint on a smooth signed distance field) | raycast")
+      ->capture_default_str();
+  app.add_option("--field-std", cfg.scan.fieldStd, "field: sigma of an endpoint's distance to the surface (m)")
+      ->capture_default_str();
+  app.add_option("--field-max", fieldMax, "field: distances clamped at this (m); farther endpoints are outliers")
+      ->capture_default_str();
+  app.add_flag("--no-recovery", noRecovery,
+               "Do not re-localize by a correlative search when the scan track is lost (nor re-gate starved landmarks)");
   app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m); each beam adds the scan's measured roughness unless --no-roughness")->capture_default_str();
   app.add_option("--range-std-rel", cfg.scan.rangeStdRel, "Range noise, fraction of the range")->capture_default_str();
   app.add_option("--hit-offset", cfg.scan.hitOffset, "m added to predicted hits (maps from scans: ~half a cell)")
@@ -89,6 +100,13 @@ int main(int argc, char** argv) {
 
   return app::guardedMain(app, argc, argv, [&]() -> int {
     cfg.integration = parseIntegration(integ);
+    if (modelText == "field")
+      cfg.scan.model = ScanMeasurement::LikelihoodField;
+    else if (modelText == "raycast")
+      cfg.scan.model = ScanMeasurement::RayCast;
+    else
+      throw BadInput("--model: '" + modelText + "' is not one of field, raycast");
+    if (!(cfg.scan.fieldStd > 0) || !(fieldMax > 0)) throw BadInput("--field-std and --field-max must be > 0");
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
@@ -105,6 +123,10 @@ int main(int argc, char** argv) {
     run.addInput(rawlog);
     auto& jc = run.config();
     jc["integration"] = integ;
+    jc["model"] = modelText;
+    jc["field_std"] = cfg.scan.fieldStd;
+    jc["field_max"] = fieldMax;
+    jc["recovery"] = !noRecovery;
     jc["association"] = association;
     jc["range_std"] = cfg.scan.rangeStd;
     jc["beams"] = cfg.scan.maxBeams;
@@ -123,11 +145,15 @@ int main(int argc, char** argv) {
 
     std::optional<maps::OccupancyGrid> map;
     std::optional<RayCaster> caster;
+    std::optional<LikelihoodField> field;
     if (!mapFile.empty()) {
       run.addInput(mapFile);
       map = maps::loadMap(mapFile);
       caster.emplace(*map, unknownGap, minBlob);
+      field.emplace(*map, fieldMax);
     }
+    std::optional<CorrelativeMatcher> matcher;
+    if (field) matcher.emplace(*field, *map);
     std::optional<LandmarkMap> lms;
     if (!lmFile.empty()) {
       run.addInput(lmFile);
@@ -159,8 +185,19 @@ int main(int argc, char** argv) {
       x0 = {v[0], v[1], wrapAngle(v[2])};
     } else if (!gt.empty()) {
       x0 = gtAtSteps.front() ? *gtAtSteps.front() : gt.front().pose;
+    } else if (matcher) {
+      // No initial pose: global correlative search of the first scan over the map's free space.
+      auto first = std::find_if(steps.begin(), steps.end(), [](const io::RawlogStep& st) { return !st.scans.empty(); });
+      if (first != steps.begin()) throwBadInput(rawlog, "no --init and the first step has no scan to initialise from");
+      const CorrelativeMatch g = matcher->global(scanFromRawlog(first->scans.front()));
+      if (g.score <= 0) throwBadInput(rawlog, "no --init, and the first scan matches nowhere on the map: give --init x,y,yaw");
+      x0 = g.pose;
+      run.metrics()["global_init_score"] = g.score;
+      run.warn("no --init: initial pose from a global correlative search of the first scan over the map: " +
+               formatNumber(x0.x) + "," + formatNumber(x0.y) + "," + formatNumber(x0.yaw) + " (mean endpoint score " +
+               formatNumber(g.score) + "); give --init x,y,yaw if it is wrong");
     } else {
-      throw BadInput("--init x,y,yaw is required without --gt");
+      throw BadInput("--init x,y,yaw is required without --gt (or a --map for a global initialisation)");
     }
     if (!offsetText.empty()) {
       const auto o = app::parseNumbers(offsetText, 3, "--init-offset");
@@ -178,6 +215,7 @@ int main(int argc, char** argv) {
                        ") is inside an obstacle");
     }
     EkfLocalizer ekf(cfg, caster ? &*caster : nullptr, lms ? &*lms : nullptr);
+    if (field && cfg.scan.model == ScanMeasurement::LikelihoodField) ekf.setLikelihoodField(&*field);
     ekf.reset(x0, Eigen::Vector3d(sd[0] * sd[0], sd[1] * sd[1], std::pow(deg2rad(sd[2]), 2)).asDiagonal());
 
     std::vector<std::string> cols = {"t", "x", "y", "yaw", "cov_xx", "cov_xy", "cov_xyaw", "cov_yy", "cov_yyaw",
@@ -191,6 +229,8 @@ int main(int argc, char** argv) {
     Progress progress("amr-localize", steps.size());
     LocalizationRunOptions ro;
     ro.useOdometryCovariance = useOdoCov;
+    if (matcher && !noRecovery) ro.matcher = &*matcher;
+    if (noRecovery) ro.landmarkRegateSteps = 0;
     const auto sum = runLocalization(ekf, steps, gtAtSteps, ro, [&](size_t k, const StepRecord& r) {
       traj.push_back({r.t, r.x});
       covs.push_back(r.P);
@@ -225,6 +265,9 @@ int main(int argc, char** argv) {
     m["step_ms_mean"] = sum.sumMs / double(steps.size());
     m["step_ms_max"] = sum.maxMs;
     m["divergence_episodes"] = sum.divergenceEpisodes;
+    m["recoveries_scan"] = sum.scanRecoveries;
+    m["recovery_searches"] = sum.recoveryTries;
+    m["recoveries_landmarks"] = sum.landmarkRecoveries;
     if (useOdoCov) {
       m["odometry_covariance_steps"] = sum.odometryCovarianceSteps;
       if (sum.odometryCovarianceSteps == 0) run.warn("--odo-cov: the rawlog carries no odometry covariance; --odo-alpha/--odo-floor were used");

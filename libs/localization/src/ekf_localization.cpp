@@ -84,21 +84,46 @@ void EkfLocalizer::watch(UpdateStats& s) {
 
 UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   UpdateStats st;
-  if (!rc_ || scan.ranges.empty()) return st;
   const ScanModelConfig& c = cfg_.scan;
+  const bool field = c.model == ScanMeasurement::LikelihoodField && lf_;
+  if ((!rc_ && !field) || scan.ranges.empty()) return st;
   const std::vector<int> beams = selectBeams(scan, c);
   const double gate = chi2Quantile(c.gateProb, 1);
   const Pose2 xbar = x_;
   const Eigen::Matrix3d Pbar = P_;
   const Eigen::Matrix3d Pinv = Pbar.inverse();
-  // Measured-range validity does not change between iterations.
+  // Measured-range validity does not change between iterations (silhouettes matter to ray casting only: an
+  // endpoint on a silhouette still lies on a surface).
+  ScanModelConfig cm = c;
+  cm.rejectDepthEdges = c.rejectDepthEdges && !field;
   std::vector<BeamStatus> meas(beams.size());
-  for (size_t i = 0; i < beams.size(); ++i) meas[i] = measuredStatus(scan, beams[i], c);
-  // Per-beam variance beyond the sensor's: the roughness of the scanned surface at the beam.
-  std::vector<double> extraVar(beams.size(), 0.0);
-  if (c.roughness)
-    for (size_t i = 0; i < beams.size(); ++i)
-      if (meas[i] == BeamStatus::Used) extraVar[i] = roughnessVariance(scan, beams[i], c);
+  for (size_t i = 0; i < beams.size(); ++i) meas[i] = measuredStatus(scan, beams[i], cm);
+  // Per beam: the measurement (the range, or 0: the endpoint on a surface) and its variance; ray casting adds the
+  // roughness of the scanned surface at the beam.
+  std::vector<double> zMeas(beams.size(), 0.0), R0(beams.size(), c.fieldStd * c.fieldStd);
+  if (!field)
+    for (size_t i = 0; i < beams.size(); ++i) {
+      if (meas[i] != BeamStatus::Used) continue;
+      zMeas[i] = scan.ranges[size_t(beams[i])];
+      R0[i] = beamVariance(zMeas[i], c) + (c.roughness ? roughnessVariance(scan, beams[i], c) : 0.0);
+    }
+  // Beam endpoints in the sensor frame (likelihood field).
+  std::vector<Eigen::Vector2d> local(field ? beams.size() : 0);
+  for (size_t i = 0; i < local.size(); ++i) {
+    const double z = scan.ranges[size_t(beams[i])];
+    const double a = scan.sensorPose.yaw + scan.angleStart + beams[i] * scan.angleIncrement;
+    local[i] = {scan.sensorPose.x + z * std::cos(a), scan.sensorPose.y + z * std::sin(a)};
+  }
+  auto predict = [&](const Pose2& x, size_t i) {
+    if (!field) return predictBeam(*rc_, x, scan, beams[i], c);
+    BeamPrediction bp;
+    const double cs = std::cos(x.yaw), sn = std::sin(x.yaw);
+    const double ex = cs * local[i].x() - sn * local[i].y(), ey = sn * local[i].x() + cs * local[i].y();
+    double gx = 0, gy = 0;
+    bp.predicted = lf_->value(x.x + ex, x.y + ey, &gx, &gy);
+    bp.H = Eigen::RowVector3d(gx, gy, -gx * ey + gy * ex);
+    return bp;
+  };
 
   // MAP cost with a truncated quadratic per beam (a gated or lost beam costs the gate): the iterate is accepted
   // only if it lowers this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the
@@ -113,14 +138,13 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
     cachedAt = x;
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
-      const BeamPrediction& bp = cached[i] = predictBeam(*rc_, x, scan, beams[i], c);
+      const BeamPrediction& bp = cached[i] = predict(x, i);
       // Beams without a prediction do not count, except when x puts the sensor inside an obstacle or off the map:
       // those cost the gate, so that such a pose (where no beam can be predicted) is never the cheapest.
       if (bp.status == BeamStatus::PredictedOutside) J += gate;
       if (bp.status != BeamStatus::Used) continue;
-      const double z = scan.ranges[size_t(beams[i])];
-      const double e = z - bp.predicted;
-      J += std::min(e * e / (beamVariance(z, c) + extraVar[i] + bp.H * Pbar * bp.H.transpose()), gate);
+      const double e = zMeas[i] - bp.predicted;
+      J += std::min(e * e / (R0[i] + bp.H * Pbar * bp.H.transpose()), gate);
     }
     return J;
   };
@@ -162,16 +186,14 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
         ++counts[size_t(meas[i])];
         continue;
       }
-      const int k = beams[i];
-      const BeamPrediction bp = useCache ? cached[i] : predictBeam(*rc_, xi, scan, k, c);
+      const BeamPrediction bp = useCache ? cached[i] : predict(xi, i);
       if (bp.status != BeamStatus::Used) {
         ++counts[size_t(bp.status)];
         continue;
       }
-      const double z = scan.ranges[size_t(k)];
-      const double R = beamVariance(z, c) + extraVar[i];
+      const double R = R0[i];
       // Innovation relative to the prior, linearised at x_i.
-      const double nu = z - bp.predicted - bp.H.dot(dPrior);
+      const double nu = zMeas[i] - bp.predicted - bp.H.dot(dPrior);
       const double S = bp.H * Pbar * bp.H.transpose() + R;
       if (!std::isfinite(nu) || nu * nu > gate * S) {
         ++counts[size_t(BeamStatus::Gated)];

@@ -26,6 +26,7 @@ std::vector<std::optional<Pose2>> groundTruthAtSteps(const std::vector<io::Rawlo
   std::vector<double> t(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) t[k] = steps[k].t;
   TimeMatchOptions o;
+  o.snapDt = 0.01;  // TUM text and rawlog ticks round the same time differently
   o.extrapolate = 0.05;
   o.maxGap = 1.0;
   return posesAtTimes(t, gt, o, what);
@@ -68,6 +69,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   LocalizationRunSummary sum;
   sum.steps = steps.size();
   bool wasDiverging = false;
+  int lmStarved = 0;  // consecutive landmark steps with every observation gated out
   for (size_t k = 0; k < steps.size(); ++k) {
     const io::RawlogStep& s = steps[k];
     StepRecord r;
@@ -81,9 +83,39 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
       r.odometryCovariance = C != nullptr;
       ekf.predictOdometry(s.odometry->delta, C);
     }
+    const Pose2 xPrior = ekf.pose();
     if (ekf.hasMap())
-      for (const auto& sc : s.scans) {
-        const UpdateStats u = ekf.updateScan(scanFromRawlog(sc));
+      for (size_t i = 0; i < s.scans.size(); ++i) {
+        const Scan scan = scanFromRawlog(s.scans[i]);
+        const bool unknownMotion =
+            k > 0 && (!s.odometry || (s.odometry->delta.x == 0 && s.odometry->delta.y == 0 && s.odometry->delta.yaw == 0));
+        if (i == 0 && opt.matcher && unknownMotion) {
+          ++sum.recoveryTries;
+          const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.unknownMotionWindow);
+          if (m.score > opt.matcher->score(scan, xPrior, opt.unknownMotionWindow.maxBeams) + opt.recoveryMargin) {
+            ekf.reset(m.pose, opt.recoveryStd.cwiseAbs2().asDiagonal());
+            r.recovered = true;
+            ++sum.scanRecoveries;
+          }
+        }
+        UpdateStats u = ekf.updateScan(scan);
+        if (i == 0 && opt.matcher) {
+          const int measured = u.used + u.rejected - u.byStatus[size_t(BeamStatus::Invalid)] -
+                               u.byStatus[size_t(BeamStatus::NoReturn)];
+          const bool lost = measured > 0 && (u.used < opt.recoveryUsedFraction * measured ||
+                                             (opt.recoveryNisSteps > 0 && ekf.nisAboveCount() >= opt.recoveryNisSteps));
+          if (lost) {
+            ++sum.recoveryTries;
+            const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.recoveryWindow);
+            const double now = opt.matcher->score(scan, ekf.pose(), opt.recoveryWindow.maxBeams);
+            if (m.score > now + opt.recoveryMargin) {
+              ekf.reset(m.pose, opt.recoveryStd.cwiseAbs2().asDiagonal());
+              u = ekf.updateScan(scan);
+              r.recovered = true;
+              ++sum.scanRecoveries;
+            }
+          }
+        }
         accumulate(r.scan, u);
         sum.scansUpdated += u.applied;
       }
@@ -91,7 +123,19 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
       for (const auto& o : s.landmarks) {
         std::vector<RangeBearingObs> obs;
         for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
-        accumulate(r.landmarks, ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd));
+        UpdateStats u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
+        if (!obs.empty()) lmStarved = u.used == 0 ? lmStarved + 1 : 0;
+        // Every observation gated out for a while: the prior is too confident; inflate it and re-gate.
+        for (int tries = 0; opt.landmarkRegateSteps > 0 && lmStarved >= opt.landmarkRegateSteps && tries < 4; ++tries) {
+          ekf.reset(ekf.pose(), 4.0 * ekf.covariance());
+          u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
+          if (u.used > 0) {
+            lmStarved = 0;
+            r.recovered = true;
+            ++sum.landmarkRecoveries;
+          }
+        }
+        accumulate(r.landmarks, u);
       }
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     r.t = s.t;

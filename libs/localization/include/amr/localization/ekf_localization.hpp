@@ -11,6 +11,7 @@
 #include "amr/core/pose2.hpp"
 #include "amr/localization/data_association.hpp"
 #include "amr/localization/landmark_model.hpp"
+#include "amr/localization/likelihood_field.hpp"
 #include "amr/maps/ray_casting.hpp"
 #include "amr/localization/scan_model.hpp"
 #include "amr/localization/unicycle.hpp"
@@ -53,7 +54,9 @@ class EkfLocalizer {
   const Pose2& pose() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
   const EkfConfig& config() const { return cfg_; }
-  bool hasMap() const { return rc_ != nullptr; }
+  /// The smooth field the LikelihoodField scan model uses (with or instead of the ray caster).
+  void setLikelihoodField(const LikelihoodField* field) { lf_ = field; }
+  bool hasMap() const { return rc_ != nullptr || lf_ != nullptr; }
   bool hasLandmarks() const { return lm_ != nullptr; }
 
   /// Prediction by an odometry increment (robot frame at the previous step). With `incrementCov` (the
@@ -79,6 +82,7 @@ class EkfLocalizer {
   EkfConfig cfg_;
   const RayCaster* rc_;
   const LandmarkMap* lm_;
+  const LikelihoodField* lf_ = nullptr;
   Pose2 x_;
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
   int aboveCount_ = 0;

@@ -9,12 +9,13 @@
 
 #include "amr/core/pose2.hpp"
 #include "amr/io/rawlog_reader.hpp"
+#include "amr/localization/correlative_search.hpp"
 #include "amr/localization/ekf_localization.hpp"
 
 namespace amr::localization {
 
-/// Ground truth at each step: by time (amr::posesAtTimes: linear interpolation, up to 0.05 s beyond the
-/// ends, no interpolation across gaps > 1 s; a many-to-one matching throws BadInput), or row k for step k.
+/// Ground truth at each step: by time (amr::posesAtTimes: the sample within 0.01 s, else linear interpolation,
+/// up to 0.05 s beyond the ends, none across gaps > 1 s; a many-to-one matching throws BadInput), or row k for step k.
 std::vector<std::optional<Pose2>> groundTruthAtSteps(const std::vector<io::RawlogStep>& steps,
                                                      const std::vector<StampedPose2>& gt, bool byIndex,
                                                      const std::string& what);
@@ -36,6 +37,22 @@ class TrackingError {
 
 struct LocalizationRunOptions {
   bool useOdometryCovariance = false;  ///< the rawlog's increment covariance as motion noise where present
+  /// Recovery of a lost scan track (needs `matcher`): when fewer than this fraction of the measured beams survive
+  /// the gates, or the NIS has been above its bound for `recoveryNisSteps` updates, a correlative search around
+  /// the prediction (window below) replaces the estimate if it scores better by `recoveryMargin`, and the scan
+  /// update is redone from there with the covariance reset to `recoveryStd`.
+  const CorrelativeMatcher* matcher = nullptr;
+  double recoveryUsedFraction = 0.5;
+  int recoveryNisSteps = 3;
+  double recoveryMargin = 0.05;
+  CorrelativeSearchOptions recoveryWindow{1.5, 1.6, 90};
+  Eigen::Vector3d recoveryStd{0.1, 0.1, 0.0873};  ///< m, m, rad
+  /// A step after the first whose odometry increment is missing or exactly zero (a log without odometry between
+  /// those scans: CARMEN Orebro, parts of Seattle) is searched within this window before its scan update.
+  CorrelativeSearchOptions unknownMotionWindow{3.5, 1.6, 90};
+  /// Landmarks: after this many consecutive steps whose observations were all gated out, the covariance is
+  /// inflated (x4 per try, up to 4 tries) and the observations re-gated (0 = off).
+  int landmarkRegateSteps = 3;
 };
 
 /// What one step did.
@@ -45,12 +62,14 @@ struct StepRecord {
   Eigen::Matrix3d P;
   UpdateStats scan, landmarks;  ///< beams summed over the step's scans; NIS of the last applied update
   bool diverging = false, divergenceStarted = false, odometryCovariance = false;
+  bool recovered = false;       ///< a recovery (correlative search or covariance inflation) changed the estimate
   double gtErr, nees, ms = 0;   ///< NaN without ground truth
 };
 
 struct LocalizationRunSummary {
   size_t steps = 0, scans = 0, scansUpdated = 0, beamsUsed = 0, beamsRejected = 0;
   size_t divergenceEpisodes = 0, odometryCovarianceSteps = 0;
+  size_t scanRecoveries = 0, landmarkRecoveries = 0, recoveryTries = 0;
   double sumMs = 0, maxMs = 0;
   TrackingError error;
 };

@@ -27,7 +27,13 @@ struct Scan {
   std::vector<uint8_t> valid;  ///< optional per-beam validity (empty = all valid)
 };
 
+/// How a beam is compared with the map: its endpoint's signed distance to the nearest surface on a smooth
+/// (bicubic) field (likelihood_field.hpp), or its range against the range ray-cast from the pose.
+enum class ScanMeasurement : uint8_t { LikelihoodField, RayCast };
+
 struct ScanModelConfig {
+  ScanMeasurement model = ScanMeasurement::RayCast;
+  double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
   int beamStep = 1;           ///< use every beamStep-th beam
   int maxBeams = 0;           ///< then at most this many, evenly spread (0 = no cap)
   double rangeStd = 0.05;     ///< sigma of one range (m)

@@ -1,0 +1,57 @@
+#pragma once
+// Correlative scan-to-map search (Olson, "Real-time correlative scan matching", ICRA 2009; the brute-force
+// window of Cartographer's RealTimeCorrelativeScanMatcher2D): every pose of a grid of headings and cell offsets
+// is scored by the mean, over the beams' endpoints, of exp(-f^2 / 2 s^2), f the endpoint's distance to the nearest
+// surface (the likelihood field). Used to re-localize when the EKF has lost track, and for a global initial pose.
+#include <vector>
+
+#include "amr/core/pose2.hpp"
+#include "amr/localization/likelihood_field.hpp"
+#include "amr/localization/scan_model.hpp"
+#include "amr/maps/occupancy_grid.hpp"
+
+namespace amr::localization {
+
+struct CorrelativeSearchOptions {
+  double linearWindow = 1.0;    ///< search x, y within +- this (m)
+  double angularWindow = 0.8;   ///< and the heading within +- this (rad)
+  int maxBeams = 90;            ///< endpoints used (evenly spread over the valid beams)
+};
+
+struct CorrelativeMatch {
+  Pose2 pose;
+  double score = 0;  ///< mean per-endpoint score in [0, 1]
+  int beams = 0;
+};
+
+class CorrelativeMatcher {
+ public:
+  /// `sigma` (m): width of an endpoint's score around a surface.
+  CorrelativeMatcher(const LikelihoodField& field, const maps::OccupancyGrid& map, double sigma = 0.1);
+
+  /// Score of one pose.
+  double score(const Scan& scan, const Pose2& pose, int maxBeams = 90) const;
+  /// Best pose within the window around `centre`: coarse grid, then refined to one cell and ~0.5 deg; candidates
+  /// are weighted by a Gaussian prior on their displacement from the centre (sigma the window), so that
+  /// an ambiguous corridor keeps the nearest fit. The returned score is the match's own (no prior).
+  CorrelativeMatch search(const Scan& scan, const Pose2& centre, const CorrelativeSearchOptions& opt) const;
+  /// Best pose over every free cell of the map (global initialisation), heading step `angularStep`.
+  CorrelativeMatch global(const Scan& scan, double linearStep = 0.2, double angularStep = 0.0873,
+                          int maxBeams = 60) const;
+
+ private:
+  struct Endpoints {
+    std::vector<double> x, y;  // in the robot frame
+  };
+  Endpoints endpoints(const Scan& scan, int maxBeams) const;
+  CorrelativeMatch grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep, double halfAngle,
+                        double angleStep, const std::vector<uint8_t>* onlyFree, const Pose2* prior, double sigmaT,
+                        double sigmaR) const;
+  int w_ = 0, h_ = 0;
+  double res_ = 0;
+  Pose2 origin_;
+  std::vector<float> score_;    // per cell
+  std::vector<uint8_t> free_;   // per cell: free (candidate robot position)
+};
+
+}  // namespace amr::localization

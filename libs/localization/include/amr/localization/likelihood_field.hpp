@@ -1,0 +1,35 @@
+#pragma once
+// Smooth scan-to-map measurement model: a signed distance field of the occupancy grid (zero at the centres of the
+// occupied cells that border free or unknown space, positive outside, negative inside obstacles, clamped at
+// +-maxDistance), interpolated by Catmull-Rom bicubic convolution so that it and its gradient are continuous.
+// A beam's endpoint p(x) should lie on a surface: h(x) = f(p(x)), z = 0 — Thrun's likelihood field
+// (Probabilistic Robotics 6.4, MRPT's lmLikelihoodField_Thrun) with the smooth interpolated grid of
+// Cartographer's Ceres scan matcher (Hess et al., ICRA 2016), so that the EKF gets a usable Jacobian.
+#include <Eigen/Core>
+#include <vector>
+
+#include "amr/core/pose2.hpp"
+#include "amr/maps/occupancy_grid.hpp"
+
+namespace amr::localization {
+
+class LikelihoodField {
+ public:
+  /// `maxDistance` (m) clamps the field: endpoints farther from any surface carry no gradient (outliers).
+  explicit LikelihoodField(const maps::OccupancyGrid& map, double maxDistance = 0.5);
+
+  /// Signed distance (m) at world point (x, y); gradient (per m) in gx, gy. Outside the map: maxDistance, 0.
+  double value(double x, double y, double* gx = nullptr, double* gy = nullptr) const;
+  /// False when (x, y) lies outside the grid.
+  bool inside(double x, double y) const;
+  double resolution() const { return res_; }
+  double maxDistance() const { return maxD_; }
+
+ private:
+  int w_ = 0, h_ = 0;  // padded size
+  double res_ = 0, maxD_ = 0;
+  Pose2 origin_;
+  std::vector<float> f_;  // padded by kPad cells of maxDistance
+};
+
+}  // namespace amr::localization

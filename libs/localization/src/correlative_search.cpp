@@ -1,0 +1,140 @@
+// Correlative scan matching (E. Olson, ICRA 2009): exhaustive evaluation of a pose lattice against a
+// precomputed per-cell score exp(-f^2 / 2 s^2) of the likelihood field (Probabilistic Robotics 6.4). For each
+// heading the endpoints are rotated once; translations by whole cells are index shifts. Coarse lattice first,
+// then one cell and a finer heading step around the best.
+#include "amr/localization/correlative_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace amr::localization {
+
+CorrelativeMatcher::CorrelativeMatcher(const LikelihoodField& field, const maps::OccupancyGrid& map, double sigma)
+    : w_(map.width()), h_(map.height()), res_(map.resolution()), origin_(map.origin()) {
+  score_.resize(size_t(w_) * size_t(h_));
+  free_.resize(score_.size());
+  const double c = std::cos(origin_.yaw), s = std::sin(origin_.yaw);
+  for (int r = 0; r < h_; ++r)
+    for (int q = 0; q < w_; ++q) {
+      const double gx = (q + 0.5) * res_, gy = (r + 0.5) * res_;
+      const double f = field.value(origin_.x + c * gx - s * gy, origin_.y + s * gx + c * gy);
+      const size_t i = size_t(r) * size_t(w_) + size_t(q);
+      score_[i] = float(std::exp(-0.5 * f * f / (sigma * sigma)));
+      free_[i] = map.isFree(q, r);
+    }
+}
+
+CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, int maxBeams) const {
+  ScanModelConfig c;
+  c.rejectDepthEdges = false;
+  std::vector<int> ok;
+  for (int k = 0; k < int(scan.ranges.size()); ++k)
+    if (measuredStatus(scan, k, c) == BeamStatus::Used) ok.push_back(k);
+  Endpoints e;
+  const size_t n = std::min(ok.size(), size_t(std::max(1, maxBeams)));
+  for (size_t j = 0; j < n; ++j) {
+    const int k = ok[j * ok.size() / n];
+    const double z = scan.ranges[size_t(k)];
+    const double a = scan.sensorPose.yaw + scan.angleStart + k * scan.angleIncrement;
+    e.x.push_back(scan.sensorPose.x + z * std::cos(a));
+    e.y.push_back(scan.sensorPose.y + z * std::sin(a));
+  }
+  return e;
+}
+
+// Lattice around `centre`: offsets -halfCells..halfCells in steps of cellStep cells, headings +-halfAngle.
+CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep,
+                                          double halfAngle, double angleStep, const std::vector<uint8_t>* onlyFree,
+                                          const Pose2* prior, double sigmaT, double sigmaR) const {
+  CorrelativeMatch best;
+  best.score = -1;
+  best.beams = int(e.x.size());
+  if (e.x.empty()) return best;
+  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
+  // The centre in grid coordinates (cells).
+  const double cdx = centre.x - origin_.x, cdy = centre.y - origin_.y;
+  const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
+  const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
+  std::vector<int> ix(e.x.size()), iy(e.x.size());
+  const int nT = halfCells / std::max(1, cellStep);
+  const double inv = 1.0 / double(e.x.size());
+  for (int a = -nA; a <= nA; ++a) {
+    const double th = centre.yaw + a * angleStep;
+    const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw);
+    for (size_t b = 0; b < e.x.size(); ++b) {  // endpoint cell relative to the centre, grid frame
+      ix[b] = int(std::floor(cgx + (c * e.x[b] - s * e.y[b]) / res_));
+      iy[b] = int(std::floor(cgy + (s * e.x[b] + c * e.y[b]) / res_));
+    }
+    for (int j = -nT; j <= nT; ++j)
+      for (int i = -nT; i <= nT; ++i) {
+        const int di = i * cellStep, dj = j * cellStep;
+        if (onlyFree) {
+          const int rc = int(std::floor(cgx)) + di, rr = int(std::floor(cgy)) + dj;
+          if (rc < 0 || rr < 0 || rc >= w_ || rr >= h_ || !(*onlyFree)[size_t(rr) * size_t(w_) + size_t(rc)]) continue;
+        }
+        double sum = 0;
+        for (size_t b = 0; b < ix.size(); ++b) {
+          const int q = ix[b] + di, r = iy[b] + dj;
+          if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += score_[size_t(r) * size_t(w_) + size_t(q)];
+        }
+        double sc = sum * inv;
+        const double gx = di * res_, gy = dj * res_;
+        const Pose2 p{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)};
+        if (prior) {  // a Gaussian prior on the displacement (as Cartographer weights its candidates)
+          const double dt2 = std::pow(p.x - prior->x, 2) + std::pow(p.y - prior->y, 2);
+          const double dr = wrapAngle(p.yaw - prior->yaw);
+          sc *= std::exp(-0.5 * (dt2 / (sigmaT * sigmaT) + dr * dr / (sigmaR * sigmaR)));
+        }
+        if (sc > best.score) {
+          best.score = sc;
+          best.pose = p;
+        }
+      }
+  }
+  return best;
+}
+
+double CorrelativeMatcher::score(const Scan& scan, const Pose2& pose, int maxBeams) const {
+  const auto m = grid(endpoints(scan, maxBeams), pose, 0, 1, 0, 1, nullptr, nullptr, 1, 1);
+  return std::max(0.0, m.score);
+}
+
+CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centre,
+                                            const CorrelativeSearchOptions& opt) const {
+  const Endpoints e = endpoints(scan, opt.maxBeams);
+  // Coarse: about 20 steps each way in translation and 40 in heading (never finer than a cell / 0.5 deg).
+  const int half = std::max(1, int(std::ceil(opt.linearWindow / res_)));
+  const int step = std::max(1, half / 12);
+  const double aStep = std::max(0.0087, opt.angularWindow / 30);
+  const double sT = 3 * opt.linearWindow, sR = 3 * opt.angularWindow;
+  CorrelativeMatch m = grid(e, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR);
+  if (m.score < 0) return m;
+  // Fine: one cell and a quarter of the coarse heading step around the best.
+  for (int pass = 0; pass < 2; ++pass) {
+    const CorrelativeMatch f = grid(e, m.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);
+    if (f.score >= m.score) m = f;
+  }
+  m.score = grid(e, m.pose, 0, 1, 0, 1, nullptr, nullptr, 1, 1).score;  // the match itself, without the prior
+  return m;
+}
+
+CorrelativeMatch CorrelativeMatcher::global(const Scan& scan, double linearStep, double angularStep,
+                                            int maxBeams) const {
+  const Endpoints e = endpoints(scan, maxBeams);
+  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
+  // The lattice centred on the map's centre, covering it whole.
+  const double gx = 0.5 * w_ * res_, gy = 0.5 * h_ * res_;
+  const Pose2 centre{origin_.x + oc * gx - os * gy, origin_.y + os * gx + oc * gy, 0.0};
+  const int half = (std::max(w_, h_) + 1) / 2;
+  const int step = std::max(1, int(std::round(linearStep / res_)));
+  CorrelativeMatch m = grid(e, centre, half, step, kPi - 1e-9, angularStep, &free_, nullptr, 1, 1);
+  if (m.score < 0) return m;
+  CorrelativeSearchOptions o;
+  o.linearWindow = linearStep;
+  o.angularWindow = angularStep;
+  o.maxBeams = maxBeams;
+  const CorrelativeMatch f = search(scan, m.pose, o);
+  return f.score >= m.score ? f : m;
+}
+
+}  // namespace amr::localization
