@@ -29,16 +29,14 @@ int main(int argc, char** argv) {
   CLI::App app{"EKF localization of a rawlog on an occupancy grid (laser scans) and/or a landmark map"};
   app::setupApp(app);
   std::string rawlog, mapFile, outDir, lmFile, initText, initStdText = "0.1,0.1,5", integ = "exact", gtFile;
-  std::string offsetText, alphaText = "0.01,0.0005,0.001,0.01", floorText = "0.02,0.5", association = "known";
-  EkfConfig cfg;
-  cfg.scan.maxBeams = 120;
-  cfg.scan.rangeStd = 0.05;
+  std::string offsetText, alphaText = "0.01,0.0005,0.001,0.01", floorText = "0.05,3", association = "known";
+  EkfConfig cfg = defaultEkfConfig();
   bool useOdoCov = false, gtByIndex = false;
   int ellipseEvery = 0;
   double unknownGap = 0;
   int minBlob = 0;
-  std::string otherFile, otherLabel = "other", modelText = "raycast";
-  double fieldMax = 0.5;
+  std::string otherFile, otherLabel = "other", modelText = "field";
+  double fieldMax = 1.0;
   bool noRecovery = false;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
@@ -75,7 +73,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--yaw-search", cfg.scan.yawSearch, "Try the prior heading +-1..N sigmas before iterating (0 = off)")
       ->capture_default_str();
-  app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y");
+  bool noPositionSearch = false;
+  app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y (default)");
+  app.add_flag("--no-position-search", noPositionSearch, "--yaw-search in heading only");
   bool noRoughness = false;
   app.add_flag("--no-roughness", noRoughness,
                "Do not add the measured surface roughness at a beam (second difference of the scan) to its variance");
@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
 
   return app::guardedMain(app, argc, argv, [&]() -> int {
     cfg.integration = parseIntegration(integ);
+    if (noPositionSearch) cfg.scan.positionSearch = false;
     if (modelText == "field")
       cfg.scan.model = ScanMeasurement::LikelihoodField;
     else if (modelText == "raycast")

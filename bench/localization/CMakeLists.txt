@@ -8,3 +8,7 @@ set_target_properties(bench_localization_raycast PROPERTIES RUNTIME_OUTPUT_DIREC
 add_executable(amr-bench-simplemap2grid simplemap_to_grid.cpp)
 target_link_libraries(amr-bench-simplemap2grid PRIVATE amr::maps mrpt::maps mrpt::obs)
 set_target_properties(amr-bench-simplemap2grid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Scans of a simulated rawlog replaced by MRPT's laserScanSimulator at the ground-truth poses.
+add_executable(amr-bench-mrpt-resimulate mrpt_resimulate.cpp)
+target_link_libraries(amr-bench-mrpt-resimulate PRIVATE amr::io amr::maps amr::core mrpt::maps mrpt::obs)
+set_target_properties(amr-bench-mrpt-resimulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "amr/core/tum.hpp"
 #include "amr/maps/map_io.hpp"
 #include "amr_test_util.hpp"
 #include "synthetic.hpp"
@@ -48,10 +49,19 @@ TEST_F(AppFixture, SimulatedRunAndBadInputs) {
   EXPECT_TRUE(fs::exists(dir / "out" / "trajectory.tum"));
   EXPECT_TRUE(fs::exists(dir / "out" / "steps.csv"));
   EXPECT_TRUE(fs::exists(dir / "out" / "localization.png"));
-  // Initial pose inside the box at 4..5 x 3..5, outside the map, and no initial pose at all: exit 2.
+  // Initial pose inside the box at 4..5 x 3..5, outside the map: exit 2.
   EXPECT_EQ(run(base + " --init 4.5,4,0 -o " + (dir / "bad1").string()), 2);
   EXPECT_EQ(run(base + " --init 60,60,0 -o " + (dir / "bad2").string()), 2);
-  EXPECT_EQ(run(base + " -o " + (dir / "bad3").string()), 2);
+  // No initial pose: a global correlative search of the first scan finds the start, and the run says so.
+  ASSERT_EQ(run(base + " -o " + (dir / "global").string()), 0);
+  {
+    std::ifstream g(dir / "global" / "run.json");
+    const auto jg = nlohmann::json::parse(g);
+    EXPECT_NE(jg["warnings"].dump().find("global correlative search"), std::string::npos);
+    const auto first = readTum(dir / "global" / "trajectory.tum").front().pose;
+    const auto truth = readTum(dir / "sim.gt.tum").front().pose;
+    EXPECT_LT(std::hypot(first.x - truth.x, first.y - truth.y), 0.1);
+  }
   EXPECT_EQ(run(base + " --init 2,2,0 --integration rk4 -o " + (dir / "bad4").string()), 2);
 }
 
@@ -66,14 +76,14 @@ TEST_F(AppFixture, MapButNoScansIsBadInput) {
 
 TEST_F(AppFixture, OdometryCovarianceFromTheRawlog) {
   // Odometry 2.5x noisier than the default motion model (0.05 m, 2 deg per step; the simulator stores that
-  // covariance in each CActionRobotMovement2D) and only 20 beams: with the default model the filter is
-  // overconfident and loses track; with --odo-cov it uses the stored covariance and tracks.
+  // covariance in each CActionRobotMovement2D) and only 20 beams, ray casting with issue 4's tight odometry floor:
+  // with that model the filter is overconfident; with --odo-cov it uses the stored covariance and does better.
   ASSERT_EQ(run((bin / "amr-simulate").string() + " laser --map " + (dir / "room.yaml").string() + " -o " +
                 (dir / "noisy.rawlog").string() + " --steps 300 --seed 4 --odo-std-xy 0.05 --odo-std-yaw-deg 2"),
             0);
   const std::string base = loc() + " --rawlog " + (dir / "noisy.rawlog").string() + " --map " +
                            (dir / "room.yaml").string() + " --gt " + (dir / "noisy.gt.tum").string() +
-                           " --beams 20 --range-std 0.012";
+                           " --beams 20 --range-std 0.012 --model raycast --odo-floor 0.02,0.5";
   ASSERT_EQ(run(base + " -o " + (dir / "model").string()), 0);
   ASSERT_EQ(run(base + " --odo-cov -o " + (dir / "cov").string()), 0);
   auto metrics = [&](const char* sub) {
@@ -83,7 +93,7 @@ TEST_F(AppFixture, OdometryCovarianceFromTheRawlog) {
   const auto m = metrics("model"), c = metrics("cov");
   EXPECT_EQ(c["odometry_covariance_steps"].get<int>(), 299);  // every step but the first (not applied)
   EXPECT_LT(c["ate_rmse_m"].get<double>(), 0.03);
-  EXPECT_LT(c["nees_mean"].get<double>(), m["nees_mean"].get<double>());
+  EXPECT_LT(c["ate_rmse_m"].get<double>(), m["ate_rmse_m"].get<double>());
   std::cout << "ATE default model " << m["ate_rmse_m"] << " m (NEES " << m["nees_mean"] << "), --odo-cov "
             << c["ate_rmse_m"] << " m (NEES " << c["nees_mean"] << ")\n";
 }

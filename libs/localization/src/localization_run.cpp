@@ -14,6 +14,19 @@
 
 namespace amr::localization {
 
+EkfConfig defaultEkfConfig() {
+  EkfConfig c;
+  c.scan.model = ScanMeasurement::LikelihoodField;
+  c.scan.fieldStd = 0.1;
+  c.scan.maxBeams = 120;
+  c.scan.rangeStd = 0.05;
+  c.scan.iterations = 8;
+  c.scan.yawSearch = 2;
+  c.scan.positionSearch = true;
+  c.motion = {0.01, 0.0005, 0.001, 0.01, 0.05 * 0.05, std::pow(deg2rad(3.0), 2)};
+  return c;
+}
+
 std::vector<std::optional<Pose2>> groundTruthAtSteps(const std::vector<io::RawlogStep>& steps,
                                                      const std::vector<StampedPose2>& gt, bool byIndex,
                                                      const std::string& what) {

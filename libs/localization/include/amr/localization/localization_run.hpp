@@ -14,6 +14,11 @@
 
 namespace amr::localization {
 
+/// The one default setting of amr-localize (docs/localization.md, measured on the CARMEN logs, MRCLAM and
+/// simulations): likelihood-field scan model (sigma 0.1 m, clamp 1 m), 120 beams, 8 IEKF iterations with the
+/// multi-start (+-1, 2 sigma in heading, x, y), odometry alpha model with a 0.05 m / 3 deg floor per step.
+EkfConfig defaultEkfConfig();
+
 /// Ground truth at each step: by time (amr::posesAtTimes: the sample within 0.01 s, else linear interpolation,
 /// up to 0.05 s beyond the ends, none across gaps > 1 s; a many-to-one matching throws BadInput), or row k for step k.
 std::vector<std::optional<Pose2>> groundTruthAtSteps(const std::vector<io::RawlogStep>& steps,
