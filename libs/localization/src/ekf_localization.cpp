@@ -114,10 +114,11 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
     const double a = scan.sensorPose.yaw + scan.angleStart + beams[i] * scan.angleIncrement;
     local[i] = {scan.sensorPose.x + z * std::cos(a), scan.sensorPose.y + z * std::sin(a)};
   }
+  double trigYaw = std::numeric_limits<double>::quiet_NaN(), cs = 1, sn = 0;  // cos/sin of the last pose's heading
   auto predict = [&](const Pose2& x, size_t i) {
     if (!field) return predictBeam(*rc_, x, scan, beams[i], c);
     BeamPrediction bp;
-    const double cs = std::cos(x.yaw), sn = std::sin(x.yaw);
+    if (x.yaw != trigYaw) trigYaw = x.yaw, cs = std::cos(x.yaw), sn = std::sin(x.yaw);
     const double ex = cs * local[i].x() - sn * local[i].y(), ey = sn * local[i].x() + cs * local[i].y();
     double gx = 0, gy = 0;
     bp.predicted = lf_->value(x.x + ex, x.y + ey, &gx, &gy);
