@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--field-max", fieldMax, "field: distances clamped at this (m); farther endpoints are outliers")
       ->capture_default_str();
+  app.add_flag("--learn-field-bias", cfg.scan.learnFieldBias,
+               "field: learn where endpoints lie relative to the border cells' centres (simulators that hit the cell face)");
   app.add_flag("--no-recovery", noRecovery,
                "Do not re-localize by a correlative search when the scan track is lost (nor re-gate starved landmarks)");
   app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m); each beam adds the scan's measured roughness unless --no-roughness")->capture_default_str();
@@ -128,6 +130,7 @@ int main(int argc, char** argv) {
     jc["field_std"] = cfg.scan.fieldStd;
     jc["field_max"] = fieldMax;
     jc["recovery"] = !noRecovery;
+    jc["learn_field_bias"] = cfg.scan.learnFieldBias;
     jc["association"] = association;
     jc["range_std"] = cfg.scan.rangeStd;
     jc["beams"] = cfg.scan.maxBeams;

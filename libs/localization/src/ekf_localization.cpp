@@ -100,7 +100,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   for (size_t i = 0; i < beams.size(); ++i) meas[i] = measuredStatus(scan, beams[i], cm);
   // Per beam: the measurement (the range, or 0: the endpoint on a surface) and its variance; ray casting adds the
   // roughness of the scanned surface at the beam.
-  std::vector<double> zMeas(beams.size(), 0.0), R0(beams.size(), c.fieldStd * c.fieldStd);
+  std::vector<double> zMeas(beams.size(), field ? fieldBias_ : 0.0), R0(beams.size(), c.fieldStd * c.fieldStd);
   if (!field)
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
@@ -242,6 +242,22 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   st.used = counts[size_t(BeamStatus::Used)];
   st.rejected = int(beams.size()) - st.used;
   st.applied = st.applied && adoptPosterior(xi, A);
+  // Likelihood field: where the endpoints lie relative to the field's zero level (centres of the border cells) is
+  // learnt from the data — maps from scans put them about there, exact simulators on the cell face half a cell
+  // out — as a slow average of the used beams' field values at the estimate, within +-half a cell.
+  if (field && st.applied && c.learnFieldBias && st.used >= c.minBeams) {
+    double sum = 0;
+    int n = 0;
+    for (size_t i = 0; i < beams.size(); ++i) {
+      if (meas[i] != BeamStatus::Used) continue;
+      const double f = predict(x_, i).predicted;
+      if (std::abs(f - fieldBias_) * std::abs(f - fieldBias_) <= gate * R0[i]) sum += f, ++n;
+    }
+    if (n >= c.minBeams) {
+      const double half = 0.5 * lf_->resolution();
+      fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * sum / n, -half, half);
+    }
+  }
   watch(st);
   return st;
 }

@@ -56,6 +56,7 @@ class EkfLocalizer {
   const EkfConfig& config() const { return cfg_; }
   /// The smooth field the LikelihoodField scan model uses (with or instead of the ray caster).
   void setLikelihoodField(const LikelihoodField* field) { lf_ = field; }
+  double fieldBias() const { return fieldBias_; }
   bool hasMap() const { return rc_ != nullptr || lf_ != nullptr; }
   bool hasLandmarks() const { return lm_ != nullptr; }
 
@@ -83,6 +84,7 @@ class EkfLocalizer {
   const RayCaster* rc_;
   const LandmarkMap* lm_;
   const LikelihoodField* lf_ = nullptr;
+  double fieldBias_ = 0;  // learnt field value of a surface endpoint (m)
   Pose2 x_;
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
   int aboveCount_ = 0;

@@ -34,6 +34,7 @@ enum class ScanMeasurement : uint8_t { LikelihoodField, RayCast };
 struct ScanModelConfig {
   ScanMeasurement model = ScanMeasurement::RayCast;
   double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
+  bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-half a cell)
   int beamStep = 1;           ///< use every beamStep-th beam
   int maxBeams = 0;           ///< then at most this many, evenly spread (0 = no cap)
   double rangeStd = 0.05;     ///< sigma of one range (m)
