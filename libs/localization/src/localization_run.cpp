@@ -122,10 +122,18 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
             const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.recoveryWindow);
             const double now = opt.matcher->score(scan, ekf.pose(), opt.recoveryWindow.maxBeams);
             if (m.score > now + opt.recoveryMargin) {
+              // Adopted only if the scan update from there keeps more beams than the one that was lost.
+              const Pose2 keepX = ekf.pose();
+              const Eigen::Matrix3d keepP = ekf.covariance();
               ekf.reset(m.pose, opt.recoveryStd.cwiseAbs2().asDiagonal());
-              u = ekf.updateScan(scan);
-              r.recovered = true;
-              ++sum.scanRecoveries;
+              const UpdateStats u2 = ekf.updateScan(scan);
+              if (u2.used > u.used) {
+                u = u2;
+                r.recovered = true;
+                ++sum.scanRecoveries;
+              } else {
+                ekf.reset(keepX, keepP);
+              }
             }
           }
         }
