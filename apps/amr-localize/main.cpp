@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--yaw-search", cfg.scan.yawSearch, "Try the prior heading +-1..N sigmas before iterating (0 = off)")
       ->capture_default_str();
+  app.add_option("--search-inliers", cfg.scan.searchInlierFraction,
+                 "Run the multi-start only when fewer than this fraction of the beams fit the prior (> 1: always)")
+      ->capture_default_str();
   bool noPositionSearch = false;
   app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y (default)");
   app.add_flag("--no-position-search", noPositionSearch, "--yaw-search in heading only");
@@ -139,6 +142,7 @@ int main(int argc, char** argv) {
     jc["hit_offset"] = cfg.scan.hitOffset;
     jc["yaw_search"] = cfg.scan.yawSearch;
     jc["position_search"] = cfg.scan.positionSearch;
+    jc["search_inliers"] = cfg.scan.searchInlierFraction;
     jc["reject_depth_edges"] = cfg.scan.rejectDepthEdges;
     jc["roughness"] = cfg.scan.roughness;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;

@@ -133,7 +133,9 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   // linearisation point, so its beams are not cast twice.
   std::vector<BeamPrediction> cached(beams.size());
   Pose2 cachedAt{std::numeric_limits<double>::quiet_NaN(), 0, 0};
+  int costBeams = 0, costInliers = 0;  // of the last cost evaluation: beams with a prediction, inside the gate
   auto cost = [&](const Pose2& x) {
+    costBeams = costInliers = 0;
     const Eigen::Vector3d d = boxMinus(x, xbar);
     double J = d.dot(Pinv * d);
     cachedAt = x;
@@ -145,15 +147,20 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
       if (bp.status == BeamStatus::PredictedOutside) J += gate;
       if (bp.status != BeamStatus::Used) continue;
       const double e = zMeas[i] - bp.predicted;
-      J += std::min(e * e / (R0[i] + bp.H * Pbar * bp.H.transpose()), gate);
+      const double q = e * e / (R0[i] + bp.H * Pbar * bp.H.transpose());
+      J += std::min(q, gate);
+      ++costBeams;
+      costInliers += q < gate;
     }
     return J;
   };
 
   Pose2 xi = xbar;
   double Ji = std::numeric_limits<double>::quiet_NaN();
-  if (c.yawSearch > 0) {  // multi-start in heading: keep the start with the lowest cost
-    Ji = cost(xi);
+  if (c.yawSearch > 0) Ji = cost(xi);
+  // Multi-start in heading (and position): keep the start with the lowest cost — only when the prior fits
+  // poorly (fewer than searchInlierFraction of the predicted beams inside the gate).
+  if (c.yawSearch > 0 && costInliers < c.searchInlierFraction * costBeams) {
     const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
     const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
     for (int m = 1; m <= c.yawSearch; ++m)
