@@ -160,7 +160,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   if (c.yawSearch > 0) Ji = cost(xi);
   // Multi-start in heading (and position): keep the start with the lowest cost — only when the prior fits
   // poorly (fewer than searchInlierFraction of the predicted beams inside the gate).
-  if (c.yawSearch > 0 && costInliers < c.searchInlierFraction * costBeams) {
+  if (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 || costInliers < c.searchInlierFraction * costBeams)) {
     const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
     const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
     for (int m = 1; m <= c.yawSearch; ++m)
