@@ -17,6 +17,7 @@
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/core/consistency.hpp"
 #include "amr/localization/ekf_localization.hpp"
+#include "amr/localization/localization_run.hpp"
 #include "amr/localization/rawlog_scan.hpp"
 #include "amr/maps/map_canvas.hpp"
 #include "amr/maps/map_io.hpp"
@@ -24,39 +25,19 @@
 using namespace amr;
 using namespace amr::localization;
 
-namespace {
-
-// Ground-truth pose at time t by linear interpolation (nullopt outside the covered span +- 0.05 s).
-std::optional<Pose2> gtAt(const std::vector<StampedPose2>& gt, double t) {
-  if (gt.empty()) return std::nullopt;
-  if (t < gt.front().t - 0.05 || t > gt.back().t + 0.05) return std::nullopt;
-  auto it = std::lower_bound(gt.begin(), gt.end(), t, [](const StampedPose2& a, double v) { return a.t < v; });
-  if (it == gt.begin()) return it->pose;
-  if (it == gt.end()) return gt.back().pose;
-  const StampedPose2& b = *it;
-  const StampedPose2& a = *(it - 1);
-  const double dt = b.t - a.t;
-  if (dt > 1.0) return std::abs(t - a.t) < std::abs(t - b.t) ? a.pose : b.pose;  // gap: nearest
-  const double f = dt > 0 ? (t - a.t) / dt : 0;
-  return Pose2{a.pose.x + f * (b.pose.x - a.pose.x), a.pose.y + f * (b.pose.y - a.pose.y),
-               wrapAngle(a.pose.yaw + f * wrapAngle(b.pose.yaw - a.pose.yaw))};
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"EKF localization of a rawlog on an occupancy grid (laser scans) and/or a landmark map"};
   app::setupApp(app);
   std::string rawlog, mapFile, outDir, lmFile, initText, initStdText = "0.1,0.1,5", integ = "exact", gtFile;
-  std::string offsetText, alphaText = "0.01,0.0005,0.001,0.01", floorText = "0.02,0.5", association = "known";
-  EkfConfig cfg;
-  cfg.scan.maxBeams = 120;
-  cfg.scan.rangeStd = 0.05;
+  std::string offsetText, alphaText = "0.01,0.0005,0.001,0.01", floorText = "0.05,3", association = "known";
+  EkfConfig cfg = defaultEkfConfig();
   bool useOdoCov = false, gtByIndex = false;
   int ellipseEvery = 0;
   double unknownGap = 0;
   int minBlob = 0;
-  std::string otherFile, otherLabel = "other";
+  std::string otherFile, otherLabel = "other", modelText = "field";
+  double fieldMax = 1.0;
+  bool noRecovery = false;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
   app.add_option("-o,--output", outDir, "Output directory")->required();
@@ -71,6 +52,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--odo-floor", floorText, "Per-step odometry noise floor sxy_m,syaw_deg")->capture_default_str();
   app.add_flag("--odo-cov", useOdoCov, "Motion noise from the rawlog's odometry covariance (instead of --odo-alpha/--odo-floor) where present");
+  app.add_option("--model", modelText, "Scan measurement model: field (endpoint on a smooth signed distance field) | raycast")
+      ->capture_default_str();
+  app.add_option("--field-std", cfg.scan.fieldStd, "field: sigma of an endpoint's distance to the surface (m)")
+      ->capture_default_str();
+  app.add_option("--field-max", fieldMax, "field: distances clamped at this (m); farther endpoints are outliers")
+      ->capture_default_str();
+  app.add_flag("--learn-field-bias", cfg.scan.learnFieldBias,
+               "field: learn where endpoints lie relative to the border cells' centres (simulators that hit the cell face)");
+  app.add_flag("--no-recovery", noRecovery,
+               "Do not re-localize by a correlative search when the scan track is lost (nor re-gate starved landmarks)");
   app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m); each beam adds the scan's measured roughness unless --no-roughness")->capture_default_str();
   app.add_option("--range-std-rel", cfg.scan.rangeStdRel, "Range noise, fraction of the range")->capture_default_str();
   app.add_option("--hit-offset", cfg.scan.hitOffset, "m added to predicted hits (maps from scans: ~half a cell)")
@@ -84,7 +75,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--yaw-search", cfg.scan.yawSearch, "Try the prior heading +-1..N sigmas before iterating (0 = off)")
       ->capture_default_str();
-  app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y");
+  app.add_option("--search-inliers", cfg.scan.searchInlierFraction,
+                 "Run the multi-start only when fewer than this fraction of the beams fit the prior (> 1: always)")
+      ->capture_default_str();
+  bool noPositionSearch = false;
+  app.add_flag("--position-search", cfg.scan.positionSearch, "--yaw-search also along x and y (default)");
+  app.add_flag("--no-position-search", noPositionSearch, "--yaw-search in heading only");
   bool noRoughness = false;
   app.add_flag("--no-roughness", noRoughness,
                "Do not add the measured surface roughness at a beam (second difference of the scan) to its variance");
@@ -109,6 +105,14 @@ int main(int argc, char** argv) {
 
   return app::guardedMain(app, argc, argv, [&]() -> int {
     cfg.integration = parseIntegration(integ);
+    if (noPositionSearch) cfg.scan.positionSearch = false;
+    if (modelText == "field")
+      cfg.scan.model = ScanMeasurement::LikelihoodField;
+    else if (modelText == "raycast")
+      cfg.scan.model = ScanMeasurement::RayCast;
+    else
+      throw BadInput("--model: '" + modelText + "' is not one of field, raycast");
+    if (!(cfg.scan.fieldStd > 0) || !(fieldMax > 0)) throw BadInput("--field-std and --field-max must be > 0");
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
@@ -125,6 +129,11 @@ int main(int argc, char** argv) {
     run.addInput(rawlog);
     auto& jc = run.config();
     jc["integration"] = integ;
+    jc["model"] = modelText;
+    jc["field_std"] = cfg.scan.fieldStd;
+    jc["field_max"] = fieldMax;
+    jc["recovery"] = !noRecovery;
+    jc["learn_field_bias"] = cfg.scan.learnFieldBias;
     jc["association"] = association;
     jc["range_std"] = cfg.scan.rangeStd;
     jc["beams"] = cfg.scan.maxBeams;
@@ -133,6 +142,7 @@ int main(int argc, char** argv) {
     jc["hit_offset"] = cfg.scan.hitOffset;
     jc["yaw_search"] = cfg.scan.yawSearch;
     jc["position_search"] = cfg.scan.positionSearch;
+    jc["search_inliers"] = cfg.scan.searchInlierFraction;
     jc["reject_depth_edges"] = cfg.scan.rejectDepthEdges;
     jc["roughness"] = cfg.scan.roughness;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
@@ -143,11 +153,15 @@ int main(int argc, char** argv) {
 
     std::optional<maps::OccupancyGrid> map;
     std::optional<RayCaster> caster;
+    std::optional<LikelihoodField> field;
     if (!mapFile.empty()) {
       run.addInput(mapFile);
       map = maps::loadMap(mapFile);
       caster.emplace(*map, unknownGap, minBlob);
+      field.emplace(*map, fieldMax);
     }
+    std::optional<CorrelativeMatcher> matcher;
+    if (field) matcher.emplace(*field, *map);
     std::optional<LandmarkMap> lms;
     if (!lmFile.empty()) {
       run.addInput(lmFile);
@@ -163,6 +177,7 @@ int main(int argc, char** argv) {
     }
     const std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
     if (steps.empty()) throwBadInput(rawlog, "no steps");
+    const auto gtAtSteps = groundTruthAtSteps(steps, gt, gtByIndex, gtFile + " against " + rawlog);
     size_t nScans = 0, nLm = 0;
     for (const auto& s : steps) {
       nScans += s.scans.size();
@@ -177,10 +192,20 @@ int main(int argc, char** argv) {
       const auto v = app::parseNumbers(initText, 3, "--init");
       x0 = {v[0], v[1], wrapAngle(v[2])};
     } else if (!gt.empty()) {
-      auto g = gtByIndex ? std::optional<Pose2>(gt.front().pose) : gtAt(gt, steps.front().t);
-      x0 = g ? *g : gt.front().pose;
+      x0 = gtAtSteps.front() ? *gtAtSteps.front() : gt.front().pose;
+    } else if (matcher) {
+      // No initial pose: global correlative search of the first scan over the map's free space.
+      auto first = std::find_if(steps.begin(), steps.end(), [](const io::RawlogStep& st) { return !st.scans.empty(); });
+      if (first != steps.begin()) throwBadInput(rawlog, "no --init and the first step has no scan to initialise from");
+      const CorrelativeMatch g = matcher->global(scanFromRawlog(first->scans.front()));
+      if (g.score <= 0) throwBadInput(rawlog, "no --init, and the first scan matches nowhere on the map: give --init x,y,yaw");
+      x0 = g.pose;
+      run.metrics()["global_init_score"] = g.score;
+      run.warn("no --init: initial pose from a global correlative search of the first scan over the map: " +
+               formatNumber(x0.x) + "," + formatNumber(x0.y) + "," + formatNumber(x0.yaw) + " (mean endpoint score " +
+               formatNumber(g.score) + "); give --init x,y,yaw if it is wrong");
     } else {
-      throw BadInput("--init x,y,yaw is required without --gt");
+      throw BadInput("--init x,y,yaw is required without --gt (or a --map for a global initialisation)");
     }
     if (!offsetText.empty()) {
       const auto o = app::parseNumbers(offsetText, 3, "--init-offset");
@@ -198,6 +223,7 @@ int main(int argc, char** argv) {
                        ") is inside an obstacle");
     }
     EkfLocalizer ekf(cfg, caster ? &*caster : nullptr, lms ? &*lms : nullptr);
+    if (field && cfg.scan.model == ScanMeasurement::LikelihoodField) ekf.setLikelihoodField(&*field);
     ekf.reset(x0, Eigen::Vector3d(sd[0] * sd[0], sd[1] * sd[1], std::pow(deg2rad(sd[2]), 2)).asDiagonal());
 
     std::vector<std::string> cols = {"t", "x", "y", "yaw", "cov_xx", "cov_xy", "cov_xyaw", "cov_yy", "cov_yyaw",
@@ -208,104 +234,30 @@ int main(int argc, char** argv) {
 
     std::vector<StampedPose2> traj;
     std::vector<Eigen::Matrix3d> covs;
-    std::vector<Pose2> gtMatched;
-    double sumSq = 0, sumNees = 0, sumMs = 0, maxMs = 0;
-    size_t odoCovSteps = 0;
-    size_t nGt = 0, nNees = 0, divergenceEpisodes = 0, beamsUsed = 0, beamsRejected = 0, scansUpdated = 0;
-    double lastNisBoundRatio = 0;
-    bool wasDiverging = false;
     Progress progress("amr-localize", steps.size());
-    Scan scan;
-    for (size_t k = 0; k < steps.size(); ++k) {
-      const io::RawlogStep& s = steps[k];
-      const auto t0 = std::chrono::steady_clock::now();
-      // The initial pose is the pose at the first step's time: that step's increment (motion before it) is not applied.
-      if (s.odometry && k > 0) {
-        const Eigen::Matrix3d* C = nullptr;
-        if (useOdoCov && s.odometry->covariance) {
-          const Eigen::Matrix3d& c = *s.odometry->covariance;
-          if (c.allFinite() && c(0, 0) >= 0 && c(1, 1) >= 0 && c(2, 2) > 0) C = &c;
-        }
-        odoCovSteps += C != nullptr;
-        ekf.predictOdometry(s.odometry->delta, C);
-      }
-      UpdateStats scanSt, lmSt;
-      if (caster)
-        for (const auto& r : s.scans) {
-          scan = scanFromRawlog(r);
-          const UpdateStats u = ekf.updateScan(scan);
-          if (!scanSt.applied || u.applied) {
-            // Sum beam counts over the step's scans; keep the last applied NIS.
-            for (size_t i = 0; i < u.byStatus.size(); ++i) scanSt.byStatus[i] += u.byStatus[i];
-            scanSt.used += u.used;
-            scanSt.rejected += u.rejected;
-            if (u.applied) {
-              scanSt.applied = true;
-              scanSt.nis = u.nis;
-              scanSt.dof = u.dof;
-            }
-          }
-          scansUpdated += u.applied;
-        }
-      if (lms)
-        for (const auto& o : s.landmarks) {
-          std::vector<RangeBearingObs> obs;
-          for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
-          const UpdateStats u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
-          lmSt.used += u.used;
-          lmSt.rejected += u.rejected;
-          if (u.applied) {
-            lmSt.applied = true;
-            lmSt.nis = u.nis;
-            lmSt.dof = u.dof;
-          }
-        }
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      sumMs += ms;
-      maxMs = std::max(maxMs, ms);
-      beamsUsed += size_t(scanSt.used);
-      beamsRejected += size_t(scanSt.rejected);
-      const Pose2 x = ekf.pose();
-      const Eigen::Matrix3d& P = ekf.covariance();
-      traj.push_back({s.t, x});
-      covs.push_back(P);
-      const bool div = ekf.diverging();
-      if (div && !wasDiverging) {
-        ++divergenceEpisodes;
-        const std::string msg = "t=" + formatNumber(s.t) + " (step " + std::to_string(k) + "): NIS above its " +
-                                formatNumber(cfg.nisBoundProb) + " bound for " + std::to_string(ekf.nisAboveCount()) +
-                                " consecutive updates: the filter may be diverging";
-        run.warn(msg);  // also to stderr
-      }
-      wasDiverging = div;
-      const UpdateStats& main = scanSt.applied ? scanSt : lmSt;
+    LocalizationRunOptions ro;
+    ro.useOdometryCovariance = useOdoCov;
+    if (matcher && !noRecovery) ro.matcher = &*matcher;
+    if (noRecovery) ro.landmarkRegateSteps = 0;
+    const auto sum = runLocalization(ekf, steps, gtAtSteps, ro, [&](size_t k, const StepRecord& r) {
+      traj.push_back({r.t, r.x});
+      covs.push_back(r.P);
+      if (r.divergenceStarted)
+        run.warn("t=" + formatNumber(r.t) + " (step " + std::to_string(k) + "): NIS above its " +
+                 formatNumber(cfg.nisBoundProb) + " bound for " + std::to_string(ekf.nisAboveCount()) +
+                 " consecutive updates: the filter may be diverging");  // also to stderr
+      const UpdateStats& main = r.scan.applied ? r.scan : r.landmarks;
       const double bound = main.dof > 0 ? chi2Quantile(cfg.nisBoundProb, main.dof) : std::nan("");
-      if (main.dof > 0) lastNisBoundRatio = main.nis / bound;
-      double gtErr = std::nan(""), ne = std::nan("");
-      if (!gt.empty())
-        if (auto g = gtByIndex ? (k < gt.size() ? std::optional<Pose2>(gt[k].pose) : std::nullopt) : gtAt(gt, s.t)) {
-          gtErr = std::hypot(x.x - g->x, x.y - g->y);
-          sumSq += gtErr * gtErr;
-          ++nGt;
-          try {
-            ne = poseNees(x, *g, P);
-          } catch (const std::invalid_argument&) {  // a covariance that is not SPD has no NEES
-          }
-          if (std::isfinite(ne)) {
-            sumNees += ne;
-            ++nNees;
-          }
-          gtMatched.push_back(*g);
-        }
-      std::vector<double> row = {s.t, x.x, x.y, x.yaw, P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2),
-                                 main.nis, double(main.dof), bound, double(scanSt.used), double(scanSt.rejected)};
-      for (int st = 1; st < int(BeamStatus::kCount); ++st) row.push_back(scanSt.byStatus[size_t(st)]);
-      row.insert(row.end(), {double(lmSt.used), double(lmSt.rejected), div ? 1.0 : 0.0, gtErr, ne, ms});
+      const Eigen::Matrix3d& P = r.P;
+      std::vector<double> row = {r.t, r.x.x, r.x.y, r.x.yaw, P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2),
+                                 main.nis, double(main.dof), bound, double(r.scan.used), double(r.scan.rejected)};
+      for (int st = 1; st < int(BeamStatus::kCount); ++st) row.push_back(r.scan.byStatus[size_t(st)]);
+      row.insert(row.end(), {double(r.landmarks.used), double(r.landmarks.rejected), r.diverging ? 1.0 : 0.0,
+                             r.gtErr, r.nees, r.ms});
       csv.row(row);
       progress.update(k + 1);
-    }
+    });
     progress.finish();
-    (void)lastNisBoundRatio;
 
     // Outputs.
     writeTum(run.path("trajectory.tum"), traj);
@@ -315,34 +267,38 @@ int main(int argc, char** argv) {
     auto& m = run.metrics();
     m["steps"] = steps.size();
     m["scans"] = nScans;
-    m["scans_updated"] = scansUpdated;
-    m["beams_used"] = beamsUsed;
-    m["beams_rejected"] = beamsRejected;
-    m["step_ms_mean"] = sumMs / double(steps.size());
-    m["step_ms_max"] = maxMs;
-    m["divergence_episodes"] = divergenceEpisodes;
+    m["scans_updated"] = sum.scansUpdated;
+    m["beams_used"] = sum.beamsUsed;
+    m["beams_rejected"] = sum.beamsRejected;
+    m["step_ms_mean"] = sum.sumMs / double(steps.size());
+    m["step_ms_max"] = sum.maxMs;
+    m["divergence_episodes"] = sum.divergenceEpisodes;
+    m["recoveries_scan"] = sum.scanRecoveries;
+    m["recovery_searches"] = sum.recoveryTries;
+    m["recoveries_landmarks"] = sum.landmarkRecoveries;
     if (useOdoCov) {
-      m["odometry_covariance_steps"] = odoCovSteps;
-      if (odoCovSteps == 0) run.warn("--odo-cov: the rawlog carries no odometry covariance; --odo-alpha/--odo-floor were used");
+      m["odometry_covariance_steps"] = sum.odometryCovarianceSteps;
+      if (sum.odometryCovarianceSteps == 0) run.warn("--odo-cov: the rawlog carries no odometry covariance; --odo-alpha/--odo-floor were used");
     }
     m["final_pose"] = {traj.back().pose.x, traj.back().pose.y, traj.back().pose.yaw};
-    if (nGt > 0) {
-      const double ate = std::sqrt(sumSq / double(nGt));
+    const TrackingError& err = sum.error;
+    if (err.count() > 0) {
+      const double ate = err.ateRmse();
       m["ate_rmse_m"] = ate;
-      m["gt_matched_steps"] = nGt;
-      if (nNees > 0) {
-        const double avg = sumNees / double(nNees);
-        const auto band = averageNeesBand(3, nNees, 0.05);
+      m["gt_matched_steps"] = err.count();
+      if (err.neesCount() > 0) {
+        const double avg = err.neesMean();
+        const auto band = averageNeesBand(3, err.neesCount(), 0.05);
         m["nees_mean"] = avg;
         m["nees_band95"] = {band.first, band.second};
         m["nees_in_band"] = avg >= band.first && avg <= band.second;
       }
-      std::cout << "ATE RMSE " << ate << " m over " << nGt << " steps";
-      if (nNees > 0) std::cout << ", mean NEES " << sumNees / double(nNees);
+      std::cout << "ATE RMSE " << ate << " m over " << err.count() << " steps";
+      if (err.neesCount() > 0) std::cout << ", mean NEES " << err.neesMean();
       std::cout << "\n";
     }
-    std::cout << "steps " << steps.size() << ", mean step " << sumMs / double(steps.size()) << " ms, beams used "
-              << beamsUsed << ", rejected " << beamsRejected << "\n";
+    std::cout << "steps " << steps.size() << ", mean step " << sum.sumMs / double(steps.size()) << " ms, beams used "
+              << sum.beamsUsed << ", rejected " << sum.beamsRejected << "\n";
 
     // Picture: the map (or a blank canvas around the landmarks and the path).
     maps::OccupancyGrid canvasGrid;

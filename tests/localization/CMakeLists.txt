@@ -5,3 +5,4 @@ amr_add_test(test_localization_landmarks SOURCES test_landmarks.cpp DEPS amr::lo
 amr_add_test(test_localization_app SOURCES test_app.cpp DEPS amr::localization amr::maps amr::core
              APPS amr-localize amr-simulate)
 amr_add_test(test_localization_real SOURCES test_real.cpp DEPS amr::localization amr::io amr::maps amr::core)
+amr_add_test(test_localization_time_matching SOURCES test_time_matching.cpp DEPS amr::io amr::eval amr::core)

@@ -27,7 +27,14 @@ struct Scan {
   std::vector<uint8_t> valid;  ///< optional per-beam validity (empty = all valid)
 };
 
+/// How a beam is compared with the map: its endpoint's signed distance to the nearest surface on a smooth
+/// (bicubic) field (likelihood_field.hpp), or its range against the range ray-cast from the pose.
+enum class ScanMeasurement : uint8_t { LikelihoodField, RayCast };
+
 struct ScanModelConfig {
+  ScanMeasurement model = ScanMeasurement::RayCast;
+  double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
+  bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-half a cell)
   int beamStep = 1;           ///< use every beamStep-th beam
   int maxBeams = 0;           ///< then at most this many, evenly spread (0 = no cap)
   double rangeStd = 0.05;     ///< sigma of one range (m)
@@ -45,6 +52,8 @@ struct ScanModelConfig {
   int yawSearch = 0;           ///< > 0: before iterating, try the prior yaw +- 1..yawSearch sigmas and start from the
                                ///< lowest MAP cost (widens the basin when odometry's heading error is large)
   bool positionSearch = false; ///< the same multi-start also along x and y (+- 1..yawSearch sigmas)
+  double searchInlierFraction = 1.01;  ///< the multi-start runs only when fewer predicted beams than this fraction
+                                       ///< fall inside the gate at the prior (> 1: always)
   double hitOffset = 0.0;     ///< m added to a predicted hit (maps built from scans put the surface inside the
                               ///< first occupied cell, not on its face: about half a cell)
 };

@@ -1,0 +1,89 @@
+#pragma once
+// The localization loop over a rawlog (prediction by each step's odometry, scan and landmark updates),
+// ground truth at the steps' times and the tracking metrics (ATE RMSE, NEES): shared by amr-localize, the
+// tests and the SLAM app.
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "amr/core/pose2.hpp"
+#include "amr/io/rawlog_reader.hpp"
+#include "amr/localization/correlative_search.hpp"
+#include "amr/localization/ekf_localization.hpp"
+
+namespace amr::localization {
+
+/// The one default setting of amr-localize (docs/localization.md, measured on the CARMEN logs, MRCLAM and
+/// simulations): likelihood-field scan model (sigma 0.1 m, clamp 1 m), 120 beams, 8 IEKF iterations with the
+/// multi-start (+-1, 2 sigma in heading, x, y), odometry alpha model with a 0.05 m / 3 deg floor per step.
+EkfConfig defaultEkfConfig();
+
+/// Ground truth at each step: by time (amr::posesAtTimes: the sample within 0.01 s, else linear interpolation,
+/// up to 0.05 s beyond the ends, none across gaps > 1 s; a many-to-one matching throws BadInput), or row k for step k.
+std::vector<std::optional<Pose2>> groundTruthAtSteps(const std::vector<io::RawlogStep>& steps,
+                                                     const std::vector<StampedPose2>& gt, bool byIndex,
+                                                     const std::string& what);
+
+/// ATE RMSE (position) and mean NEES (3 dof) accumulated over the steps that have ground truth.
+class TrackingError {
+ public:
+  /// Adds one step; returns the position error, and the NEES in `nees` (NaN when P is not SPD).
+  double add(const Pose2& est, const Pose2& truth, const Eigen::Matrix3d& P, double* nees = nullptr);
+  size_t count() const { return n_; }
+  size_t neesCount() const { return nNees_; }
+  double ateRmse() const;
+  double neesMean() const;
+
+ private:
+  size_t n_ = 0, nNees_ = 0;
+  double sumSq_ = 0, sumNees_ = 0;
+};
+
+struct LocalizationRunOptions {
+  bool useOdometryCovariance = false;  ///< the rawlog's increment covariance as motion noise where present
+  /// Recovery of a lost scan track (needs `matcher`): when fewer than this fraction of the measured beams survive
+  /// the gates, or the NIS has been above its bound for `recoveryNisSteps` updates, a correlative search around
+  /// the prediction (window below) replaces the estimate if it scores better by `recoveryMargin`, and the scan
+  /// update is redone from there with the covariance reset to `recoveryStd`.
+  const CorrelativeMatcher* matcher = nullptr;
+  double recoveryUsedFraction = 0.5;
+  int recoveryNisSteps = 3;
+  double recoveryMargin = 0.05;
+  CorrelativeSearchOptions recoveryWindow{1.5, 1.6, 90};
+  Eigen::Vector3d recoveryStd{0.1, 0.1, 0.0873};  ///< m, m, rad
+  /// A step after the first whose odometry increment is missing or exactly zero (a log without odometry between
+  /// those scans: CARMEN Orebro, parts of Seattle) is searched within this window before its scan update.
+  CorrelativeSearchOptions unknownMotionWindow{3.5, 1.6, 90};
+  /// Landmarks: after this many consecutive steps whose observations were all gated out, the covariance is
+  /// inflated (x4 per try, up to 4 tries) and the observations re-gated (0 = off).
+  int landmarkRegateSteps = 3;
+};
+
+/// What one step did.
+struct StepRecord {
+  double t = 0;
+  Pose2 x;
+  Eigen::Matrix3d P;
+  UpdateStats scan, landmarks;  ///< beams summed over the step's scans; NIS of the last applied update
+  bool diverging = false, divergenceStarted = false, odometryCovariance = false;
+  bool recovered = false;       ///< a recovery (correlative search or covariance inflation) changed the estimate
+  double gtErr, nees, ms = 0;   ///< NaN without ground truth
+};
+
+struct LocalizationRunSummary {
+  size_t steps = 0, scans = 0, scansUpdated = 0, beamsUsed = 0, beamsRejected = 0;
+  size_t divergenceEpisodes = 0, odometryCovarianceSteps = 0;
+  size_t scanRecoveries = 0, landmarkRecoveries = 0, recoveryTries = 0;
+  double sumMs = 0, maxMs = 0;
+  TrackingError error;
+};
+
+/// Runs the filter over the steps (the first step's increment is not applied: the initial pose is the pose at
+/// its time); `gt` (empty, or one entry per step) feeds the error; `onStep` sees every step's record.
+LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::RawlogStep>& steps,
+                                       const std::vector<std::optional<Pose2>>& gt,
+                                       const LocalizationRunOptions& opt = {},
+                                       const std::function<void(size_t, const StepRecord&)>& onStep = {});
+
+}  // namespace amr::localization

@@ -1,0 +1,182 @@
+// The localization loop: for each rawlog step, EKF prediction by its odometry increment (Probabilistic
+// Robotics Table 7.2, line 2-4), then its scan and landmark updates; per-step error against ground truth:
+// position error for the ATE RMSE (Sturm et al. 2012, without alignment: the map fixes the frame) and the
+// NEES e^T P^-1 e (Bar-Shalom, Li, Kirubarajan 2001, ch. 5.4).
+#include "amr/localization/localization_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "amr/core/consistency.hpp"
+#include "amr/core/time_matching.hpp"
+#include "amr/localization/rawlog_scan.hpp"
+
+namespace amr::localization {
+
+EkfConfig defaultEkfConfig() {
+  EkfConfig c;
+  c.scan.model = ScanMeasurement::LikelihoodField;
+  c.scan.fieldStd = 0.1;
+  c.scan.maxBeams = 120;
+  c.scan.rangeStd = 0.05;
+  c.scan.iterations = 8;
+  c.scan.yawSearch = 2;
+  c.scan.positionSearch = true;
+  c.motion = {0.01, 0.0005, 0.001, 0.01, 0.05 * 0.05, std::pow(deg2rad(3.0), 2)};
+  return c;
+}
+
+std::vector<std::optional<Pose2>> groundTruthAtSteps(const std::vector<io::RawlogStep>& steps,
+                                                     const std::vector<StampedPose2>& gt, bool byIndex,
+                                                     const std::string& what) {
+  std::vector<std::optional<Pose2>> out(steps.size());
+  if (gt.empty()) return out;
+  if (byIndex) {
+    for (size_t k = 0; k < steps.size() && k < gt.size(); ++k) out[k] = gt[k].pose;
+    return out;
+  }
+  std::vector<double> t(steps.size());
+  for (size_t k = 0; k < steps.size(); ++k) t[k] = steps[k].t;
+  TimeMatchOptions o;
+  o.snapDt = 0.01;  // TUM text and rawlog ticks round the same time differently
+  o.extrapolate = 0.05;
+  o.maxGap = 1.0;
+  return posesAtTimes(t, gt, o, what);
+}
+
+double TrackingError::add(const Pose2& est, const Pose2& truth, const Eigen::Matrix3d& P, double* nees) {
+  const double e = std::hypot(est.x - truth.x, est.y - truth.y);
+  sumSq_ += e * e;
+  ++n_;
+  double ne = std::nan("");
+  try {
+    ne = poseNees(est, truth, P);
+  } catch (const std::invalid_argument&) {  // a covariance that is not SPD has no NEES
+  }
+  if (std::isfinite(ne)) sumNees_ += ne, ++nNees_;
+  if (nees) *nees = ne;
+  return e;
+}
+
+double TrackingError::ateRmse() const { return n_ ? std::sqrt(sumSq_ / double(n_)) : std::nan(""); }
+double TrackingError::neesMean() const { return nNees_ ? sumNees_ / double(nNees_) : std::nan(""); }
+
+namespace {
+void accumulate(UpdateStats& sum, const UpdateStats& u) {
+  for (size_t i = 0; i < u.byStatus.size(); ++i) sum.byStatus[i] += u.byStatus[i];
+  sum.used += u.used;
+  sum.rejected += u.rejected;
+  if (u.applied) {
+    sum.applied = true;
+    sum.nis = u.nis;
+    sum.dof = u.dof;
+  }
+}
+}  // namespace
+
+LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::RawlogStep>& steps,
+                                       const std::vector<std::optional<Pose2>>& gt,
+                                       const LocalizationRunOptions& opt,
+                                       const std::function<void(size_t, const StepRecord&)>& onStep) {
+  LocalizationRunSummary sum;
+  sum.steps = steps.size();
+  bool wasDiverging = false;
+  int lmStarved = 0;  // consecutive landmark steps with every observation gated out
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const io::RawlogStep& s = steps[k];
+    StepRecord r;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (s.odometry && k > 0) {
+      const Eigen::Matrix3d* C = nullptr;
+      if (opt.useOdometryCovariance && s.odometry->covariance) {
+        const Eigen::Matrix3d& c = *s.odometry->covariance;
+        if (c.allFinite() && c(0, 0) >= 0 && c(1, 1) >= 0 && c(2, 2) > 0) C = &c;
+      }
+      r.odometryCovariance = C != nullptr;
+      ekf.predictOdometry(s.odometry->delta, C);
+    }
+    const Pose2 xPrior = ekf.pose();
+    if (ekf.hasMap())
+      for (size_t i = 0; i < s.scans.size(); ++i) {
+        const Scan scan = scanFromRawlog(s.scans[i]);
+        const bool unknownMotion =
+            k > 0 && (!s.odometry || (s.odometry->delta.x == 0 && s.odometry->delta.y == 0 && s.odometry->delta.yaw == 0));
+        if (i == 0 && opt.matcher && unknownMotion) {
+          ++sum.recoveryTries;
+          const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.unknownMotionWindow);
+          if (m.score > opt.matcher->score(scan, xPrior, opt.unknownMotionWindow.maxBeams) + opt.recoveryMargin) {
+            ekf.reset(m.pose, opt.recoveryStd.cwiseAbs2().asDiagonal());
+            r.recovered = true;
+            ++sum.scanRecoveries;
+          }
+        }
+        UpdateStats u = ekf.updateScan(scan);
+        if (i == 0 && opt.matcher) {
+          const int measured = u.used + u.rejected - u.byStatus[size_t(BeamStatus::Invalid)] -
+                               u.byStatus[size_t(BeamStatus::NoReturn)];
+          const bool lost = measured > 0 && (u.used < opt.recoveryUsedFraction * measured ||
+                                             (opt.recoveryNisSteps > 0 && ekf.nisAboveCount() >= opt.recoveryNisSteps));
+          if (lost) {
+            ++sum.recoveryTries;
+            const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.recoveryWindow);
+            const double now = opt.matcher->score(scan, ekf.pose(), opt.recoveryWindow.maxBeams);
+            if (m.score > now + opt.recoveryMargin) {
+              // Adopted only if the scan update from there keeps more beams than the one that was lost.
+              const Pose2 keepX = ekf.pose();
+              const Eigen::Matrix3d keepP = ekf.covariance();
+              ekf.reset(m.pose, opt.recoveryStd.cwiseAbs2().asDiagonal());
+              const UpdateStats u2 = ekf.updateScan(scan);
+              if (u2.used > u.used) {
+                u = u2;
+                r.recovered = true;
+                ++sum.scanRecoveries;
+              } else {
+                ekf.reset(keepX, keepP);
+              }
+            }
+          }
+        }
+        accumulate(r.scan, u);
+        sum.scansUpdated += u.applied;
+      }
+    if (ekf.hasLandmarks())
+      for (const auto& o : s.landmarks) {
+        std::vector<RangeBearingObs> obs;
+        for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
+        UpdateStats u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
+        if (!obs.empty()) lmStarved = u.used == 0 ? lmStarved + 1 : 0;
+        // Every observation gated out for a while: the prior is too confident; inflate it and re-gate.
+        for (int tries = 0; opt.landmarkRegateSteps > 0 && lmStarved >= opt.landmarkRegateSteps && tries < 4; ++tries) {
+          ekf.reset(ekf.pose(), 4.0 * ekf.covariance());
+          u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
+          if (u.used > 0) {
+            lmStarved = 0;
+            r.recovered = true;
+            ++sum.landmarkRecoveries;
+          }
+        }
+        accumulate(r.landmarks, u);
+      }
+    r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    r.t = s.t;
+    r.x = ekf.pose();
+    r.P = ekf.covariance();
+    r.diverging = ekf.diverging();
+    r.divergenceStarted = r.diverging && !wasDiverging;
+    wasDiverging = r.diverging;
+    r.gtErr = r.nees = std::nan("");
+    if (k < gt.size() && gt[k]) r.gtErr = sum.error.add(r.x, *gt[k], r.P, &r.nees);
+    sum.scans += s.scans.size();
+    sum.sumMs += r.ms;
+    sum.maxMs = std::max(sum.maxMs, r.ms);
+    sum.beamsUsed += size_t(r.scan.used);
+    sum.beamsRejected += size_t(r.scan.rejected);
+    sum.divergenceEpisodes += r.divergenceStarted;
+    sum.odometryCovarianceSteps += r.odometryCovariance;
+    if (onStep) onStep(k, r);
+  }
+  return sum;
+}
+
+}  // namespace amr::localization
