@@ -22,8 +22,8 @@ int run(const std::string& cmd) {
 struct AppFixture : ::testing::Test {
   fs::path dir, bin = AMR_BIN_DIR;
   void SetUp() override {
-    if (!fs::exists(bin / "amr-simulate") || !fs::exists(bin / "amr-localize"))
-      GTEST_SKIP() << "amr-simulate / amr-localize not built in " << bin;
+    // The apps are declared (APPS in CMakeLists.txt) and built before this test: missing is a failure.
+    ASSERT_TRUE(fs::exists(bin / "amr-simulate") && fs::exists(bin / "amr-localize")) << "apps not built in " << bin;
     dir = amr::test::tempDir(std::string("loc_app_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     maps::saveMap(localization::synth::roomMap(), dir / "room.yaml");
   }
