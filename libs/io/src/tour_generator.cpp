@@ -13,17 +13,6 @@
 
 namespace amr::io {
 
-double Rng::normal() {
-  if (hasSpare_) {
-    hasSpare_ = false;
-    return spare_;
-  }
-  double u1 = uniform();
-  while (u1 <= 1e-300) u1 = uniform();
-  hasSpare_ = true;
-  return Random::boxMuller(u1, uniform(), &spare_);
-}
-
 namespace {
 
 struct Planner {

@@ -9,23 +9,12 @@
 #include "amr/core/landmark.hpp"
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/maps/occupancy_grid.hpp"
+#include "amr/core/random.hpp"
 
 namespace amr::io {
 
-/// Seeded normal sampler (Box-Muller over mt19937_64).
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : gen_(seed) {}
-  double uniform() { return double(gen_() >> 11) * (1.0 / 9007199254740992.0); }  ///< [0, 1)
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  double normal();
-  std::mt19937_64& engine() { return gen_; }
-
- private:
-  std::mt19937_64 gen_;
-  bool hasSpare_ = false;
-  double spare_ = 0;
-};
+/// The simulators' seeded generator (same engine and conversions as amr::Random, so same seed, same bytes).
+using Rng = amr::Random;
 
 struct TourOptions {
   double dt = 0.2;           ///< s per step
