@@ -109,7 +109,7 @@ void checkQueryPoint(const CSpace& cs, const Point& world, const std::string& wh
   std::ostringstream pt;
   pt << "(" << world.x << ", " << world.y << ")";
   if (!cs.inside(c, r)) throw BadInput(what + " " + pt.str() + " is outside the map");
-  if (!cs.isFree(c, r))
+  if (!cs.pointFree(g))
     throw BadInput(what + " " + pt.str() + " is in collision in C-space (robot radius " +
                    formatNumber(cs.robotRadius) + " m" + (cs.map.isUnknown(c, r) ? ", unknown cell" : "") + ")");
 }
@@ -212,6 +212,9 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
     }
     j["time_ms"] = setupMs + plan.timeMs;
     j["query_ms"] = plan.timeMs;
+    // Checked before anything is written: a colliding path is an internal failure, not a result.
+    if (const int bad = plan.found ? firstCollision(cs, plan.waypoints) : -1; bad >= 0)
+      throw std::runtime_error("internal: segment " + std::to_string(bad) + " of the path is in collision");
     writeFileAtomically(log.path("plan.json"), j.dump(2) + "\n");
     log.addOutput("plan.json");
     writePlanCsv(cs, plan, log.path("plan.csv"));
@@ -224,8 +227,6 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
                      {"time_ms", j["time_ms"]},       {"setup_ms", setupMs},     {"query_ms", plan.timeMs},
                      {"waypoints", plan.waypoints.size()}, {"stats", plan.stats}};
     if (!plan.found) throw NoSolution("no path: " + plan.reason);
-    const int bad = firstCollision(cs, plan.waypoints);
-    if (bad >= 0) throw std::runtime_error("internal: segment " + std::to_string(bad) + " of the path is in collision");
     std::cout << "found path of " << j["length"].get<double>() << " m";
     if (opt.smooth) std::cout << " (smoothed; raw " << j["raw_length"].get<double>() << " m)";
     std::cout << " (" << plan.waypoints.size() << " waypoints) in " << j["time_ms"].get<double>() << " ms -> "

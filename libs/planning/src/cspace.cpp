@@ -52,8 +52,12 @@ Point CSpace::toWorld(const Point& g) const {
 }
 
 bool CSpace::pointFree(const Point& g) const {
-  const int c = int(std::floor(g.x)), r = int(std::floor(g.y));
-  return isFree(c, r);
+  // The rule of segmentFree for a segment of length 0: every closed cell square the point touches is free
+  // (a point on a cell border touches two or four cells), so a valid start never begins a colliding path.
+  constexpr double eps = 1e-9;
+  const double fx = g.x - std::floor(g.x), fy = g.y - std::floor(g.y);
+  if (fx > eps && fx < 1 - eps && fy > eps && fy < 1 - eps) return isFree(int(std::floor(g.x)), int(std::floor(g.y)));
+  return segmentFree(g, g);
 }
 
 double CSpace::clearanceAt(const Point& g) const {
