@@ -147,6 +147,7 @@ const std::vector<Case> kCases = {
   // amr-plan
   {"plan_bad_map",          "amr-plan", "--map {D}/noise.png --start 1,1 --goal 2,2 -o {D}/plan", 2, "noise\\.png", "plan"},
   {"plan_start_outside",    "amr-plan", "--map {S}/maps/office.yaml --start -100,-100 --goal 2,2 -o {D}/plan2", 2, "start", "plan2"},
+  {"plan_start_on_blocked_border", "amr-plan", "--map {S}/maps/maze.yaml --start 0.5,0.5 --goal 9.5,9.5 --robot-radius 0.35 -o {D}/plan7", 2, "start.*collision", "plan7"},
   {"plan_bad_method",       "amr-plan", "--map {S}/maps/office.yaml --start 1,1 --goal 2,2 --method teleport -o {D}/plan3", 2, "teleport", ""},
   {"plan_start_not_numbers","amr-plan", "--map {S}/maps/office.yaml --start one,two --goal 2,2 -o {D}/plan4", 2, "start", ""},
   {"plan_scen_empty",       "amr-plan", "bench --scen {D}/empty.scen --method astar -o {D}/plan5", 2, "empty\\.scen", "plan5"},
