@@ -1,7 +1,9 @@
 // Landmark CSV reading and writing (amr/core/landmark.hpp).
 #include <cmath>
 #include <fstream>
-#include <sstream>
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
 
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/csv.hpp"
@@ -21,22 +23,16 @@ std::vector<Landmark> readLandmarksCsv(const std::filesystem::path& file) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     if (n == 1 && line.find_first_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos) continue;  // header
-    std::stringstream ss(line);
-    std::string f[3], extra;
-    for (auto& x : f)
-      if (!std::getline(ss, x, ',')) throwBadInput(file.string(), n, "expected 3 fields id,x,y");
-    if (std::getline(ss, extra, ',')) throwBadInput(file.string(), n, "expected 3 fields id,x,y, got more");
-    try {
-      size_t u1, u2, u3;
-      Landmark lm{std::stoi(f[0], &u1), std::stod(f[1], &u2), std::stod(f[2], &u3)};
-      if (f[0].find_first_not_of(" \t", u1) != std::string::npos || f[1].find_first_not_of(" \t", u2) != std::string::npos ||
-          f[2].find_first_not_of(" \t", u3) != std::string::npos)
-        throw 0;
-      if (!std::isfinite(lm.x) || !std::isfinite(lm.y)) throw 0;
-      out.push_back(lm);
-    } catch (...) {
-      throwBadInput(file.string(), n, "not a finite number in id,x,y");
-    }
+    const auto f = splitCsvLine(line, CsvOptions{',', false, '\0'}, file.string(), n);
+    if (f.size() != 3)
+      throwBadInput(file.string(), n, "expected 3 fields id,x,y, got " + std::to_string(f.size()));
+    const std::string id = f[0].substr(0, f[0].find_last_not_of(" \t") + 1);
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(id.c_str(), &end, 10);
+    if (id.empty() || *end != '\0' || errno != 0 || v < INT_MIN || v > INT_MAX)
+      throwBadInput(file.string(), n, "column id: '" + f[0] + "' is not an integer");
+    out.push_back({int(v), parseCsvNumber(f[1], file.string(), n, "x"), parseCsvNumber(f[2], file.string(), n, "y")});
   }
   return out;
 }
