@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "amr_test_util.hpp"
+#include "amr/core/allocation_limit.hpp"
 #include "amr/core/app.hpp"
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/csv.hpp"
@@ -204,4 +205,31 @@ TEST(App, IniConfigSetsOptionsAndRejectsUnknownKeys) {
   EXPECT_EQ(run("good.ini", radius), 0);
   EXPECT_DOUBLE_EQ(radius, 0.3);
   EXPECT_EQ(run("bad.ini", radius), 2);
+}
+
+TEST(AllocationLimit, RefusesAboveTheCapInsideTheScopeOnly) {
+  const auto refused = AllocationLimit::refusals();
+  {
+    AllocationLimit cap(1 << 20);
+    EXPECT_EQ(AllocationLimit::current(), size_t(1) << 20);
+    std::vector<char> small(1000);
+    EXPECT_THROW(std::vector<char>(size_t(2) << 20), std::bad_alloc);
+    EXPECT_EQ(AllocationLimit::refusals(), refused + 1);
+    {
+      AllocationLimit wider(size_t(8) << 20);  // nested scopes keep the smaller cap
+      EXPECT_EQ(AllocationLimit::current(), size_t(1) << 20);
+    }
+  }
+  EXPECT_EQ(AllocationLimit::current(), SIZE_MAX);
+  std::vector<char> big(size_t(2) << 20);  // no cap outside
+  EXPECT_EQ(big.size(), size_t(2) << 20);
+}
+
+TEST(AllocationLimit, BoundFromTheFile) {
+  const auto d = tempDir("alloc");
+  std::ofstream(d / "plain.bin", std::ios::binary) << std::string(1000, 'x');
+  std::ofstream(d / "packed.gz", std::ios::binary) << std::string("\x1f\x8b", 2) << std::string(998, 'x');
+  const size_t floor = size_t(32) << 20;
+  EXPECT_EQ(AllocationLimit::forInput(d / "plain.bin"), floor + 4 * 1000);
+  EXPECT_EQ(AllocationLimit::forInput(d / "packed.gz"), floor + 4 * 1032 * 1000);
 }

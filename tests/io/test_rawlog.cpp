@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <zlib.h>
 
 #include "amr/core/error.hpp"
 #include "amr/io/rawlog_reader.hpp"
@@ -188,4 +189,41 @@ TEST(RawlogReader, TruncatedFile) {
   const auto junk = d / "junk.rawlog";
   std::ofstream(junk) << "hello, this is not a rawlog\n";
   EXPECT_THROW(io::readRawlog(junk), BadInput);
+}
+
+// A damaged length must not make MRPT allocate what it declares: a scan whose beam count reads 2^30
+// (4 GiB of floats) is refused as bad input before any memory is taken (amr/core/allocation_limit.hpp).
+TEST(RawlogReader, HugeDeclaredLengthIsBadInput) {
+  const auto d = tmpDir();
+  const auto f = d / "scan.rawlog";
+  {
+    io::RawlogWriter w(f, io::RawlogFormat::SensoryFrames, 0);
+    auto s = makeStep(0);
+    s.scans[0].ranges.assign(12345, 2.0f);  // a beam count whose 4 bytes are unique in the file
+    s.scans[0].valid.assign(12345, 1);
+    w.write(s);
+    w.commit();
+  }
+  std::string bytes;  // the rawlog uncompressed (the writer always writes gzip)
+  {
+    gzFile gz = gzopen(f.c_str(), "rb");
+    ASSERT_NE(gz, nullptr);
+    char buf[4096];
+    for (int n; (n = gzread(gz, buf, sizeof buf)) > 0;) bytes.append(buf, size_t(n));
+    gzclose(gz);
+  }
+  const std::string n12345("\x39\x30\x00\x00", 4);
+  const auto at = bytes.find(n12345);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(bytes.find(n12345, at + 1), std::string::npos);
+  bytes.replace(at, 4, std::string("\x00\x00\x00\x40", 4));
+  const auto bad = d / "huge.rawlog";
+  std::ofstream(bad, std::ios::binary) << bytes;
+  try {
+    io::readRawlog(bad);
+    FAIL() << "expected BadInput";
+  } catch (const BadInput& e) {
+    EXPECT_NE(std::string(e.what()).find("declares a length larger than the file can hold"), std::string::npos)
+        << e.what();
+  }
 }

@@ -194,3 +194,24 @@ TEST(BadInput, MessagesNameFileAndProblem) {
   }
   EXPECT_THROW(OccupancyGrid(100000, 100000, 0.05), BadInput);
 }
+
+// A damaged extent must not make MRPT allocate the grid it implies: x_max 1234.5 m -> 1e8 m at 0.1 m cells
+// (3e9 cells) is refused as bad input before any memory is taken (amr/core/allocation_limit.hpp).
+TEST(BadInput, GridmapDeclaringAHugeGrid) {
+  const auto d = tempDir("hugegrid");
+  maps::saveMap(OccupancyGrid(12345, 3, 0.1), d / "a.gridmap");
+  std::ifstream in(d / "a.gridmap", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string xMax("\x00\x50\x9a\x44", 4);  // 1234.5f, little endian
+  const auto at = bytes.find(xMax);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at, 4, std::string("\x20\xbc\xbe\x4c", 4));  // 1e8f
+  std::ofstream(d / "huge.gridmap", std::ios::binary) << bytes;
+  try {
+    maps::loadMap(d / "huge.gridmap");
+    FAIL() << "expected BadInput";
+  } catch (const BadInput& e) {
+    EXPECT_NE(std::string(e.what()).find("declares a grid larger than the file can hold"), std::string::npos)
+        << e.what();
+  }
+}

@@ -20,6 +20,7 @@
 #include <mrpt/serialization/CArchive.h>
 #include <mrpt/system/datetime.h>
 
+#include "amr/core/allocation_limit.hpp"
 #include "amr/core/error.hpp"
 
 namespace amr::io {
@@ -113,6 +114,7 @@ struct RawlogReader::Impl {
   std::unique_ptr<CountingGzStream> stream;
   std::unique_ptr<mrpt::serialization::CArchive> arch;
   size_t steps = 0, objects = 0;
+  size_t allocationCap = 0;  // AllocationLimit::forInput(file): no object may declare more
   bool truncated = false, ended = false;
   // Observation-only layout state.
   mrpt::serialization::CSerializable::Ptr pending;
@@ -124,8 +126,10 @@ struct RawlogReader::Impl {
     if (pending) return std::exchange(pending, nullptr);
     if (ended) return nullptr;
     const uint64_t before = stream->getPosition();
+    const size_t refusedBefore = AllocationLimit::refusals();
     try {
       mrpt::serialization::CSerializable::Ptr obj;
+      AllocationLimit cap(allocationCap);
       *arch >> obj;
       ++objects;
       return obj;
@@ -135,7 +139,10 @@ struct RawlogReader::Impl {
       if (clean) return nullptr;
       std::string what = "damaged, truncated or unreadable rawlog object #" + std::to_string(objects) + " (byte " +
                          std::to_string(before) + ")";
-      if (!stream->error().empty()) {
+      if (AllocationLimit::refusals() != refusedBefore) {
+        what += ": it declares a length larger than the file can hold (over " + std::to_string(allocationCap >> 20) +
+                " MiB)";
+      } else if (!stream->error().empty()) {
         what += ": " + stream->error();
       } else {
         // MRPT's reason (an object cut short, or a class it does not know).
@@ -172,6 +179,7 @@ RawlogReader::RawlogReader(const std::filesystem::path& file, RawlogReaderOption
   impl_->stream = std::make_unique<CountingGzStream>(impl_->file);
   if (!impl_->stream->ok()) throwBadInput(impl_->file, "cannot open rawlog");
   impl_->arch = mrpt::serialization::archiveUniquePtrFrom(*impl_->stream);
+  impl_->allocationCap = AllocationLimit::forInput(file);
 }
 
 RawlogReader::~RawlogReader() = default;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "amr/core/allocation_limit.hpp"
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/error.hpp"
 #include "amr/maps/map_io.hpp"
@@ -50,11 +51,17 @@ void toMrpt(const OccupancyGrid& g, mrpt::maps::COccupancyGridMap2D& m) {
 OccupancyGrid loadMrptGridmap(const fs::path& file) {
   if (!fs::is_regular_file(file)) throwBadInput(file.string(), "no such file");
   mrpt::maps::COccupancyGridMap2D m;
+  const size_t refusedBefore = AllocationLimit::refusals();
+  const size_t cap = AllocationLimit::forInput(file);
   try {
     mrpt::io::CFileGZInputStream in(file.string());  // reads plain files too
     auto arch = mrpt::serialization::archiveFrom(in);
+    AllocationLimit limit(cap);
     arch >> m;
   } catch (const std::exception& e) {
+    if (AllocationLimit::refusals() != refusedBefore)
+      throwBadInput(file.string(), "not an MRPT COccupancyGridMap2D: it declares a grid larger than the file can hold (over " +
+                                       std::to_string(cap >> 20) + " MiB)");
     std::string what = e.what();
     if (auto nl = what.find('\n'); nl != std::string::npos) what = what.substr(0, nl);
     throwBadInput(file.string(), "not an MRPT COccupancyGridMap2D (" + what + ")");
