@@ -4,7 +4,10 @@
 #include <CLI/CLI.hpp>
 #include <cstring>
 
+#include "amr/core/csv.hpp"
 #include "amr/core/tum.hpp"
+#include "amr/eval/report.hpp"
+#include "amr/humanoid/footstep_planner.hpp"
 #include "amr/io/importers.hpp"
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/io/simulator.hpp"
@@ -89,6 +92,18 @@ int amr::fuzz::parse(const char* target, const uint8_t* data, size_t size) {
       readTum(writeInput("in.tum", data, size));
     } else if (AMR_TARGET("landmarks_csv")) {
       io::readLandmarksCsv(writeInput("in.csv", data, size));
+    } else if (AMR_TARGET("csv")) {
+      const auto t = CsvTable::read(writeInput("in.csv", data, size));
+      for (size_t r = 0; r < t.rows(); ++r)
+        for (size_t c = 0; c < t.columns().size(); ++c) (void)parseCsvNumber(t.cell(r, c), t.name(), t.sourceLine(r), "");
+    } else if (AMR_TARGET("plan_json")) {
+      humanoid::readPlanJson(writeInput("plan.json", data, size));
+    } else if (AMR_TARGET("footsteps")) {
+      humanoid::readFootstepsCsv(writeInput("footsteps.csv", data, size), humanoid::GaitParams{});
+    } else if (AMR_TARGET("run_json")) {
+      std::filesystem::create_directories(fuzz::scratchDir() / "run");
+      writeInput("run/run.json", data, size);
+      eval::collectRuns({fuzz::scratchDir() / "run"});
     } else if (AMR_TARGET("ini")) {
       iniConfig(data, size);
     } else if (AMR_TARGET("pcd")) {
