@@ -23,6 +23,7 @@ struct RunResult {
   size_t mapSize = 0;
   bool healthy = true;
   int nodeLimits = 0;
+  long guardChecks = 0, guardRepairs = 0;
 };
 
 struct Log {
@@ -95,6 +96,8 @@ RunResult runLog(const Log& log, Association assoc, RobotModel robot = RobotMode
     ++n;
     r.healthy = r.healthy && slam.healthy();
   }
+  r.guardChecks = slam.covarianceGuard().checks;
+  r.guardRepairs = slam.covarianceGuard().repairs;
   r.ateRmse = std::sqrt(se / double(n));
   r.meanNees = nees / double(n - 1);
   std::vector<Landmark> est;
@@ -214,6 +217,8 @@ TEST(EkfSlam, KnownIdsMapsTheSimulatedWorld) {
             << r.mapSize << " min eig " << r.minEig << "\n";
   EXPECT_TRUE(r.healthy);
   EXPECT_GT(r.minEig, 0);
+  EXPECT_GT(r.guardChecks, 100);  // P checked after every update, never indefinite (Joseph form keeps it PSD)
+  EXPECT_EQ(r.guardRepairs, 0);
   EXPECT_LT(r.lmRmse, 0.15);
   EXPECT_LT(r.ateRmse, 0.15);
   // 3 dof; EKF-SLAM is over-confident over long runs (Bailey et al., "Consistency of the EKF-SLAM algorithm",

@@ -1,6 +1,7 @@
 #include "amr/core/covariance_guard.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cassert>
 #include <cstdio>
 
@@ -17,7 +18,7 @@ bool isSymmetricPsd(const Eigen::MatrixXd& P, double tol) {
 
 namespace {
 /// Necessary conditions of PSD that cost O(n^2): non-negative diagonal, every 2x2 principal minor >= 0.
-bool passesCheapPsdTest(const Eigen::MatrixXd& P) {
+bool passesCheapPsdTest(const Eigen::Ref<Eigen::MatrixXd>& P) {
   const Eigen::Index n = P.rows();
   for (Eigen::Index i = 0; i < n; ++i) {
     if (P(i, i) < 0) return false;
@@ -28,7 +29,19 @@ bool passesCheapPsdTest(const Eigen::MatrixXd& P) {
 }
 }  // namespace
 
-bool CovarianceGuard::check(Eigen::MatrixXd& P, [[maybe_unused]] const char* where) {
+void symmetrize(Eigen::Ref<Eigen::MatrixXd> P) {
+  constexpr Eigen::Index T = 32;
+  const Eigen::Index n = P.rows();
+  for (Eigen::Index j = 0; j < n; j += T)
+    for (Eigen::Index i = j; i < n; i += T) {
+      const Eigen::Index h = std::min(T, n - i), w = std::min(T, n - j);
+      const Eigen::MatrixXd B = 0.5 * (P.block(i, j, h, w) + P.block(j, i, w, h).transpose());
+      P.block(i, j, h, w) = B;
+      P.block(j, i, w, h) = B.transpose();
+    }
+}
+
+bool CovarianceGuard::check(Eigen::Ref<Eigen::MatrixXd> P, [[maybe_unused]] const char* where) {
   ++checks;
   if (!P.allFinite()) {
     ++nonFinite;
@@ -39,13 +52,13 @@ bool CovarianceGuard::check(Eigen::MatrixXd& P, [[maybe_unused]] const char* whe
   if (!isSymmetricPsd(P)) std::fprintf(stderr, "covariance guard: %s left P asymmetric or indefinite\n", where);
   assert(isSymmetricPsd(P) && "covariance is not symmetric positive semidefinite");
 #endif
-  P = (0.5 * (P + P.transpose())).eval();  // exact symmetry (the updates leave rounding-level asymmetry)
+  symmetrize(P);  // exact symmetry (the updates leave rounding-level asymmetry)
   if (passesCheapPsdTest(P)) return true;
   ++repairs;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P);
   const Eigen::VectorXd lambda = es.eigenvalues().cwiseMax(floor);
   P = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
-  P = (0.5 * (P + P.transpose())).eval();
+  symmetrize(P);
   return true;
 }
 

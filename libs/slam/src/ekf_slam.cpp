@@ -5,7 +5,7 @@
 // P_rm = F P_rm); per observation O(n^2): A = P H^T from the robot's and the landmark's columns (H is sparse),
 // S = H A + R, K = A S^-1 and the Joseph form P' = (I-KH) P (I-KH)^T + K R K^T, which for any gain K expands to
 //   P' = P - K A^T - A K^T + K S K^T = P - (K M^T + M K^T),  M = A - K S / 2,
-// one rank-4 update (no n x n Jacobian products); P is symmetrised after each step. Landmark initialisation by
+// one rank-4 update (no n x n Jacobian products); P is symmetrised and checked PSD after each step (amr::CovarianceGuard). Landmark initialisation by
 // the inverse observation model m = g(x, z): P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)).
 #include "amr/slam/ekf_slam.hpp"
 
@@ -202,18 +202,6 @@ void EkfSlam::addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor,
   ids_.push_back(id);
 }
 
-void EkfSlam::symmetrise() {
-  // P = (P + P^T) / 2 by 32 x 32 tiles (a column-major transpose walk is cache-hostile for large n).
-  constexpr int T = 32;
-  for (int j = 0; j < n_; j += T)
-    for (int i = j; i < n_; i += T) {
-      const int h = std::min(T, n_ - i), w = std::min(T, n_ - j);
-      const Eigen::MatrixXd B = 0.5 * (P_.block(i, j, h, w) + P_.block(j, i, w, h).transpose());
-      P_.block(i, j, h, w) = B;
-      P_.block(j, i, w, h) = B.transpose();
-    }
-}
-
 SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const Pose2& sensor, double rangeStd,
                               double bearingStd, double maxRange, double fov) {
   SlamStepStats st;
@@ -353,7 +341,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
     }
   }
   if (st.dof > 0) st.nis = nisSum;
-  if (st.associated > 0) symmetrise();
+  if (st.associated > 0) guard_.check(P_.topLeftCorner(n_, n_), "EKF-SLAM update");
   return st;
 }
 

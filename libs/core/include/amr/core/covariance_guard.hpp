@@ -17,8 +17,11 @@ struct CovarianceGuard {
 
   /// Checks (and in release repairs) P in place. Returns false when P is not finite: the state must not
   /// take such an update. `where` names the update in the debug assertion message.
-  bool check(Eigen::MatrixXd& P, const char* where);
+  bool check(Eigen::Ref<Eigen::MatrixXd> P, const char* where);
 };
+
+/// P = (P + P^T) / 2 in place, by 32 x 32 tiles (a column-major transpose walk is cache-hostile for large n).
+void symmetrize(Eigen::Ref<Eigen::MatrixXd> P);
 
 /// True when P is finite, symmetric to a relative `tol` and its smallest eigenvalue >= -tol * max|P|.
 bool isSymmetricPsd(const Eigen::MatrixXd& P, double tol = 1e-9);

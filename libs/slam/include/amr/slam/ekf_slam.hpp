@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "amr/core/covariance_guard.hpp"
 #include "amr/core/pose2.hpp"
 #include "amr/localization/data_association.hpp"
 #include "amr/localization/landmark_model.hpp"
@@ -97,6 +98,8 @@ class EkfSlam {
   const EkfSlamConfig& config() const { return cfg_; }
   /// True when the state and covariance are finite, P symmetric with a non-negative diagonal.
   bool healthy() const;
+  /// The covariance checks after each update (symmetrised; repaired when indefinite; amr/core/covariance_guard.hpp).
+  const CovarianceGuard& covarianceGuard() const { return guard_; }
 
  private:
   struct Predicted {  // h, Jacobians and S of one landmark from the current state
@@ -110,7 +113,6 @@ class EkfSlam {
   bool fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis);
   void addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R);
   void reserve(int n);
-  void symmetrise();
 
   EkfSlamConfig cfg_;
   localization::DataAssociator da_;
@@ -119,6 +121,7 @@ class EkfSlam {
   Eigen::VectorXd x_;   // state (capacity >= n_)
   Eigen::MatrixXd P_;   // covariance (capacity >= n_)
   double heading_ = 0;  // point robot: the known heading
+  CovarianceGuard guard_;
   std::vector<int> ids_;                 // landmark index -> id
   std::unordered_map<int, int> indexOf_; // id -> landmark index
   int nextId_ = 0;                       // ids given to landmarks of unknown id
