@@ -35,31 +35,12 @@ bool endsWith(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
 }
 
-/// Whitespace-separated numeric rows of an MRPT text file ('%' and '#' comments).
+/// Whitespace-separated numeric rows of an MRPT text file ('%' comments), through the core table reader.
 std::vector<std::vector<double>> readMrptText(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throwBadInput(file.string(), "cannot open");
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  long n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    const auto p = line.find_first_not_of(" \t\r");
-    if (p == std::string::npos || line[p] == '%' || line[p] == '#') continue;
-    std::istringstream ss(line);
-    std::vector<double> r;
-    std::string f;
-    while (ss >> f) {
-      try {
-        size_t u;
-        r.push_back(std::stod(f, &u));
-        if (u != f.size()) throw 0;
-      } catch (...) {
-        throwBadInput(file.string(), n, "not a number: '" + f + "'");
-      }
-    }
-    rows.push_back(std::move(r));
-  }
+  const auto t = CsvTable::read(file, {' ', false, '%'});
+  std::vector<std::vector<double>> rows(t.rows());
+  for (size_t r = 0; r < t.rows(); ++r)
+    for (size_t c = 0; c < t.columns().size(); ++c) rows[r].push_back(t.number(r, c));
   return rows;
 }
 

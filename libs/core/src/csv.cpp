@@ -125,8 +125,9 @@ CsvTable CsvTable::read(std::istream& in, const std::string& name, const CsvOpti
   while (std::getline(in, text)) {
     ++n;
     if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (text.find_first_not_of(" \t") == std::string::npos) continue;
-    if (o.comment && text[0] == o.comment) continue;
+    const auto first = text.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    if (o.comment && text[first] == o.comment) continue;
     auto f = splitCsvLine(text, o, name, n);
     if (!haveHeader) {
       t.columns_ = std::move(f);
