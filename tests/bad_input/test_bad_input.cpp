@@ -115,6 +115,7 @@ const std::vector<Case> kCases = {
   {"map_movingai_short",    "amr-map", "info {D}/short.map", 2, "short\\.map", ""},
   {"map_movingai_badchar",  "amr-map", "info {D}/badchar.map", 2, "badchar\\.map", ""},
   {"map_gridmap_noise",     "amr-map", "info {D}/noise.gridmap.gz", 2, "noise\\.gridmap\\.gz", ""},
+  {"map_gridmap_huge_extent", "amr-map", "info {S}/tests/fuzz/regressions/gridmap/extent_declares_3e9_cells.gridmap", 2, "declares a grid larger than the file can hold", ""},
   {"map_pcd_noise",         "amr-map", "convert {D}/noise.pcd {D}/out_noise.png", 2, "noise\\.pcd", ""},
   {"map_pcd_truncated",     "amr-map", "convert {D}/header.pcd {D}/out_header.png", 2, "header\\.pcd", ""},
   {"map_octomap_noise",     "amr-map", "convert {D}/noise.bt {D}/out_bt.png", 2, "noise\\.bt", ""},
@@ -138,6 +139,7 @@ const std::vector<Case> kCases = {
   {"import_vp_garbage",     "amr-import", "victoria-park {D}/vp.txt -o {D}/imp7/a.rawlog --log-dir {D}/imp7_run", 2, "vp\\.txt", "imp7_run"},
   // amr-localize
   {"loc_noise_rawlog",      "amr-localize", "--rawlog {D}/noise.rawlog --map {S}/maps/office.yaml --init 1,1,0 -o {D}/loc", 2, "noise\\.rawlog", "loc"},
+  {"loc_huge_scan_rawlog",  "amr-localize", "--rawlog {S}/tests/fuzz/regressions/rawlog/scan_declares_4GiB.rawlog --map {S}/maps/office.yaml --init 1,1,0 -o {D}/loc8", 2, "declares a length larger than the file can hold", "loc8"},
   {"loc_empty_rawlog",      "amr-localize", "--rawlog {D}/empty.rawlog --map {S}/maps/office.yaml --init 1,1,0 -o {D}/loc2", 2, "empty\\.rawlog", "loc2"},
   {"loc_bad_map",           "amr-localize", "--rawlog {S}/datasets/office_laser.rawlog --map {D}/half.png --init 1,1,0 -o {D}/loc3", 2, "half\\.png", "loc3"},
   {"loc_nan_init",          "amr-localize", "--rawlog {S}/datasets/office_laser.rawlog --map {S}/maps/office.yaml --init nan,1,0 -o {D}/loc4", 2, "init", ""},
