@@ -60,6 +60,46 @@ for m in ("office", "polygons", "narrow_passage", "u_trap", "maze"):
     lines.append("| %s | " % m + " | ".join(word.get(status.get(i, -1), "exit %s" % status.get(i)) for i in ids) + " |")
 lines.append("")
 
+lines += ["## Sampling planners: amr-plan bench prm / rrt / birrt vs OMPL PRM / RRT / RRTConnect", "",
+          "50 random connected queries per bundled map (`bench/manifests/queries/`), point robot, 0.5 m step, goal bias "
+          "0.05, first solution, 5 s limit. PRM keeps its roadmap from query to query on both sides (multi-query); the "
+          "trees start empty for each query. OMPL checks motions every 0.5 cell; every returned path is re-checked with "
+          "amr's exact segment rule (collision-free column). Times: median / mean of the solved queries (wall ms of "
+          "`solve`).", "",
+          "| map | planner pair (amr / OMPL) | solved | collision-free | median ms | mean ms | OMPL / amr mean time | median length (m) |",
+          "|---|---|---|---|---|---|---|---|"]
+for m in ("office", "polygons", "narrow_passage", "u_trap", "maze"):
+    for a_m, o_m in (("prm", "PRM"), ("rrt", "RRT"), ("birrt", "RRTConnect")):
+        a, o = "amr-plan-sampling method=%s" % a_m, "OMPL planner=%s" % o_m
+        g = lambda v, k: mean(v, m, k)
+        lines.append("| %s | %s / %s | %d / %d | %d / %d | %.3f / %.3f | %.3f / %.3f | %.1f× | %.2f / %.2f |" % (
+            m, a_m, o_m, g(a, "solved"), g(o, "solved"), g(a, "collision_free"), g(o, "collision_free"),
+            g(a, "median_time_ms"), g(o, "median_time_ms"), g(a, "mean_time_ms"), g(o, "mean_time_ms"),
+            g(o, "mean_time_ms") / g(a, "mean_time_ms"), g(a, "median_length"), g(o, "median_length")))
+lines.append("")
+
+lines += ["## SLAM: amr-slam vs MRPT kf-slam (same rawlogs, known ids)", "",
+          "kf-slam_demo.rawlog: MRPT's demo (70 landmarks, 251 steps), kf-slam's `EKF-SLAM_test_2d.ini` with range σ "
+          "0.03 m; landmark error = mean distance to MRPT's ground truth (kf-slam's own \"Mean Error\"; amr-slam "
+          "unaligned). MRCLAM Dataset 6 robots 1-5 (`amr-import mrclam`, Vicon ground truth; kf-slam with the "
+          "importer's σ 0.15 m / 1°): kf-slam starts at (0, 0, 0), not at the Vicon start, so the comparable figure is "
+          "the SE(2)-aligned ATE. CPU: user seconds of each process (reading the rawlog and filtering; amr-slam "
+          "also writes its outputs and picture), one run each.", "",
+          "| rawlog | steps | amr-slam landmark mean error (m) | kf-slam | amr-slam ATE aligned (m) | kf-slam | "
+          "amr-slam CPU s | kf-slam CPU s | kf-slam / amr-slam CPU |", "|---|---|---|---|---|---|---|---|---|"]
+for d in ["kfdemo"] + ["mrclam6_r%d" % r for r in range(1, 6)]:
+    f = lambda v, k: mean(v, d, k)
+    lm_a, lm_k = f("amr-slam", "landmark_mean_m"), f("kf-slam", "landmark_mean_m")
+    ate_k = f("kf-slam", "ate_rmse_m")
+    cpu_a, cpu_k = f("amr-slam", "process.user_s"), f("kf-slam", "cpu_s")
+    fmt = lambda x, p="%.4f": "–" if x != x else p % x
+    lines.append("| %s | %d | %s | %s | %s | %s | %.2f | %.2f | %.1f× |" % (
+        "kf-slam_demo" if d == "kfdemo" else "MRCLAM 6, robot " + d[-1], f("amr-slam", "steps"),
+        fmt(lm_a), fmt(lm_k) if d == "kfdemo" else "– (its frame)", fmt(f("amr-slam", "ate_rmse_m"), "%.3f"),
+        fmt(ate_k, "%.3f"), cpu_a, cpu_k, cpu_k / cpu_a))
+lines += ["", "The large simulated log of docs/slam.md (400 landmarks, 2400 steps, kf-slam ~70 s) is left to "
+          "`bench/slam/kfslam_comparison.sh` to keep this manifest a few minutes long.", ""]
+
 lines += ["## Skeletons: amr raster GVD (graph) vs OpenCV thinning and scikit-image medial_axis", "",
           "| map | amr GVD ms | skimage medial_axis ms | OpenCV Zhang-Suen ms | OpenCV Guo-Hall ms | faster peer / amr |",
           "|---|---|---|---|---|---|"]

@@ -9,12 +9,6 @@
 // PRM starts from an empty roadmap (OMPL's benchmark clears planners between runs too).
 // Usage: bench_planning_sampling [OUT_DIR] [QUERIES_PER_MAP]; writes OUT_DIR/benchmark.log (one OMPL log
 // with all planners and maps) and prints a markdown table.
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/prm/PRM.h>
-#include <ompl/geometric/planners/rrt/RRT.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -27,85 +21,15 @@
 #include "amr/planning/astar.hpp"
 #include "amr/planning/benchmark.hpp"
 #include "amr/planning/prm.hpp"
+#include "ompl_runner.hpp"
 
 namespace fs = std::filesystem;
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
 using namespace amr;
 using namespace amr::planning;
+using bench::OmplRunner;
 
 namespace {
-
-constexpr double kStepM = 0.5, kTimeLimitS = 5.0;
-
-struct OmplRunner {
-  const CSpace& cs;
-  std::shared_ptr<ob::RealVectorStateSpace> space;
-  og::SimpleSetup ss;
-  explicit OmplRunner(const CSpace& c) : cs(c), space(std::make_shared<ob::RealVectorStateSpace>(2)), ss(space) {
-    ob::RealVectorBounds b(2);
-    b.setLow(0, 0);
-    b.setHigh(0, cs.width);
-    b.setLow(1, 0);
-    b.setHigh(1, cs.height);
-    space->setBounds(b);
-    // Motions checked every 0.5 cell.
-    space->setLongestValidSegmentFraction(0.5 / space->getMaximumExtent());
-    ss.setStateValidityChecker([this](const ob::State* s) {
-      const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-      return cs.pointFree({v->values[0], v->values[1]});
-    });
-    auto obj = std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation());
-    obj->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
-    ss.setOptimizationObjective(obj);
-  }
-  void use(const std::string& name) {
-    const auto si = ss.getSpaceInformation();
-    const double range = kStepM / cs.resolution;
-    if (name == "geometric_RRT") {
-      auto p = std::make_shared<og::RRT>(si);
-      p->setRange(range);
-      p->setGoalBias(0.05);
-      ss.setPlanner(p);
-    } else if (name == "geometric_RRTConnect") {
-      auto p = std::make_shared<og::RRTConnect>(si);
-      p->setRange(range);
-      ss.setPlanner(p);
-    } else {
-      ss.setPlanner(std::make_shared<og::PRM>(si));
-    }
-    ss.setup();
-  }
-  BenchRun run(const std::string& name, const BenchQuery& q) {
-    BenchRun r;
-    r.planner = name;
-    r.query = q.id;
-    ss.clear();
-    ob::ScopedState<> s(space), g(space);
-    s[0] = q.start.x;
-    s[1] = q.start.y;
-    g[0] = q.goal.x;
-    g[1] = q.goal.y;
-    ss.setStartAndGoalStates(s, g, 1e-9);
-    const auto t0 = std::chrono::steady_clock::now();
-    const ob::PlannerStatus st = ss.solve(kTimeLimitS);
-    r.timeMs = msSince(t0);
-    r.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
-    if (r.solved) {
-      Polyline p;
-      for (const auto* x : ss.getSolutionPath().getStates()) {
-        const auto* v = x->as<ob::RealVectorStateSpace::StateType>();
-        p.push_back({v->values[0], v->values[1]});
-      }
-      r.length = pathLength(p) * cs.resolution;
-      r.clearance = minClearance(cs, p) * cs.resolution;
-      r.segments = p.size() - 1;
-      r.correct = firstCollision(cs, p) < 0;
-    }
-    return r;
-  }
-};
-
+constexpr double kStepM = bench::kOmplStepM, kTimeLimitS = 5.0;
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -135,19 +59,7 @@ int main(int argc, char** argv) {
                "median length (m) |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [file, radius] : maps) {
     const CSpace cs = buildCSpace(maps::loadMap(file), radius, false);
-    Random rng(2024);
-    std::vector<BenchQuery> qs;
-    while (int(qs.size()) < perMap) {
-      auto pick = [&] {
-        for (;;) {
-          const Point p{rng.uniform(0, cs.width), rng.uniform(0, cs.height)};
-          if (cs.pointFree(p)) return p;
-        }
-      };
-      const Point s = pick(), g = pick();
-      const GridPath gp = astarGrid(cs, int(s.x), int(s.y), int(g.x), int(g.y));
-      if (gp.found) qs.push_back({int(qs.size()), s, g, NAN});
-    }
+    const std::vector<BenchQuery> qs = bench::randomQueries(cs, perMap, 2024);
     std::map<std::string, std::unique_ptr<Planner>> amrP;
     for (const char* m : {"prm", "rrt", "birrt"}) {
       amrP["amr_" + std::string(m)] = makePlanner(m, {{"step", kStepM}});
@@ -170,7 +82,7 @@ int main(int argc, char** argv) {
           so.maxTimeMs = kTimeLimitS * 1000;
           r = runBenchQuery(cs, *amrP[n], n, q, so, false);
         } else {
-          r = omplP[n]->run(n, q);
+          r = omplP[n]->run(n, q, kTimeLimitS);
         }
         r.query = q.id + 1000 * int(&file - &maps[0].first);
         byPlanner[n].push_back(r);

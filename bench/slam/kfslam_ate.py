@@ -13,6 +13,23 @@ def tum(f):
             out.append((v[0], v[1], v[2]))
     return out
 
+def aligned_ate(est, ref):
+    """RMSE of the position error after the least-squares SE(2) alignment (closed form), and unaligned."""
+    n = len(est)
+    me = [sum(p[i] for p in est) / n for i in (0, 1)]
+    mr = [sum(p[i] for p in ref) / n for i in (0, 1)]
+    sxx = sum((a[0] - me[0]) * (b[0] - mr[0]) + (a[1] - me[1]) * (b[1] - mr[1]) for a, b in zip(est, ref))
+    sxy = sum((a[0] - me[0]) * (b[1] - mr[1]) - (a[1] - me[1]) * (b[0] - mr[0]) for a, b in zip(est, ref))
+    th = math.atan2(sxy, sxx)
+    c, s = math.cos(th), math.sin(th)
+    se = se0 = 0.0
+    for a, b in zip(est, ref):
+        x = c * (a[0] - me[0]) - s * (a[1] - me[1]) + mr[0]
+        y = s * (a[0] - me[0]) + c * (a[1] - me[1]) + mr[1]
+        se += (x - b[0]) ** 2 + (y - b[1]) ** 2
+        se0 += (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2
+    return math.sqrt(se / n), math.sqrt(se0 / n)
+
 def main():
     logdir, steps, gtf = sys.argv[1:4]
     max_dt = float(sys.argv[4]) if len(sys.argv) > 4 else 0.02
@@ -33,18 +50,8 @@ def main():
         est.append((v[0], v[1]))
         ref.append(gt[best][1:3])
     n = len(est)
-    me = [sum(p[i] for p in est) / n for i in (0, 1)]
-    mr = [sum(p[i] for p in ref) / n for i in (0, 1)]
-    sxx = sum((a[0] - me[0]) * (b[0] - mr[0]) + (a[1] - me[1]) * (b[1] - mr[1]) for a, b in zip(est, ref))
-    sxy = sum((a[0] - me[0]) * (b[1] - mr[1]) - (a[1] - me[1]) * (b[0] - mr[0]) for a, b in zip(est, ref))
-    th = math.atan2(sxy, sxx)
-    c, s = math.cos(th), math.sin(th)
-    se = se0 = 0.0
-    for a, b in zip(est, ref):
-        x = c * (a[0] - me[0]) - s * (a[1] - me[1]) + mr[0]
-        y = s * (a[0] - me[0]) + c * (a[1] - me[1]) + mr[1]
-        se += (x - b[0]) ** 2 + (y - b[1]) ** 2
-        se0 += (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2
-    print('matched %d ate_rmse_aligned %.4f ate_rmse_unaligned %.4f' % (n, math.sqrt(se / n), math.sqrt(se0 / n)))
+    al, un = aligned_ate(est, ref)
+    print('matched %d ate_rmse_aligned %.4f ate_rmse_unaligned %.4f' % (n, al, un))
 
-main()
+if __name__ == '__main__':
+    main()

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -49,9 +50,9 @@ std::optional<nlohmann::json> readJson(const fs::path& p) {
   }
 }
 
-/// Runs argv with stdout/stderr into files; returns the wait status.
+/// Runs argv with stdout/stderr into files; returns the wait status (and the child's resource use in `ru`).
 int spawnAndWait(const std::vector<std::string>& argv, const fs::path& outFile, const fs::path& errFile,
-                 std::atomic<pid_t>& slot) {
+                 std::atomic<pid_t>& slot, struct rusage& ru) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, outFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -66,7 +67,7 @@ int spawnAndWait(const std::vector<std::string>& argv, const fs::path& outFile, 
   slot = pid;
   if (g_stop) ::kill(pid, SIGTERM);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  while (::wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
   }
   slot = 0;
   return status;
@@ -107,8 +108,15 @@ Outcome runOne(const RunSpec& r, std::atomic<pid_t>& slot) {
     log->config() = r.params;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const int status = spawnAndWait(r.argv, r.dir / "stdout.txt", r.dir / "stderr.txt", slot);
+  struct rusage ru{};
+  const int status = spawnAndWait(r.argv, r.dir / "stdout.txt", r.dir / "stderr.txt", slot, ru);
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The command's own cost, the same measure for amr apps and peers (report: process.* columns).
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  writeFileAtomically(r.dir / "process.json",
+                      nlohmann::json{{"wall_s", o.seconds}, {"user_s", sec(ru.ru_utime)}, {"sys_s", sec(ru.ru_stime)},
+                                     {"max_rss_mb", double(ru.ru_maxrss) / 1024.0}}
+                              .dump(2) + "\n");
   const bool signalled = status >= 0 && WIFSIGNALED(status);
   o.exitStatus = status < 0 ? 127 : signalled ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
   const std::string why = status < 0 ? "could not start " + r.argv[0]

@@ -62,6 +62,8 @@ RunRecord loadRun(const fs::path& dir) {
   r.exitStatus = rj.value("exit_status", r.complete ? 0 : 1);
   r.error = rj.value("error", std::string());
   if (rj.contains("metrics")) flattenJson("", rj["metrics"], r.metrics);
+  // The batch's measure of the command (wall, user and system CPU seconds, peak memory), when it ran it.
+  if (fs::exists(dir / "process.json")) flattenJson("process", readJsonFile(dir / "process.json"), r.metrics);
   if (fs::exists(dir / "job.json")) {
     const auto job = readJsonFile(dir / "job.json");
     r.method = job.value("method", r.app);
