@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
   batch->add_option("--emit-jobs", emitJobs, "Write one shell command per run not yet complete (GNU parallel) and stop");
   batch->add_option("--emit-slurm", emitSlurm, "Write a Slurm job-array script of the same commands and stop");
   batch->add_flag("--dry-run", dryRun, "Validate, print the runs and their state, run nothing");
+  bool skipCheck = false;
+  batch->add_flag("--skip-check", skipCheck,
+                  "Do not run each amr command with --check first (bad values then fail their runs one by one)");
 
   auto* report = app.add_subcommand("report", "Tables and plots over run directories (results.csv, summary.csv, report.md/html)");
   report->add_option("runs", runDirs, "Run directories or folders holding them (searched recursively)")->required();
@@ -99,6 +102,7 @@ int main(int argc, char** argv) {
   return app::guardedMain(app, argc, argv, [&]() {
     if (batch->parsed()) {
       auto m = eval::loadManifest(manifestFile, outDir, argv[0]);
+      if (!skipCheck) eval::checkRuns(m, only);
       if (!only.empty() && (!emitJobs.empty() || !emitSlurm.empty() || dryRun)) {
         for (const auto& id : only)
           if (std::none_of(m.runs.begin(), m.runs.end(), [&](const eval::RunSpec& r) { return r.id == id; }))

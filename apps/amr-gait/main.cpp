@@ -105,6 +105,7 @@ int walk(Options& o, RunLog& log) {
     log.addInput(o.urdf);
     model = std::make_unique<BipedModel>(o.urdf);
   }
+  if (app::stopAfterCheck("amr-gait")) return kExitOk;
   const GaitResult res = runGait(plan, o.run);
   log.metrics() = gaitMetrics(plan, res);
   if (res.diverged)
@@ -158,6 +159,7 @@ int main(int argc, char** argv) {
                "pendulum (Kajita preview control or IS-MPC) -> swing feet; 'gains' prints preview gains",
                "amr-gait"};
   app::setupApp(app);
+  app::addCheckFlag(app);
   Options o;
   std::optional<RunLog> logHolder;
   GaitParams& g = o.gait;

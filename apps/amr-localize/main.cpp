@@ -28,6 +28,7 @@ using namespace amr::localization;
 int main(int argc, char** argv) {
   CLI::App app{"EKF localization of a rawlog on an occupancy grid (laser scans) and/or a landmark map"};
   app::setupApp(app);
+  app::addCheckFlag(app);
   std::string rawlog, mapFile, outDir, lmFile, initText, initStdText = "0.1,0.1,5", integ = "exact", gtFile;
   std::string offsetText, alphaText = "0.01,0.0005,0.001,0.01", floorText = "0.05,3", association = "known";
   EkfConfig cfg = defaultEkfConfig();
@@ -225,6 +226,7 @@ int main(int argc, char** argv) {
     EkfLocalizer ekf(cfg, caster ? &*caster : nullptr, lms ? &*lms : nullptr);
     if (field && cfg.scan.model == ScanMeasurement::LikelihoodField) ekf.setLikelihoodField(&*field);
     ekf.reset(x0, Eigen::Vector3d(sd[0] * sd[0], sd[1] * sd[1], std::pow(deg2rad(sd[2]), 2)).asDiagonal());
+    if (app::stopAfterCheck("amr-localize")) return kExitOk;
 
     std::vector<std::string> cols = {"t", "x", "y", "yaw", "cov_xx", "cov_xy", "cov_xyaw", "cov_yy", "cov_yyaw",
                                      "cov_yawyaw", "nis", "nis_dof", "nis_bound", "beams_used", "beams_rejected"};

@@ -179,6 +179,7 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
     auto planner = makeFor(opt.method, opt, m);
     auto* prm = dynamic_cast<PrmPlanner*>(planner.get());
     if (!opt.roadmap.empty() && !prm) throw BadInput("--roadmap is for --method prm");
+    if (app::stopAfterCheck("amr-plan")) return kExitOk;
     const auto t0 = std::chrono::steady_clock::now();
     planner->setup(cs);
     const bool reuse = prm && !opt.roadmap.empty() && fs::exists(opt.roadmap);
@@ -312,6 +313,7 @@ int runBench(int argc, char** argv, Common& opt, const std::string& scenFile, co
       for (const auto& q : readQueries(queryFile))
         queries.push_back({mapOverride, {id++, e.cs.toGrid({q[0], q[1]}), e.cs.toGrid({q[2], q[3]}), NAN}});
     }
+    if (app::stopAfterCheck("amr-plan bench")) return kExitOk;
     BenchExperiment ex;
     ex.name = fs::path(scenFile.empty() ? queryFile : scenFile).filename().string();
     ex.setup = "queries " + (scenFile.empty() ? queryFile + " on " + mapOverride : scenFile) + ", robot radius " +
@@ -381,6 +383,7 @@ int main(int argc, char** argv) {
                "query list with one or several methods and seeds",
                "amr-plan"};
   app::setupApp(app);
+  app::addCheckFlag(app);
   keepFreedMemory();  // full-grid buffers reuse freed pages (fewer page faults in the GVD build)
   Common opt;
   std::string mapFile, start, goal;

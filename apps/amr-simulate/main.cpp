@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Simulated MRPT rawlogs with ground truth: laser scans ray-cast on a map, or landmarks"};
   app.name("amr-simulate");
   app::setupApp(app);
+  app::addCheckFlag(app);
   app.require_subcommand(1);
   std::string out, logDir, format = "sf", sensorPose = "0,0,0";
   uint64_t seed = 1;
@@ -120,6 +121,7 @@ int main(int argc, char** argv) {
       run.config() = {{"mode", "laser"}, {"map", mapFile}, {"steps", lo.steps}, {"beams", lo.beams},
                       {"fov_deg", fovDeg}, {"max_range", maxRange}, {"range_std", rangeStd},
                       {"odo_std_xy", odoXY}, {"odo_std_yaw_deg", odoYawDeg}, {"seed", seed}, {"format", format}};
+      if (app::stopAfterCheck("amr-simulate laser")) return 0;
       const auto log = io::simulateLaser(map, lo);
       writeAll(log, outPath, fmt, run);
       maps::MapCanvas c(map);
@@ -154,6 +156,7 @@ int main(int argc, char** argv) {
       run.config() = {{"mode", "landmarks"}, {"landmarks", lms.size()}, {"area", area}, {"steps", ko.steps},
                       {"max_range", lmMaxRange}, {"fov_deg", lmFovDeg}, {"range_std", lmRangeStd},
                       {"bearing_std_deg", bearingStdDeg}, {"ids", ids}, {"seed", seed}, {"format", format}};
+      if (app::stopAfterCheck("amr-simulate landmarks")) return 0;
       const auto log = io::simulateLandmarks(lms, a, ko);
       writeAll(log, outPath, fmt, run);
       io::writeLandmarksCsv(io::rawlogSibling(outPath, ".landmarks.csv"), lms);

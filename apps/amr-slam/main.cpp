@@ -105,6 +105,7 @@ std::optional<Pose2> gtAt(const std::vector<StampedPose2>& gt, double t, double 
 int main(int argc, char** argv) {
   CLI::App app{"Landmark EKF-SLAM of a rawlog with range-bearing observations and odometry"};
   app::setupApp(app);
+  app::addCheckFlag(app);
   std::string rawlog, outDir, association = "known", robot = "unicycle", gtFile, gtLmFile, initText;
   std::string alphaText = "0.01,0.0005,0.001,0.01";
   EkfSlamConfig cfg;
@@ -231,6 +232,7 @@ int main(int argc, char** argv) {
 
     EkfSlam slam(cfg);
     slam.reset(x0);
+    if (app::stopAfterCheck("amr-slam")) return kExitOk;
     CsvWriter csv(run.path("steps.csv"),
                   {"t", "x", "y", "yaw", "cov_xx", "cov_xy", "cov_xyaw", "cov_yy", "cov_yyaw", "cov_yawyaw",
                    "landmarks", "observations", "associated", "new_landmarks", "unassociated", "rejected", "nis",

@@ -109,6 +109,12 @@ TEST(Batch, BadManifestsExit2BeforeAnyRun) {
       {method("amr-plan", "--map {mapp}"), "unknown placeholder {mapp}"},
       {method("amr-plan", "--map {map} --seed {seed}"), "no seeds"},
       {base + okData + "methods: [\n", "bad.yaml:"},
+      // Values the app itself rejects, found by its --check before any run starts.
+      {method("amr-plan", "--map {map} --start 5.5,5 --goal 10.5,5", "    params: {--robot-radius: [0.2, -1]}\n"),
+       "(run u.m.robot-radius=-1): amr-plan rejects it: --robot-radius must be >= 0"},
+      {method("amr-plan", "--map {map} --start 0.01,0.01 --goal 10.5,5"), "amr-plan rejects it: --start"},
+      {method("amr-simulate", "laser --map {map} --steps 10 --fov-deg 400"),
+       "amr-simulate rejects it: --fov-deg must be in (0, 360]"},
   };
   for (const auto& c : cases) {
     std::ofstream(d / "bad.yaml") << c.yaml;
@@ -117,6 +123,38 @@ TEST(Batch, BadManifestsExit2BeforeAnyRun) {
     EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d / "out/runs")) << "a run started for\n" << c.yaml;
+  }
+}
+
+// --check: the options and inputs are validated as in a run, nothing is written, exit 0 or 2.
+TEST(Batch, AppsCheckWithoutRunningOrWriting) {
+  const auto d = test::tempDir("eval_check");
+  const std::string S = AMR_SOURCE_DIR;
+  struct Case {
+    std::string app, args;
+    int code;
+    std::string says;
+  } cases[] = {
+      {"amr-plan", "--map " + S + "/maps/u_trap.yaml --start 5.5,5 --goal 10.5,5", 0, "options and inputs are valid"},
+      {"amr-plan", "--map " + S + "/maps/u_trap.yaml --start 5.5,5 --goal 10.5,5 --method nosuch", 2, "nosuch"},
+      {"amr-plan", "--map " + S + "/maps/u_trap.yaml --start 55,5 --goal 10.5,5", 2, "outside the map"},
+      {"amr-plan", "bench --queries " + S + "/bench/manifests/queries/u_trap.csv --map " + S + "/maps/u_trap.yaml", 0,
+       "valid"},
+      {"amr-localize", "--rawlog " + S + "/datasets/office_laser.rawlog --map " + S + "/maps/office.yaml --gt " + S +
+                           "/datasets/office_laser.gt.tum", 0, "valid"},
+      {"amr-localize", "--rawlog " + S + "/datasets/office_laser.rawlog --map " + S + "/maps/office.yaml --gt " + S +
+                           "/datasets/office_laser.gt.tum --init-std 0,1,1", 2, "--init-std"},
+      {"amr-slam", "--rawlog " + S + "/datasets/landmarks_unknown_ids.rawlog --association jcbb", 0, "valid"},
+      {"amr-slam", "--rawlog " + S + "/datasets/landmarks_unknown_ids.rawlog --gate 2", 2, "--gate"},
+      {"amr-simulate", "laser --map " + S + "/maps/u_trap.yaml", 0, "valid"},  // -o: the rawlog (and o.run/)
+      {"amr-gait", "--goal 1,0,0", 0, "valid"},
+      {"amr-gait", "--goal 1,0,0 --com-height -1", 2, "--com-height"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::runApp(c.app, "--check " + c.args + " -o " + (d / "o").string());
+    EXPECT_EQ(r.code, c.code) << c.app << " " << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d / "o") || fs::exists(d / "o.run")) << c.app << " " << c.args << " wrote its output";
   }
 }
 

@@ -20,6 +20,23 @@ void setupApp(CLI::App& app) {
 }
 
 namespace {
+bool g_check = false;
+}  // namespace
+
+void addCheckFlag(CLI::App& app) {
+  app.add_flag("--check", g_check,
+               "validate the options and inputs, then exit 0 (or 2 naming the problem) without running or writing");
+}
+
+bool checkOnly() { return g_check; }
+
+bool stopAfterCheck(const std::string& tool) {
+  if (!g_check) return false;
+  std::cout << tool << ": check: options and inputs are valid\n";
+  return true;
+}
+
+namespace {
 /// The tool's name as the user typed it, without the directory (CLI11 names an unnamed app by argv[0]).
 std::string toolName(const CLI::App& app) { return std::filesystem::path(app.get_name()).filename().string(); }
 

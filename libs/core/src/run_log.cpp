@@ -5,6 +5,7 @@
 #include <exception>
 #include <iostream>
 
+#include "amr/core/app.hpp"
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/sha256.hpp"
 #include "amr/core/version.hpp"
@@ -63,7 +64,7 @@ std::string isoTimeNow() {
 }
 
 RunLog::RunLog(std::string tool, int argc, const char* const* argv, fs::path outDir) : dir_(std::move(outDir)) {
-  ensureDirectory(dir_);
+  if (!app::checkOnly()) ensureDirectory(dir_);  // --check writes nothing
   doc_["tool"] = std::move(tool);
   doc_["version"] = version();
   nlohmann::json cmd = nlohmann::json::array();
@@ -101,6 +102,7 @@ RunLog* RunLog::current() { return g_current; }
 int RunLog::failAbandoned(const std::string& error, int exitStatus) {
   auto& logs = abandoned().logs;
   const int n = int(logs.size());
+  if (app::checkOnly()) logs.clear();
   for (auto& a : logs) {
     try {
       writeFailed(a.dir, a.doc, error, exitStatus);
@@ -132,11 +134,13 @@ void RunLog::finish(int exitStatus) { write(true, exitStatus); }
 
 void RunLog::fail(const std::string& error, int exitStatus) {
   finished_ = true;
+  if (app::checkOnly()) return;
   writeFailed(dir_, doc_, error, exitStatus);
 }
 
 void RunLog::write(bool complete, int exitStatus) {
   finished_ = true;
+  if (app::checkOnly()) return;
   writeRunJson(dir_, doc_, complete, exitStatus);
 }
 

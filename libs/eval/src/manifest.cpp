@@ -1,13 +1,18 @@
 // Experiment manifests: YAML (yaml-cpp) -> the product datasets x methods x parameter values x seeds,
-// validated before anything runs (apps exist, dataset files exist, every option is one the app's --help lists).
+// validated before anything runs (apps exist, dataset files exist, every option is one the app's --help lists,
+// every command passes the app's own --check).
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <atomic>
 #include <map>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <yaml-cpp/yaml.h>
 
@@ -99,19 +104,24 @@ std::optional<fs::path> findExecutable(const std::string& app, const std::vector
   return std::nullopt;
 }
 
-std::string captureOutput(const std::vector<std::string>& argv) {
+/// Runs argv (stdout and stderr together); returns the output and the exit status (-1: not started).
+std::pair<std::string, int> runCaptured(const std::vector<std::string>& argv) {
   std::string cmd;
   for (const auto& a : argv) cmd += shellQuote(a) + " ";
   cmd += "2>&1";
   std::string out;
+  int code = -1;
   if (FILE* p = ::popen(cmd.c_str(), "r")) {
     char buf[4096];
     size_t n;
     while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-    ::pclose(p);
+    const int st = ::pclose(p);
+    code = st >= 0 && WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   }
-  return out;
+  return {out, code};
 }
+
+std::string captureOutput(const std::vector<std::string>& argv) { return runCaptured(argv).first; }
 
 /// The options and subcommands a CLI11 app lists in its --help.
 struct HelpInfo {
@@ -337,5 +347,47 @@ Manifest loadManifest(const fs::path& file, const fs::path& outDir, const fs::pa
   if (m.runs.empty()) throwBadInput(F, "the manifest expands to no runs");
   return m;
 }
+
+/// Parameter values: every amr-* command whose app has --check runs once with it (in parallel, nothing is
+/// written); exit 2 means the app rejects the command, and its message names the run. Complete runs are
+/// not checked again.
+void checkRuns(const Manifest& m, const std::vector<std::string>& only) {
+  const std::string file = m.file.string();
+  std::map<std::string, bool> hasCheck;  // per executable, from its --help
+  std::vector<const RunSpec*> todo;
+  for (const auto& r : m.runs) {
+    if (!r.writesRunLog || runIsComplete(r)) continue;
+    if (!only.empty() && std::find(only.begin(), only.end(), r.id) == only.end()) continue;
+    auto it = hasCheck.find(r.argv[0]);
+    if (it == hasCheck.end())
+      it = hasCheck.emplace(r.argv[0], parseHelp(captureOutput({r.argv[0], "--help"})).options.count("--check") > 0).first;
+    if (it->second) todo.push_back(&r);
+  }
+  std::vector<std::pair<std::string, int>> results(todo.size());
+  std::atomic<size_t> next{0};
+  const unsigned workers = std::max(1u, std::min({4u, std::thread::hardware_concurrency(), unsigned(todo.size())}));
+  std::vector<std::thread> pool;
+  for (unsigned w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (size_t i; (i = next++) < todo.size();) {
+        auto argv = todo[i]->argv;
+        argv.insert(argv.begin() + 1, "--check");  // before any subcommand: a top-level flag
+        results[i] = runCaptured(argv);
+      }
+    });
+  for (auto& t : pool) t.join();
+  for (size_t i = 0; i < todo.size(); ++i) {
+    if (results[i].second != kExitBadInput) continue;  // other failures are the run's to record
+    std::string msg, line;
+    std::istringstream ss(results[i].first);
+    while (std::getline(ss, line))
+      if (!line.empty()) msg = line;
+    const std::string tag = ": error: ";
+    if (const size_t k = msg.find(tag); k != std::string::npos) msg = msg.substr(k + tag.size());
+    throwBadInput(file, "method '" + todo[i]->method + "', dataset '" + todo[i]->dataset + "' (run " + todo[i]->id +
+                            "): " + todo[i]->app + " rejects it: " + msg);
+  }
+}
+
 
 }  // namespace amr::eval

@@ -37,6 +37,11 @@ struct Manifest {
 Manifest loadManifest(const std::filesystem::path& file, const std::filesystem::path& outDir,
                       const std::filesystem::path& selfExe);
 
+/// Runs every amr-* command of the manifest (those in `only`, when given) that is not complete yet once with the
+/// app's --check (parallel; nothing is written): a value the app rejects (exit 2) throws BadInput naming the
+/// manifest, the method, the dataset, the run and the app's message. Apps without --check are not run.
+void checkRuns(const Manifest& manifest, const std::vector<std::string>& only = {});
+
 /// True when `dir`/run.json says complete and was made by the same command (job.json).
 bool runIsComplete(const RunSpec& run);
 
