@@ -32,13 +32,18 @@ lines = ["# Results: the comparisons of docs/ re-measured by one manifest", "",
          "the module docs give best-of-N figures on a quieter machine. Accuracy figures are not affected.", ""]
 
 lines += ["## Localization: amr-localize vs MRPT pf-localization (office_laser, 600 steps, ground truth)", "",
+          "amr-localize from three starts 0.2-0.27 m / 3-5° off (σ 0.3 m / 10°), range σ 0.035 m; ray casting is the "
+          "model of the comparison in docs/localization.md, the likelihood field is the default since issue 9 (on this "
+          "simulator its default 0.05 m / 3° odometry floor is too loose: docs/localization.md).", "",
           "| | ATE RMSE (m) | mean step (ms) | ATE pf / amr | step time pf / amr |", "|---|---|---|---|---|"]
 pf_ate, pf_ms = mean("pf-localization", "office", "ate_rmse_m"), mean("pf-localization", "office", "step_ms_mean")
 lines.append("| pf-localization (40 000 particles, 3 runs) | %.4f | %.2f | 1 | 1 |" % (pf_ate, pf_ms))
-for b in (120, 20):
-    v = "amr-localize beams=%d" % b
-    a, ms = mean(v, "office", "ate_rmse_m"), mean(v, "office", "step_ms_mean")
-    lines.append("| amr-localize, %d beams (3 starts) | %.4f | %.3f | %.1f× | %.0f× |" % (b, a, ms, pf_ate / a, pf_ms / ms))
+for model in ("raycast", "field"):
+    for b in (120, 20):
+        v = "amr-localize beams=%d model=%s" % (b, model)
+        a, ms = mean(v, "office", "ate_rmse_m"), mean(v, "office", "step_ms_mean")
+        lines.append("| amr-localize, %s, %d beams (3 starts) | %.4f | %.3f | %.1f× | %.0f× |" % (
+            "ray casting" if model == "raycast" else "likelihood field", b, a, ms, pf_ate / a, pf_ms / ms))
 lines.append("")
 
 lines += ["## Planning: amr-plan vs MRPT PlannerSimple2D (one query per bundled map, 0.2 m robot)", "",
@@ -56,8 +61,10 @@ lines += ["", "With a 0.35 m robot (exit status of each run: 0 path found, 3 no 
 for m in ("office", "polygons", "narrow_passage", "u_trap", "maze"):
     ids = ["%s.amr-plan.method=%s.robot-radius=0.35" % (m, x) for x in ("astar", "retraction", "trapezoid", "quadtree")]
     ids.append("%s.mrpt-PlannerSimple2D.robot-radius=0.35" % m)
-    word = {0: "found", 3: "no path (3)", 1: "error (1)"}
-    lines.append("| %s | " % m + " | ".join(word.get(status.get(i, -1), "exit %s" % status.get(i)) for i in ids) + " |")
+    word = {0: "found", 3: "no path (3)", 1: "error (1)", None: "rejected (2)"}
+    lines.append("| %s | " % m + " | ".join(word.get(status.get(i), "exit %s" % status.get(i)) for i in ids) + " |")
+lines += ["", "rejected (2): the start is in collision for a 0.35 m robot in maze's 0.7 m corridors; amr-plan's --check "
+          "rejects the query, so the manifest leaves that pair out (MRPT grows obstacles its own way and finds a path)."]
 lines.append("")
 
 lines += ["## Sampling planners: amr-plan bench prm / rrt / birrt vs OMPL PRM / RRT / RRTConnect", "",

@@ -1,16 +1,16 @@
 // Cost of one EKF-SLAM observation update against the number of landmarks n (50 ... 2000): a map of n
 // landmarks is built, then one re-observation is fused repeatedly (best of several repetitions per n; the
-// update is O(n^2)). Prints a table (n, state dim, us per update, us / n^2) and writes a log-log PNG with the
+// update is O(n^2)). Prints a table (n, state dim, us per update, us / n^2) and writes a log-log PNG (amr/core/plot.hpp) with the
 // measured points and an n^2 reference line, plus the least-squares slope of log(time) on log(n).
 // usage: bench_slam_scaling [OUT.png]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <filesystem>
 #include <vector>
 
+#include "amr/core/plot.hpp"
 #include "amr/slam/ekf_slam.hpp"
 
 using namespace amr;
@@ -53,40 +53,36 @@ int main(int argc, char** argv) {
   }
   const double slope = (k * sxy - sx * sy) / (k * sxx - sx * sx);
   std::printf("log-log slope %.2f (n^2 -> 2)\n", slope);
-  // Plot.
-  const int W = 700, H = 500, m = 60;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const double lx0 = std::log10(40.0), lx1 = std::log10(2500.0);
-  const double ly0 = std::floor(std::log10(*std::min_element(us.begin(), us.end()))),
-               ly1 = std::ceil(std::log10(*std::max_element(us.begin(), us.end())));
-  auto P = [&](double n, double t) {
-    return cv::Point(int(m + (std::log10(n) - lx0) / (lx1 - lx0) * (W - 2 * m)),
-                     int(H - m - (std::log10(t) - ly0) / (ly1 - ly0) * (H - 2 * m)));
-  };
-  cv::rectangle(img, {m, m}, {W - m, H - m}, cv::Scalar(0, 0, 0), 1);
-  for (double e = ly0; e <= ly1; e += 1) {
-    cv::line(img, P(40, std::pow(10, e)), P(2500, std::pow(10, e)), cv::Scalar(220, 220, 220), 1);
-    cv::putText(img, std::to_string(int(e)) == "0" ? "1 us" : ("1e" + std::to_string(int(e)) + " us"),
-                P(40, std::pow(10, e)) + cv::Point(-58, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1);
-  }
-  for (int n : {50, 100, 200, 500, 1000, 2000}) {
-    cv::line(img, P(n, std::pow(10, ly0)), P(n, std::pow(10, ly1)), cv::Scalar(220, 220, 220), 1);
-    cv::putText(img, std::to_string(n), P(n, std::pow(10, ly0)) + cv::Point(-12, 18), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(0, 0, 0), 1);
-  }
-  // n^2 reference through the last point.
-  const double c = us.back() / (double(ns.back()) * ns.back());
-  cv::line(img, P(50, c * 50 * 50), P(2000, c * 2000 * 2000), cv::Scalar(0, 160, 0), 1, cv::LINE_AA);
-  for (int i = 0; i + 1 < k; ++i)
-    cv::line(img, P(ns[size_t(i)], us[size_t(i)]), P(ns[size_t(i + 1)], us[size_t(i + 1)]), cv::Scalar(0, 0, 200), 2,
-             cv::LINE_AA);
-  for (int i = 0; i < k; ++i) cv::circle(img, P(ns[size_t(i)], us[size_t(i)]), 4, cv::Scalar(0, 0, 200), -1);
+  // Plot (the plotting layer, log-log): measured points and an n^2 reference through the last one.
+  Figure f;
+  f.kind = Figure::Kind::Line;
+  f.file = std::filesystem::path(png).filename().string();
   char buf[160];
   std::snprintf(buf, sizeof buf, "EKF-SLAM update time vs landmarks (log-log), slope %.2f", slope);
-  cv::putText(img, buf, {m, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1);
-  cv::putText(img, "red: measured, green: n^2", {m + 10, m + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1);
-  cv::putText(img, "landmarks n", {W / 2 - 40, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1);
-  cv::imwrite(png, img);
+  f.title = buf;
+  f.xlabel = "landmarks n";
+  f.ylabel = "one update (us)";
+  f.logScale = f.logX = true;
+  f.width = 7;
+  f.height = 5;
+  Figure::Series meas, ref;
+  meas.label = "measured";
+  meas.color = "tab:red";
+  meas.style = "o-";
+  meas.width = 2;
+  ref.label = "n^2";
+  ref.color = "tab:green";
+  ref.width = 1;
+  const double c = us.back() / (double(ns.back()) * ns.back());
+  for (int i = 0; i < k; ++i) {
+    meas.x.push_back(ns[size_t(i)]);
+    meas.y.push_back(us[size_t(i)]);
+    ref.x.push_back(ns[size_t(i)]);
+    ref.y.push_back(c * ns[size_t(i)] * ns[size_t(i)]);
+  }
+  f.series = {meas, ref};
+  const auto dir = std::filesystem::path(png).parent_path();
+  renderFigures({f}, dir.empty() ? std::filesystem::path(".") : dir);
   std::printf("wrote %s\n", png.c_str());
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "amr/core/csv.hpp"
+#include "amr/core/plot.hpp"
 #include "amr/eval/report.hpp"
 #include "amr_test_util.hpp"
 
@@ -232,4 +233,43 @@ TEST(Report, SummaryStatistics) {
   const auto one = eval::summarize({7});
   EXPECT_EQ(one.median, 7);
   EXPECT_TRUE(std::isnan(one.ciLo));
+}
+
+// The plotting layer: a figure of two panels is one PNG of the asked size, each panel drawn in its colour.
+TEST(PlotLayer, PanelsRenderAtTheirSizeInTheirColours) {
+  const auto d = test::tempDir("plot_layer");
+  Figure f;
+  f.file = "two.png";
+  f.title = "two panels";
+  f.columns = 2;
+  f.width = 8;
+  f.height = 3;
+  for (const char* colour : {"red", "blue"}) {
+    Figure p;
+    p.kind = Figure::Kind::Line;
+    Figure::Series s;
+    s.color = colour;
+    s.width = 4;
+    for (int i = 0; i <= 20; ++i) s.x.push_back(i), s.y.push_back(std::sin(0.3 * i));
+    p.series = {s};
+    f.panels.push_back(p);
+  }
+  const auto files = renderFigures({f}, d);
+  ASSERT_EQ(files.size(), 1u);
+  const cv::Mat img = cv::imread((d / "two.png").string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(img.cols, 800);
+  ASSERT_EQ(img.rows, 300);
+  int red[2] = {0, 0}, blue[2] = {0, 0};  // per half
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const auto p = img.at<cv::Vec3b>(y, x);  // BGR
+      red[x >= 400] += p[2] > 200 && p[1] < 60 && p[0] < 60;
+      blue[x >= 400] += p[0] > 200 && p[1] < 60 && p[2] < 60;
+    }
+  EXPECT_GT(red[0], 200);
+  EXPECT_EQ(red[1], 0);
+  EXPECT_GT(blue[1], 200);
+  EXPECT_EQ(blue[0], 0);
+  EXPECT_FALSE(fs::exists(d / "figures.json"));  // the description is kept only when asked (reports)
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().extension(), ".png") << e.path();
 }

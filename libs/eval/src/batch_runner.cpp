@@ -1,8 +1,6 @@
 // Runs a manifest's commands on N worker processes (posix_spawn), resumable: a run whose run.json says
 // complete (made by the same command) is skipped; a failing run is recorded and the batch goes on.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,11 +15,10 @@
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/csv.hpp"
 #include "amr/core/error.hpp"
+#include "amr/core/process.hpp"
 #include "amr/core/progress.hpp"
 #include "amr/core/run_log.hpp"
 #include "amr/eval/experiment.hpp"
-
-extern char** environ;
 
 namespace amr::eval {
 namespace fs = std::filesystem;
@@ -53,17 +50,8 @@ std::optional<nlohmann::json> readJson(const fs::path& p) {
 /// Runs argv with stdout/stderr into files; returns the wait status (and the child's resource use in `ru`).
 int spawnAndWait(const std::vector<std::string>& argv, const fs::path& outFile, const fs::path& errFile,
                  std::atomic<pid_t>& slot, struct rusage& ru) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, outFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return -1;
+  const pid_t pid = spawnWithOutput(argv, outFile, errFile);
+  if (pid < 0) return -1;
   slot = pid;
   if (g_stop) ::kill(pid, SIGTERM);
   int status = 0;

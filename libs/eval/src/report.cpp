@@ -19,7 +19,7 @@
 #include "amr/core/csv.hpp"
 #include "amr/core/error.hpp"
 #include "amr/core/run_log.hpp"
-#include "amr/eval/plot_layer.hpp"
+#include "amr/core/plot.hpp"
 
 namespace amr::eval {
 namespace fs = std::filesystem;
@@ -503,7 +503,7 @@ void writeReport(const std::vector<RunRecord>& runs, const fs::path& outDir, con
   std::vector<fs::path> pngs;
   if (opt.plots) {
     figs = figuresFor(runs);
-    pngs = renderFigures(figs, outDir / "plots");
+    pngs = renderFigures(figs, outDir / "plots", {true, true});  // figures.json kept, stale PNGs removed
   }
 
   size_t complete = 0;

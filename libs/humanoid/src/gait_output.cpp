@@ -4,11 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/csv.hpp"
+#include "amr/core/plot.hpp"
 #include "amr/core/tum.hpp"
 #include "amr/io/rawlog_writer.hpp"
 #include "amr/maps/map_canvas.hpp"
@@ -121,59 +119,39 @@ void writeJointsCsv(const BipedModel& model, const IkResult& ik, const std::file
 }
 
 void drawTimePlot(const GaitResult& r, const std::filesystem::path& png) {
-  const int W = 1200, Hp = 320, pad = 60;
-  cv::Mat img(2 * Hp + 40, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  if (r.samples.empty()) {
-    AtomicPath out(png);
-    cv::imwrite(out.temp().string(), img);
-    out.commit();
-    return;
-  }
-  const double t0 = r.samples.front().t, t1 = std::max(r.samples.back().t, t0 + 1e-6);
-  const cv::Scalar com(0, 0, 0), zmp(0, 150, 0), zref(160, 160, 160);
+  // Through the plotting layer (matplotlib): x(t) above y(t), each with the ZMP reference, the ZMP and the CoM.
+  Figure f;
+  f.file = png.filename().string();
+  f.title = "CoM and ZMP over time";
+  f.columns = 1;
+  f.width = 12;
+  f.height = 7;
   for (int axis = 0; axis < 2; ++axis) {
-    double lo = 1e300, hi = -1e300;
-    for (const auto& s : r.samples)
-      for (double v : {s.c(axis), s.z(axis), s.zref(axis)}) {
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-    if (hi - lo < 1e-6) hi = lo + 1e-6;
-    const double m = 0.05 * (hi - lo);
-    lo -= m;
-    hi += m;
-    const int top = axis * (Hp + 20) + 20;
-    auto px = [&](double t, double v) {
-      return cv::Point(int(pad + (t - t0) / (t1 - t0) * (W - 2 * pad)), int(top + Hp - 30 - (v - lo) / (hi - lo) * (Hp - 50)));
-    };
-    cv::rectangle(img, px(t0, lo), px(t1, hi), cv::Scalar(0, 0, 0), 1);
-    for (int k = 0; k <= 4; ++k) {
-      const double v = lo + k * (hi - lo) / 4;
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.2f", v);
-      cv::putText(img, buf, px(t0, v) + cv::Point(-55, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
-    }
-    for (int k = 0; k <= 10; ++k) {
-      const double t = t0 + k * (t1 - t0) / 10;
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.1f", t);
-      cv::putText(img, buf, px(t, lo) + cv::Point(-10, 15), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
-    }
-    const std::pair<const char*, cv::Scalar> series[3] = {{"ZMP ref", zref}, {"ZMP", zmp}, {"CoM", com}};
+    Figure p;
+    p.kind = Figure::Kind::Line;
+    p.ylabel = axis == 0 ? "x (m)" : "y (m)";
+    if (axis == 1) p.xlabel = "t (s)";
+    const struct {
+      const char* label;
+      const char* color;
+      const char* style;
+      double width;
+    } kinds[3] = {{"ZMP reference", "tab:gray", "--", 1.0}, {"ZMP", "tab:green", "-", 1.0}, {"CoM", "black", "-", 2.0}};
     for (int k = 0; k < 3; ++k) {
-      std::vector<cv::Point> pts;
-      for (const auto& s : r.samples) pts.push_back(px(s.t, k == 0 ? s.zref(axis) : k == 1 ? s.z(axis) : s.c(axis)));
-      cv::polylines(img, pts, false, series[k].second, k == 2 ? 2 : 1, cv::LINE_AA);
-      cv::putText(img, series[k].first, cv::Point(W - pad - 240 + 80 * k, top + 14), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                  series[k].second, 1, cv::LINE_AA);
+      Figure::Series s;
+      s.label = kinds[k].label;
+      s.color = kinds[k].color;
+      s.style = kinds[k].style;
+      s.width = kinds[k].width;
+      for (const auto& x : r.samples) {
+        s.x.push_back(x.t);
+        s.y.push_back(k == 0 ? x.zref(axis) : k == 1 ? x.z(axis) : x.c(axis));
+      }
+      p.series.push_back(std::move(s));
     }
-    cv::putText(img, axis == 0 ? "x (m)" : "y (m)", cv::Point(pad + 5, top + 14), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    f.panels.push_back(std::move(p));
   }
-  cv::putText(img, "t (s)", cv::Point(W / 2, 2 * Hp + 35), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
-  AtomicPath out(png);
-  cv::imwrite(out.temp().string(), img);
-  out.commit();
+  renderFigures({f}, png.parent_path().empty() ? std::filesystem::path(".") : png.parent_path());
 }
 
 }  // namespace amr::humanoid

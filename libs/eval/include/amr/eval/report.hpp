@@ -1,6 +1,6 @@
 #pragma once
 // Reports over many runs of any amr-* app: results.csv (one row per run), summary.csv (statistics per
-// method, dataset and metric), report.md and a self-contained report.html with plots (plot_layer.hpp).
+// method, dataset and metric), report.md and a self-contained report.html with plots (amr/core/plot.hpp).
 #include <filesystem>
 #include <map>
 #include <string>
