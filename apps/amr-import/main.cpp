@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Import public datasets into MRPT rawlogs (+ reference trajectories and landmark maps)"};
   app.name("amr-import");
   app::setupApp(app);
+  app::addCheckFlag(app);
   app.require_subcommand(1);
   std::string input, out, logDir, format = "sf";
   io::CarmenOptions co;
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
     if (carmen->parsed()) {
       run.addInput(input);
       log = io::importCarmen(input, co);
+      if (app::stopAfterCheck("amr-import")) return 0;  // the import is the validation
       run.config() = {{"mode", "carmen"}, {"max_range", co.maxRange}, {"centred_beams", co.centredBeams}};
       writeRawlog(log, outPath, fmt);
       writeTum(io::rawlogSibling(outPath, ".ref.tum"), log.reference);
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
       std::cout << "scan endpoints on occupied cells (0.1 m map from the reference poses): " << hit * 100 << " %\n";
     } else if (mrclam->parsed()) {
       log = io::importMrclam(input, mo);
+      if (app::stopAfterCheck("amr-import")) return 0;  // the import is the validation
       run.config() = {{"mode", "mrclam"}, {"robot", mo.robot}, {"max_step_dt", mo.maxStepDt}};
       writeRawlog(log, outPath, fmt);
       writeTum(io::rawlogSibling(outPath, ".gt.tum"), log.reference);
@@ -150,6 +153,7 @@ int main(int argc, char** argv) {
     } else {
       run.addInput(input);
       log = io::importVictoriaPark(input, vo);
+      if (app::stopAfterCheck("amr-import")) return 0;  // the import is the validation
       run.config() = {{"mode", "victoria-park"}, {"dt", vo.dt}};
       writeRawlog(log, outPath, fmt);
       const auto dr = deadReckoning(log, {});

@@ -150,6 +150,7 @@ TEST(Batch, AppsCheckWithoutRunningOrWriting) {
       {"amr-simulate", "laser --map " + S + "/maps/u_trap.yaml", 0, "valid"},  // -o: the rawlog (and o.run/)
       {"amr-gait", "--goal 1,0,0", 0, "valid"},
       {"amr-gait", "--goal 1,0,0 --com-height -1", 2, "--com-height"},
+      {"amr-import", "mrclam " + (d / "nowhere").string() + " --robot 2", 2, "nowhere"},
   };
   for (const auto& c : cases) {
     const auto r = test::runApp(c.app, "--check " + c.args + " -o " + (d / "o").string());
