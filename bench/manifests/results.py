@@ -32,13 +32,18 @@ lines = ["# Results: the comparisons of docs/ re-measured by one manifest", "",
          "the module docs give best-of-N figures on a quieter machine. Accuracy figures are not affected.", ""]
 
 lines += ["## Localization: amr-localize vs MRPT pf-localization (office_laser, 600 steps, ground truth)", "",
+          "amr-localize from three starts 0.2-0.27 m / 3-5° off (σ 0.3 m / 10°), range σ 0.035 m; ray casting is the "
+          "model of the comparison in docs/localization.md, the likelihood field is the default since issue 9 (on this "
+          "simulator its default 0.05 m / 3° odometry floor is too loose: docs/localization.md).", "",
           "| | ATE RMSE (m) | mean step (ms) | ATE pf / amr | step time pf / amr |", "|---|---|---|---|---|"]
 pf_ate, pf_ms = mean("pf-localization", "office", "ate_rmse_m"), mean("pf-localization", "office", "step_ms_mean")
 lines.append("| pf-localization (40 000 particles, 3 runs) | %.4f | %.2f | 1 | 1 |" % (pf_ate, pf_ms))
-for b in (120, 20):
-    v = "amr-localize beams=%d" % b
-    a, ms = mean(v, "office", "ate_rmse_m"), mean(v, "office", "step_ms_mean")
-    lines.append("| amr-localize, %d beams (3 starts) | %.4f | %.3f | %.1f× | %.0f× |" % (b, a, ms, pf_ate / a, pf_ms / ms))
+for model in ("raycast", "field"):
+    for b in (120, 20):
+        v = "amr-localize beams=%d model=%s" % (b, model)
+        a, ms = mean(v, "office", "ate_rmse_m"), mean(v, "office", "step_ms_mean")
+        lines.append("| amr-localize, %s, %d beams (3 starts) | %.4f | %.3f | %.1f× | %.0f× |" % (
+            "ray casting" if model == "raycast" else "likelihood field", b, a, ms, pf_ate / a, pf_ms / ms))
 lines.append("")
 
 lines += ["## Planning: amr-plan vs MRPT PlannerSimple2D (one query per bundled map, 0.2 m robot)", "",
@@ -56,9 +61,51 @@ lines += ["", "With a 0.35 m robot (exit status of each run: 0 path found, 3 no 
 for m in ("office", "polygons", "narrow_passage", "u_trap", "maze"):
     ids = ["%s.amr-plan.method=%s.robot-radius=0.35" % (m, x) for x in ("astar", "retraction", "trapezoid", "quadtree")]
     ids.append("%s.mrpt-PlannerSimple2D.robot-radius=0.35" % m)
-    word = {0: "found", 3: "no path (3)", 1: "error (1)"}
-    lines.append("| %s | " % m + " | ".join(word.get(status.get(i, -1), "exit %s" % status.get(i)) for i in ids) + " |")
+    word = {0: "found", 3: "no path (3)", 1: "error (1)", None: "rejected (2)"}
+    lines.append("| %s | " % m + " | ".join(word.get(status.get(i), "exit %s" % status.get(i)) for i in ids) + " |")
+lines += ["", "rejected (2): the start is in collision for a 0.35 m robot in maze's 0.7 m corridors; amr-plan's --check "
+          "rejects the query, so the manifest leaves that pair out (MRPT grows obstacles its own way and finds a path)."]
 lines.append("")
+
+lines += ["## Sampling planners: amr-plan bench prm / rrt / birrt vs OMPL PRM / RRT / RRTConnect", "",
+          "50 random connected queries per bundled map (`bench/manifests/queries/`), point robot, 0.5 m step, goal bias "
+          "0.05, first solution, 5 s limit. PRM keeps its roadmap from query to query on both sides (multi-query); the "
+          "trees start empty for each query. OMPL checks motions every 0.5 cell; every returned path is re-checked with "
+          "amr's exact segment rule (collision-free column). Times: median / mean of the solved queries (wall ms of "
+          "`solve`).", "",
+          "| map | planner pair (amr / OMPL) | solved | collision-free | median ms | mean ms | OMPL / amr mean time | median length (m) |",
+          "|---|---|---|---|---|---|---|---|"]
+for m in ("office", "polygons", "narrow_passage", "u_trap", "maze"):
+    for a_m, o_m in (("prm", "PRM"), ("rrt", "RRT"), ("birrt", "RRTConnect")):
+        a, o = "amr-plan-sampling method=%s" % a_m, "OMPL planner=%s" % o_m
+        g = lambda v, k: mean(v, m, k)
+        lines.append("| %s | %s / %s | %d / %d | %d / %d | %.3f / %.3f | %.3f / %.3f | %.1f× | %.2f / %.2f |" % (
+            m, a_m, o_m, g(a, "solved"), g(o, "solved"), g(a, "collision_free"), g(o, "collision_free"),
+            g(a, "median_time_ms"), g(o, "median_time_ms"), g(a, "mean_time_ms"), g(o, "mean_time_ms"),
+            g(o, "mean_time_ms") / g(a, "mean_time_ms"), g(a, "median_length"), g(o, "median_length")))
+lines.append("")
+
+lines += ["## SLAM: amr-slam vs MRPT kf-slam (same rawlogs, known ids)", "",
+          "kf-slam_demo.rawlog: MRPT's demo (70 landmarks, 251 steps), kf-slam's `EKF-SLAM_test_2d.ini` with range σ "
+          "0.03 m; landmark error = mean distance to MRPT's ground truth (kf-slam's own \"Mean Error\"; amr-slam "
+          "unaligned). MRCLAM Dataset 6 robots 1-5 (`amr-import mrclam`, Vicon ground truth; kf-slam with the "
+          "importer's σ 0.15 m / 1°): kf-slam starts at (0, 0, 0), not at the Vicon start, so the comparable figure is "
+          "the SE(2)-aligned ATE. CPU: user seconds of each process (reading the rawlog and filtering; amr-slam "
+          "also writes its outputs and picture), one run each.", "",
+          "| rawlog | steps | amr-slam landmark mean error (m) | kf-slam | amr-slam ATE aligned (m) | kf-slam | "
+          "amr-slam CPU s | kf-slam CPU s | kf-slam / amr-slam CPU |", "|---|---|---|---|---|---|---|---|---|"]
+for d in ["kfdemo"] + ["mrclam6_r%d" % r for r in range(1, 6)]:
+    f = lambda v, k: mean(v, d, k)
+    lm_a, lm_k = f("amr-slam", "landmark_mean_m"), f("kf-slam", "landmark_mean_m")
+    ate_k = f("kf-slam", "ate_rmse_m")
+    cpu_a, cpu_k = f("amr-slam", "process.user_s"), f("kf-slam", "cpu_s")
+    fmt = lambda x, p="%.4f": "–" if x != x else p % x
+    lines.append("| %s | %d | %s | %s | %s | %s | %.2f | %.2f | %.1f× |" % (
+        "kf-slam_demo" if d == "kfdemo" else "MRCLAM 6, robot " + d[-1], f("amr-slam", "steps"),
+        fmt(lm_a), fmt(lm_k) if d == "kfdemo" else "– (its frame)", fmt(f("amr-slam", "ate_rmse_m"), "%.3f"),
+        fmt(ate_k, "%.3f"), cpu_a, cpu_k, cpu_k / cpu_a))
+lines += ["", "The large simulated log of docs/slam.md (400 landmarks, 2400 steps, kf-slam ~70 s) is left to "
+          "`bench/slam/kfslam_comparison.sh` to keep this manifest a few minutes long.", ""]
 
 lines += ["## Skeletons: amr raster GVD (graph) vs OpenCV thinning and scikit-image medial_axis", "",
           "| map | amr GVD ms | skimage medial_axis ms | OpenCV Zhang-Suen ms | OpenCV Guo-Hall ms | faster peer / amr |",

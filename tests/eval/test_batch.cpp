@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "amr/core/csv.hpp"
+#include "amr/core/plot.hpp"
 #include "amr/eval/report.hpp"
 #include "amr_test_util.hpp"
 
@@ -109,6 +110,12 @@ TEST(Batch, BadManifestsExit2BeforeAnyRun) {
       {method("amr-plan", "--map {mapp}"), "unknown placeholder {mapp}"},
       {method("amr-plan", "--map {map} --seed {seed}"), "no seeds"},
       {base + okData + "methods: [\n", "bad.yaml:"},
+      // Values the app itself rejects, found by its --check before any run starts.
+      {method("amr-plan", "--map {map} --start 5.5,5 --goal 10.5,5", "    params: {--robot-radius: [0.2, -1]}\n"),
+       "(run u.m.robot-radius=-1): amr-plan rejects it: --robot-radius must be >= 0"},
+      {method("amr-plan", "--map {map} --start 0.01,0.01 --goal 10.5,5"), "amr-plan rejects it: --start"},
+      {method("amr-simulate", "laser --map {map} --steps 10 --fov-deg 400"),
+       "amr-simulate rejects it: --fov-deg must be in (0, 360]"},
   };
   for (const auto& c : cases) {
     std::ofstream(d / "bad.yaml") << c.yaml;
@@ -117,6 +124,39 @@ TEST(Batch, BadManifestsExit2BeforeAnyRun) {
     EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("bad.yaml"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(d / "out/runs")) << "a run started for\n" << c.yaml;
+  }
+}
+
+// --check: the options and inputs are validated as in a run, nothing is written, exit 0 or 2.
+TEST(Batch, AppsCheckWithoutRunningOrWriting) {
+  const auto d = test::tempDir("eval_check");
+  const std::string S = AMR_SOURCE_DIR;
+  struct Case {
+    std::string app, args;
+    int code;
+    std::string says;
+  } cases[] = {
+      {"amr-plan", "--map " + S + "/maps/u_trap.yaml --start 5.5,5 --goal 10.5,5", 0, "options and inputs are valid"},
+      {"amr-plan", "--map " + S + "/maps/u_trap.yaml --start 5.5,5 --goal 10.5,5 --method nosuch", 2, "nosuch"},
+      {"amr-plan", "--map " + S + "/maps/u_trap.yaml --start 55,5 --goal 10.5,5", 2, "outside the map"},
+      {"amr-plan", "bench --queries " + S + "/bench/manifests/queries/u_trap.csv --map " + S + "/maps/u_trap.yaml", 0,
+       "valid"},
+      {"amr-localize", "--rawlog " + S + "/datasets/office_laser.rawlog --map " + S + "/maps/office.yaml --gt " + S +
+                           "/datasets/office_laser.gt.tum", 0, "valid"},
+      {"amr-localize", "--rawlog " + S + "/datasets/office_laser.rawlog --map " + S + "/maps/office.yaml --gt " + S +
+                           "/datasets/office_laser.gt.tum --init-std 0,1,1", 2, "--init-std"},
+      {"amr-slam", "--rawlog " + S + "/datasets/landmarks_unknown_ids.rawlog --association jcbb", 0, "valid"},
+      {"amr-slam", "--rawlog " + S + "/datasets/landmarks_unknown_ids.rawlog --gate 2", 2, "--gate"},
+      {"amr-simulate", "laser --map " + S + "/maps/u_trap.yaml", 0, "valid"},  // -o: the rawlog (and o.run/)
+      {"amr-gait", "--goal 1,0,0", 0, "valid"},
+      {"amr-gait", "--goal 1,0,0 --com-height -1", 2, "--com-height"},
+      {"amr-import", "mrclam " + (d / "nowhere").string() + " --robot 2", 2, "nowhere"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::runApp(c.app, "--check " + c.args + " -o " + (d / "o").string());
+    EXPECT_EQ(r.code, c.code) << c.app << " " << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d / "o") || fs::exists(d / "o.run")) << c.app << " " << c.args << " wrote its output";
   }
 }
 
@@ -194,4 +234,43 @@ TEST(Report, SummaryStatistics) {
   const auto one = eval::summarize({7});
   EXPECT_EQ(one.median, 7);
   EXPECT_TRUE(std::isnan(one.ciLo));
+}
+
+// The plotting layer: a figure of two panels is one PNG of the asked size, each panel drawn in its colour.
+TEST(PlotLayer, PanelsRenderAtTheirSizeInTheirColours) {
+  const auto d = test::tempDir("plot_layer");
+  Figure f;
+  f.file = "two.png";
+  f.title = "two panels";
+  f.columns = 2;
+  f.width = 8;
+  f.height = 3;
+  for (const char* colour : {"red", "blue"}) {
+    Figure p;
+    p.kind = Figure::Kind::Line;
+    Figure::Series s;
+    s.color = colour;
+    s.width = 4;
+    for (int i = 0; i <= 20; ++i) s.x.push_back(i), s.y.push_back(std::sin(0.3 * i));
+    p.series = {s};
+    f.panels.push_back(p);
+  }
+  const auto files = renderFigures({f}, d);
+  ASSERT_EQ(files.size(), 1u);
+  const cv::Mat img = cv::imread((d / "two.png").string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(img.cols, 800);
+  ASSERT_EQ(img.rows, 300);
+  int red[2] = {0, 0}, blue[2] = {0, 0};  // per half
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const auto p = img.at<cv::Vec3b>(y, x);  // BGR
+      red[x >= 400] += p[2] > 200 && p[1] < 60 && p[0] < 60;
+      blue[x >= 400] += p[0] > 200 && p[1] < 60 && p[2] < 60;
+    }
+  EXPECT_GT(red[0], 200);
+  EXPECT_EQ(red[1], 0);
+  EXPECT_GT(blue[1], 200);
+  EXPECT_EQ(blue[0], 0);
+  EXPECT_FALSE(fs::exists(d / "figures.json"));  // the description is kept only when asked (reports)
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().extension(), ".png") << e.path();
 }

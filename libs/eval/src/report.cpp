@@ -19,7 +19,7 @@
 #include "amr/core/csv.hpp"
 #include "amr/core/error.hpp"
 #include "amr/core/run_log.hpp"
-#include "amr/eval/plot_layer.hpp"
+#include "amr/core/plot.hpp"
 
 namespace amr::eval {
 namespace fs = std::filesystem;
@@ -62,6 +62,8 @@ RunRecord loadRun(const fs::path& dir) {
   r.exitStatus = rj.value("exit_status", r.complete ? 0 : 1);
   r.error = rj.value("error", std::string());
   if (rj.contains("metrics")) flattenJson("", rj["metrics"], r.metrics);
+  // The batch's measure of the command (wall, user and system CPU seconds, peak memory), when it ran it.
+  if (fs::exists(dir / "process.json")) flattenJson("process", readJsonFile(dir / "process.json"), r.metrics);
   if (fs::exists(dir / "job.json")) {
     const auto job = readJsonFile(dir / "job.json");
     r.method = job.value("method", r.app);
@@ -501,7 +503,7 @@ void writeReport(const std::vector<RunRecord>& runs, const fs::path& outDir, con
   std::vector<fs::path> pngs;
   if (opt.plots) {
     figs = figuresFor(runs);
-    pngs = renderFigures(figs, outDir / "plots");
+    pngs = renderFigures(figs, outDir / "plots", {true, true});  // figures.json kept, stale PNGs removed
   }
 
   size_t complete = 0;
