@@ -70,6 +70,7 @@ LoadedMap loadAnyMap(const fs::path& file, const Common& opt) {
   } else {
     m.grid = maps::loadMap(file);
   }
+  if (double(m.grid.size()) <= opt.maxCells) keepFreedMemory(kHeapBytesPerCell * m.grid.size());
   if (m.grid.empty()) throwBadInput(file.string(), "map is empty");
   if (double(m.grid.size()) > opt.maxCells) {
     std::ostringstream ss;

@@ -37,15 +37,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s MAP [MAP...]\n", argv[0]);
     return 2;
   }
-  // --app MAP RADIUS: what amr-plan --method retraction runs (C-space of the robot, then the planner's setup),
-  // cold first run and warm runs, against the exact EDT of the same C-space.
+  // --app MAP RADIUS [MODE]: what amr-plan --method retraction runs (map, C-space of the robot, then the
+  // planner's setup), a first (cold) run and warm runs, against the exact EDT of the same C-space. MODE: `app`
+  // (default, as amr-plan: keepFreedMemory, then the heap reserved on huge pages for the map), `keep-heap`
+  // (keepFreedMemory without the huge-page reserve), `glibc` (malloc defaults).
   if (std::string(argv[1]) == "--app" && argc >= 4) {
+    const std::string mode = argc >= 5 ? argv[4] : "app";
+    if (mode != "glibc") planning::keepFreedMemory();
     const maps::OccupancyGrid grid = maps::loadMap(argv[2]);
+    if (mode == "app") planning::keepFreedMemory(planning::kHeapBytesPerCell * grid.size());
     const double radius = std::atof(argv[3]);
     const planning::CSpace cs = planning::buildCSpace(grid, radius, false);
     std::vector<uint8_t> seed(cs.freeMask.size());
     for (size_t k = 0; k < seed.size(); ++k) seed[k] = !cs.freeMask[k];
-    if (argc >= 5 && std::string(argv[4]) == "keep-heap") planning::keepFreedMemory();
+    std::printf("mode %s\n", mode.c_str());
     auto cpuMs = [] {
       rusage u{};
       getrusage(RUSAGE_SELF, &u);

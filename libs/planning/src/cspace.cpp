@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "amr/core/error.hpp"
+#include "amr/core/huge_pages.hpp"
 #include "amr/maps/distance_transform.hpp"
 #include "amr/planning/planner.hpp"
 
@@ -179,12 +181,22 @@ double minClearance(const CSpace& cs, const Polyline& p) {
   return m;
 }
 
-void keepFreedMemory() {
+void keepFreedMemory(size_t hugeReserveBytes) {
   // glibc serves blocks >= M_MMAP_THRESHOLD by mmap and unmaps them on free, so every full-grid buffer of a
   // build starts on fresh pages and pays one page fault per 4 kB touched; from the heap, freed buffers are
   // reused by the next ones and the pages stay mapped.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // The heap grown once by hugeReserveBytes, advised for transparent huge pages and given back to malloc
+  // untouched: the buffers carved from it later fault one 2 MB page instead of 512 small ones.
+  static size_t reserved = 0;
+  if (hugeReserveBytes <= reserved) return;
+  const size_t bytes = std::min<size_t>(hugeReserveBytes, (size_t(1) << 30) - (size_t(8) << 20));  // below the threshold
+  if (void* p = std::malloc(bytes)) {
+    adviseHugePages(p, bytes);
+    std::free(p);
+    reserved = bytes;
+  }
 }
 
 double msSince(const std::chrono::steady_clock::time_point& t0) {

@@ -71,24 +71,34 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) seed[size_t(r + 1) * PW + c + 1] = cs.freeMask[cs.idx(c, r)] ? 0 : 1;
   maps::DistanceField df = maps::euclideanDistanceTransform(seed, PW, PH, true);
+  seed = {};
+  const std::vector<int32_t>& feat = df.nearest;  // padded layout
+  const std::vector<uint8_t>& fr = cs.freeMask;
+  // Thinning state in the padded layout (no bounds checks), one byte per cell: bit 0 foreground, bit 1 anchor
+  // (medial), bit 2 visited — one cache line holds all three for a neighbourhood.
+  constexpr uint8_t kFg = 1, kAnchor = 2, kVisited = 4;
+  std::vector<uint8_t> fp(size_t(PW) * PH, 0);
   g.dist.resize(n);
-  std::vector<int32_t> feat(n);
+  int maxKey = 0;
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
-      const size_t pi = size_t(r + 1) * PW + c + 1;
-      g.dist[cs.idx(c, r)] = df.dist[pi];
-      feat[cs.idx(c, r)] = df.nearest[pi];
+      const size_t p = cs.idx(c, r), q = size_t(r + 1) * PW + c + 1;
+      const float d = df.dist[q];
+      g.dist[p] = d;
+      if (fr[p]) {
+        fp[q] = kFg;
+        maxKey = std::max(maxKey, int(double(d) * d + 0.5));
+      }
     }
-  const std::vector<uint8_t>& fr = cs.freeMask;
   // Medial cells: feature-transform discontinuities between 4-neighbours p, q with nearest obstacle cells
   // A, B more than 2 cells apart whose midpoint M is itself clear (d(M) >= max(1.5, |AB|/4)). The midpoint
   // test keeps corridors (M on the axis) and concave corners (d(M) = |AB| / 2 sqrt 2) and rejects the
   // bisectors between bumps of one wall (M on the wall).
   g.medial.assign(n, 0);
-  auto farApart = [&](size_t p, size_t q) {
-    const int fp = feat[p], fq = feat[q];
-    if (fp == fq) return false;
-    const int ax = fp % PW, ay = fp / PW, bx = fq % PW, by = fq / PW;
+  auto farApart = [&](size_t p, size_t q) {  // padded indices
+    const int fp0 = feat[p], fq = feat[q];
+    if (fp0 == fq) return false;
+    const int ax = fp0 % PW, ay = fp0 / PW, bx = fq % PW, by = fq / PW;
     const double d2 = double(ax - bx) * (ax - bx) + double(ay - by) * (ay - by);
     if (d2 <= 4.0) return false;
     const int mx = (ax + bx) / 2, my = (ay + by) / 2;
@@ -97,96 +107,78 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   };
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
-      const size_t p = cs.idx(c, r);
-      if (!fr[p]) continue;
-      if (c + 1 < W && fr[p + 1] && farApart(p, p + 1)) g.medial[g.dist[p] >= g.dist[p + 1] ? p : p + 1] = 1;
-      if (r + 1 < H && fr[p + W] && farApart(p, p + W)) g.medial[g.dist[p] >= g.dist[p + W] ? p : p + W] = 1;
-    }
-  df = {};
-  // Distance-ordered homotopic thinning on integer d^2 levels, on a padded copy of the
-  // foreground (no bounds checks).
-  std::vector<uint8_t>& fg = g.skeleton;
-  std::vector<uint8_t> fp(size_t(PW) * PH, 0);
-  for (int r = 0; r < H; ++r) std::copy(fr.begin() + long(cs.idx(0, r)), fr.begin() + long(cs.idx(0, r)) + W, fp.begin() + long(size_t(r + 1) * PW + 1));
-  const long off[8] = {1, PW + 1, PW, PW - 1, -1, -PW - 1, -PW, -PW + 1};
-  // Buckets and medial flags in the padded layout (no index arithmetic in the inner loop).
-  std::vector<int32_t> bucketOf(fp.size(), 0);
-  std::vector<uint8_t> anchor(fp.size(), 0);
-  int maxKey = 0;
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c) {
-      const size_t p = cs.idx(c, r);
-      if (!fr[p]) continue;
       const size_t q = size_t(r + 1) * PW + c + 1;
-      const int k = int(double(g.dist[p]) * g.dist[p] + 0.5);
-      bucketOf[q] = k;
-      anchor[q] = g.medial[p];
-      maxKey = std::max(maxKey, k);
+      if (!fp[q]) continue;
+      const size_t p = cs.idx(c, r);
+      if (fp[q + 1] && farApart(q, q + 1)) g.medial[g.dist[p] >= g.dist[p + 1] ? p : p + 1] = 1;
+      if (fp[q + PW] && farApart(q, q + PW)) g.medial[g.dist[p] >= g.dist[p + W] ? p : p + W] = 1;
     }
-  std::vector<int> keyIndex(size_t(maxKey) + 1, -1);
-  for (size_t q = 0; q < fp.size(); ++q)
-    if (fp[q]) keyIndex[size_t(bucketOf[q])] = 0;
-  int nb = 0;
-  for (auto& k : keyIndex)
-    if (k == 0) k = nb++;
-  for (size_t q = 0; q < fp.size(); ++q)
-    if (fp[q]) bucketOf[q] = keyIndex[size_t(bucketOf[q])];
+  // Distance-ordered homotopic thinning on integer d^2 levels.
+  const long off[8] = {1, PW + 1, PW, PW - 1, -1, -PW - 1, -PW, -PW + 1};
   // Sequential DOHT: visit the free cells once in increasing d (counting sort; raster order within one
   // value, which keeps memory access local), delete a visited cell when simple; a deletion re-examines
   // the already visited, kept neighbours (a local stack) — they may have become simple.
-  std::vector<int32_t> start(size_t(nb) + 1, 0);
-  for (size_t q = 0; q < fp.size(); ++q)
-    if (fp[q]) ++start[size_t(bucketOf[q]) + 1];
-  for (int k = 0; k < nb; ++k) start[size_t(k) + 1] += start[size_t(k)];
-  std::vector<int32_t> order(static_cast<size_t>(start[size_t(nb)]));  // not size_t(...): clang reads a declaration
+  std::vector<int32_t> order;
   {
-    std::vector<int32_t> fill(start.begin(), start.end() - 1);
+    auto key = [&](size_t q) { return int(double(df.dist[q]) * df.dist[q] + 0.5); };
+    std::vector<int32_t> start(size_t(maxKey) + 2, 0);
     for (size_t q = 0; q < fp.size(); ++q)
-      if (fp[q]) order[size_t(fill[size_t(bucketOf[q])]++)] = int32_t(q);
+      if (fp[q]) ++start[size_t(key(q)) + 1];
+    for (int k = 0; k <= maxKey; ++k) start[size_t(k) + 1] += start[size_t(k)];
+    order.resize(size_t(start[size_t(maxKey) + 1]));
+    for (size_t q = 0; q < fp.size(); ++q)
+      if (fp[q]) order[size_t(start[size_t(key(q))]++)] = int32_t(q);
   }
-  std::vector<uint8_t> visited(fp.size(), 0);
+  df = {};
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c)
+      if (g.medial[cs.idx(c, r)]) fp[size_t(r + 1) * PW + c + 1] |= kAnchor;
   auto mask = [&](long q) {
     int m = 0;
-    for (int k = 0; k < 8; ++k) m |= int(fp[size_t(q + off[k])]) << k;
+    for (int k = 0; k < 8; ++k) m |= int(fp[size_t(q + off[k])] & kFg) << k;
     return m;
   };
   const SimpleLut& L = lut();
   std::vector<int32_t> stack;
   for (const int32_t q0 : order) {
-    visited[size_t(q0)] = 1;
-    if (anchor[size_t(q0)]) continue;
+    fp[size_t(q0)] |= kVisited;
+    if (fp[size_t(q0)] & kAnchor) continue;
     stack.push_back(q0);
     while (!stack.empty()) {
       const long q = stack.back();
       stack.pop_back();
-      if (!fp[size_t(q)] || !L.simple[mask(q)]) continue;
-      fp[size_t(q)] = 0;
+      if (!(fp[size_t(q)] & kFg) || !L.simple[mask(q)]) continue;
+      fp[size_t(q)] &= uint8_t(~kFg);
       for (int k = 0; k < 8; ++k) {
         const long r = q + off[k];
-        if (fp[size_t(r)] && visited[size_t(r)] && !anchor[size_t(r)]) stack.push_back(int32_t(r));
+        if ((fp[size_t(r)] & (kFg | kAnchor | kVisited)) == (kFg | kVisited)) stack.push_back(int32_t(r));
       }
     }
   }
+  order = {};
+  std::vector<uint8_t>& fg = g.skeleton;
   std::vector<long> rest;
   for (size_t p = 0; p < n; ++p)
     if (g.medial[p]) {
       const long q = long(p / size_t(W) + 1) * PW + long(p % size_t(W)) + 1;
-      if (fp[size_t(q)]) rest.push_back(q);
+      if (fp[size_t(q)] & kFg) rest.push_back(q);
     }
   for (bool changed = true; changed;) {
     changed = false;
     for (long q : rest) {
-      if (!fp[size_t(q)]) continue;
+      if (!(fp[size_t(q)] & kFg)) continue;
       const int m = mask(q);
       const int n4 = (m & 1) + ((m >> 2) & 1) + ((m >> 4) & 1) + ((m >> 6) & 1);
       if (n4 >= 2 && L.simple[m]) {
-        fp[size_t(q)] = 0;
+        fp[size_t(q)] &= uint8_t(~kFg);
         changed = true;
       }
     }
   }
-  fg.assign(n, 0);
-  for (int r = 0; r < H; ++r) std::copy(fp.begin() + long(size_t(r + 1) * PW + 1), fp.begin() + long(size_t(r + 1) * PW + 1) + W, fg.begin() + long(cs.idx(0, r)));
+  fg.resize(n);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) fg[cs.idx(c, r)] = fp[size_t(r + 1) * PW + c + 1] & kFg;
+  fp = {};
   // Graph: nodes = clusters of GVD cells whose 4-degree != 2; arcs = chains of degree-2 cells.
   auto deg = [&](int c, int r) {
     int d = 0;

@@ -144,8 +144,12 @@ double minClearance(const CSpace& cs, const Polyline& p);
 /// Drops vertices that are collinear with their neighbours (same direction).
 Polyline removeCollinear(const Polyline& p);
 /// Process-wide: keep freed memory mapped (glibc mallopt), so the full-grid buffers of C-space, distance
-/// transforms and GVD reuse pages instead of faulting fresh ones (amr-plan calls it at start).
-void keepFreedMemory();
+/// transforms and GVD reuse pages instead of faulting fresh ones (amr-plan calls it at start). With
+/// hugeReserveBytes > 0 (once the map size is known: kHeapBytesPerCell per cell), the heap is first grown by that much
+/// (at most 1 GB, virtual only) and advised for transparent huge pages (amr::adviseHugePages).
+void keepFreedMemory(size_t hugeReserveBytes = 0);
+/// Heap bytes per map cell that amr-plan reserves (C-space, distance transforms and the raster GVD fit).
+constexpr size_t kHeapBytesPerCell = 80;
 /// Milliseconds since `t0` (steady clock).
 double msSince(const std::chrono::steady_clock::time_point& t0);
 
