@@ -197,4 +197,11 @@ TEST(BundledDatasets, ReadBackAndRegenerate) {
   EXPECT_EQ(slurp(d / "landmarks.rawlog"), slurp(ds / "landmarks.rawlog"));
   EXPECT_EQ(slurp(d / "landmarks.gt.tum"), slurp(ds / "landmarks.gt.tum"));
   EXPECT_EQ(slurp(d / "landmarks.landmarks.csv"), slurp(ds / "landmarks.landmarks.csv"));
+  // The laser dataset drives a tour planned by the project's graph search (amr/core/graph_search.hpp).
+  const std::string cmdLaser = std::string(AMR_BIN_DIR) + "/amr-simulate laser --map " +
+                               (fs::path(AMR_SOURCE_DIR) / "maps" / "office.yaml").string() +
+                               " --steps 600 --seed 1 -o " + (d / "office_laser.rawlog").string() + " > /dev/null";
+  ASSERT_EQ(std::system(cmdLaser.c_str()), 0);
+  EXPECT_EQ(slurp(d / "office_laser.rawlog"), slurp(ds / "office_laser.rawlog"));
+  EXPECT_EQ(slurp(d / "office_laser.gt.tum"), slurp(ds / "office_laser.gt.tum"));
 }

@@ -1,12 +1,13 @@
-// Collision-free tours for simulation: A* (Hart, Nilsson, Raphael 1968) on the 8-connected grid of
+// Collision-free tours for simulation: A* (Hart, Nilsson, Raphael 1968; the project's one graph search,
+// amr/core/graph_search.hpp) on the 8-connected grid of
 // cells whose clearance (exact EDT, Felzenszwalb & Huttenlocher 2012) exceeds the wanted margin,
 // each move costing length * (1 + w / clearance) to keep to the middle of corridors; the path is
 // followed by a pure-pursuit unicycle (Coulter 1992: curvature 2 sin(alpha) / L).
 #include <algorithm>
 #include <cmath>
-#include <queue>
 
 #include "amr/core/error.hpp"
+#include "amr/core/graph_search.hpp"
 #include "amr/core/random.hpp"
 #include "amr/io/simulator.hpp"
 #include "amr/maps/distance_transform.hpp"
@@ -22,23 +23,12 @@ struct Planner {
   int w, h;
 
   std::vector<int> astar(int from, int to) const {
-    const size_t n = size_t(w) * size_t(h);
-    std::vector<double> cost(n, 1e300);
-    std::vector<int> parent(n, -1);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
     const int tc = to % w, tr = to / w;
     auto heur = [&](int i) {
       const double dx = std::abs(i % w - tc), dy = std::abs(i / w - tr);
       return (std::max(dx, dy) + (std::sqrt(2.0) - 1) * std::min(dx, dy)) * g.resolution();
     };
-    cost[size_t(from)] = 0;
-    open.push({heur(from), from});
-    while (!open.empty()) {
-      auto [f, i] = open.top();
-      open.pop();
-      if (i == to) break;
-      if (f - heur(i) > cost[size_t(i)] + 1e-9) continue;
+    auto neighbours = [&](int i, auto&& relax) {
       const int c = i % w, r = i / w;
       for (int dr = -1; dr <= 1; ++dr)
         for (int dc = -1; dc <= 1; ++dc) {
@@ -48,19 +38,12 @@ struct Planner {
           const int j = nr * w + nc;
           if (!ok[size_t(j)]) continue;
           const double len = (dr && dc ? std::sqrt(2.0) : 1.0) * g.resolution();
-          const double nc2 = cost[size_t(i)] + len * (1.0 + 0.5 / std::max(0.05f, clear[size_t(j)]));
-          if (nc2 < cost[size_t(j)]) {
-            cost[size_t(j)] = nc2;
-            parent[size_t(j)] = i;
-            open.push({nc2 + heur(j), j});
-          }
+          relax(j, len * (1.0 + 0.5 / std::max(0.05f, clear[size_t(j)])), j);
         }
-    }
-    std::vector<int> path;
-    if (parent[size_t(to)] < 0 && to != from) return path;
-    for (int i = to; i != -1; i = parent[size_t(i)]) path.push_back(i);
-    std::reverse(path.begin(), path.end());
-    return path;
+    };
+    const SearchResult r = graphSearch(size_t(w) * size_t(h), {{from, 0.0}}, neighbours, heur,
+                                       [to](int v) { return v == to; });
+    return r.found() ? r.pathTo(to) : std::vector<int>{};
   }
 };
 

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "amr/planning/astar.hpp"
-#include "amr/planning/graph_search.hpp"
+#include "amr/core/graph_search.hpp"
 
 namespace amr::planning {
 

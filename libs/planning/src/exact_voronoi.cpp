@@ -18,7 +18,7 @@
 #include <boost/polygon/voronoi.hpp>
 
 #include "amr/maps/distance_transform.hpp"
-#include "amr/planning/graph_search.hpp"
+#include "amr/core/graph_search.hpp"
 #include "amr/planning/retraction.hpp"
 #include "amr/planning/trapezoidal_decomposition.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include "amr/planning/graph_search.hpp"
+#include "amr/core/graph_search.hpp"
 
 namespace amr::planning::detail {
 

@@ -23,7 +23,7 @@
 #include "amr/core/csv.hpp"
 #include "amr/core/error.hpp"
 #include "amr/planning/astar.hpp"
-#include "amr/planning/graph_search.hpp"
+#include "amr/core/graph_search.hpp"
 
 namespace amr::planning {
 

@@ -13,7 +13,7 @@
 
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/error.hpp"
-#include "amr/planning/graph_search.hpp"
+#include "amr/core/graph_search.hpp"
 #include "sampling.hpp"
 
 namespace amr::planning {

@@ -19,7 +19,7 @@
 #include <queue>
 
 #include "amr/maps/distance_transform.hpp"
-#include "amr/planning/graph_search.hpp"
+#include "amr/core/graph_search.hpp"
 #include "amr/planning/retraction.hpp"
 
 namespace amr::planning {

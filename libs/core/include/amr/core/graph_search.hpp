@@ -5,7 +5,8 @@
 // (E. Dijkstra, "A note on two problems in connexion with graphs", Numer. Math. 1, 1959). With a
 // consistent heuristic the first expansion of a goal is optimal. Nodes are 0..n-1; the graph is
 // implicit: `neighbours(u, relax)` calls `relax(v, w, edge)` for each edge u -> v of weight w >= 0
-// (`edge` is any id the caller wants back, e.g. the arc or the cell it went through).
+// (`edge` is any id the caller wants back, e.g. the arc or the cell it went through). Ties in f are broken
+// by the smaller node id. In core so that every layer (io tours, planning) uses this one search.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -13,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-namespace amr::planning {
+namespace amr {
 
 struct SearchResult {
   int goal = -1;                 ///< the goal node expanded first (-1: none reached)
@@ -87,4 +88,4 @@ SearchResult graphSearch(size_t n, const std::vector<std::pair<int, double>>& so
   return r;
 }
 
-}  // namespace amr::planning
+}  // namespace amr
