@@ -7,6 +7,7 @@
 #include "amr/maps/map_io.hpp"
 #include "amr/planning/astar.hpp"
 #include "amr/planning/potential_field.hpp"
+#include "test_util.hpp"
 
 using namespace amr;
 using namespace amr::planning;
@@ -21,6 +22,7 @@ CSpace mapCs(const char* name, double radius = 0) {
 TEST(PotentialField, ForceIsMinusTheGradientOfThePotential) {
   const CSpace cs = mapCs("u_trap.yaml");
   const Point goal = cs.toGrid({10.5, 5.0});
+  const ObstacleComponents obs(cs, PotentialOptions{}.eta0);
   Random rng(3);
   for (int a = 0; a < 3; ++a) {
     PotentialOptions o;
@@ -32,11 +34,11 @@ TEST(PotentialField, ForceIsMinusTheGradientOfThePotential) {
       if (!cs.pointFree(p) || e < 0.2) continue;
       // Central differences of the potential (per metre); skip points near the EDT's ridges (gradient kinks).
       const double h = 0.05;  // cells
-      const double ux = (potentialValue(cs, o, {p.x + h, p.y}, goal) - potentialValue(cs, o, {p.x - h, p.y}, goal)) /
+      const double ux = (potentialValue(cs, obs, o, {p.x + h, p.y}, goal) - potentialValue(cs, obs, o, {p.x - h, p.y}, goal)) /
                         (2 * h * cs.resolution);
-      const double uy = (potentialValue(cs, o, {p.x, p.y + h}, goal) - potentialValue(cs, o, {p.x, p.y - h}, goal)) /
+      const double uy = (potentialValue(cs, obs, o, {p.x, p.y + h}, goal) - potentialValue(cs, obs, o, {p.x, p.y - h}, goal)) /
                         (2 * h * cs.resolution);
-      const Point f = potentialForce(cs, o, p, goal);
+      const Point f = potentialForce(cs, obs, o, p, goal);
       const double scale = std::max(1.0, std::hypot(f.x, f.y));
       const Point gr = cs.clearanceGradient(p);
       if (std::abs(std::hypot(gr.x, gr.y) - 1) > 0.05) continue;  // near a ridge of the distance transform
@@ -50,11 +52,47 @@ TEST(PotentialField, ForceIsMinusTheGradientOfThePotential) {
   PotentialOptions o;
   o.kRep = 0;
   const double r = o.rho / cs.resolution;
-  const Point in = potentialForce(cs, o, {goal.x - r + 1e-6, goal.y}, goal);
-  const Point out = potentialForce(cs, o, {goal.x - r - 1e-6, goal.y}, goal);
+  const Point in = potentialForce(cs, obs, o, {goal.x - r + 1e-6, goal.y}, goal);
+  const Point out = potentialForce(cs, obs, o, {goal.x - r - 1e-6, goal.y}, goal);
   EXPECT_NEAR(in.x, out.x, 1e-6);
-  EXPECT_NEAR(potentialForce(cs, o, {goal.x - 3 * r, goal.y}, goal).x, o.rho * o.kAtt, 1e-9);      // cone: |F| = k_b
-  EXPECT_NEAR(potentialForce(cs, o, {goal.x - 0.5 * r, goal.y}, goal).x, 0.5 * o.rho * o.kAtt, 1e-9);  // k_a rho
+  EXPECT_NEAR(potentialForce(cs, obs, o, {goal.x - 3 * r, goal.y}, goal).x, o.rho * o.kAtt, 1e-9);      // cone: |F| = k_b
+  EXPECT_NEAR(potentialForce(cs, obs, o, {goal.x - 0.5 * r, goal.y}, goal).x, 0.5 * o.rho * o.kAtt, 1e-9);  // k_a rho
+}
+
+// Two square obstacles with a 0.6 m gap: both repel a point in the gap (the sum over obstacle components), with
+// the analytic clearances of the cell centres; with a 0.35 m robot their C-obstacles merge into one component.
+TEST(PotentialField, RepulsionSumsTheObstacleComponentsWithinEta0) {
+  std::vector<std::string> rows(30, std::string(40, '.'));
+  for (int y = 12; y <= 15; ++y)
+    for (int x = 12; x <= 16; ++x) rows[size_t(y)][size_t(x)] = rows[size_t(y)][size_t(x + 11)] = '#';
+  const maps::OccupancyGrid grid = test::gridFromText(rows, 0.1);  // blocks: columns 12-16 and 23-27, rows 14-17
+  const CSpace cs = buildCSpace(grid, 0, false);
+  PotentialOptions o;
+  o.eta0 = 0.8;
+  o.kRep = 0.05;
+  const ObstacleComponents obs(cs, o.eta0);
+  ASSERT_EQ(obs.size(), 2u);
+  EXPECT_EQ(obs.labelAt(12, 14), obs.labelAt(16, 17));
+  EXPECT_NE(obs.labelAt(12, 14), obs.labelAt(23, 14));
+  EXPECT_EQ(obs.labelAt(20, 15), -1);
+  // U_r and F_r of one obstacle at clearance e (m) along +x (force sign s).
+  auto u1 = [&](double e) { return o.kRep / o.gamma * std::pow(1 / e - 1 / o.eta0, o.gamma); };
+  auto f1 = [&](double e) { return o.kRep * std::pow(1 / e - 1 / o.eta0, o.gamma - 1) / (e * e); };
+  o.kAtt = 0;  // repulsion only
+  for (const double x : {20.0, 19.0, 18.3, 21.6}) {
+    const Point p{x, 16.0};
+    const double ea = (x - 16.5) * 0.1, eb = (23.5 - x) * 0.1;  // to the facing cell centres of each block
+    EXPECT_NEAR(potentialValue(cs, obs, o, p, p), u1(ea) + u1(eb), 1e-9) << x;
+    const Point f = potentialForce(cs, obs, o, p, p);
+    EXPECT_NEAR(f.x, f1(ea) - f1(eb), 1e-6) << x;
+    EXPECT_NEAR(f.y, 0, 1e-9) << x;
+    // The nearest obstacle alone would miss the other's share.
+    EXPECT_GT(potentialValue(cs, obs, o, p, p), u1(std::min(ea, eb)) + 1e-6) << x;
+  }
+  EXPECT_NEAR(potentialForce(cs, obs, o, {20, 16}, {20, 16}).x, 0, 1e-9);  // the midpoint: the two cancel
+  // A robot of 0.35 m: the C-obstacles (grown by 3.5 cells) close the 6-cell gap and form one component.
+  const CSpace big = buildCSpace(grid, 0.35, false);
+  EXPECT_EQ(ObstacleComponents(big, o.eta0).size(), 1u);
 }
 
 TEST(PotentialField, PlainApfIsCaughtInTheUTrapTheOthersReachTheGoal) {

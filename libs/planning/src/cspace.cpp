@@ -67,23 +67,22 @@ double CSpace::clearanceAt(const Point& g) const {
   return clearance[idx(c, r)];
 }
 
-double CSpace::clearanceSmooth(const Point& g) const {
+double bilinear(const std::vector<float>& f, int width, int height, const Point& g) {
   // Cell centres sit at (c + 0.5, r + 0.5); clamp to the outermost centres.
+  const auto at = [&](int c, int r) { return double(f[size_t(r) * size_t(width) + size_t(c)]); };
   const double x = std::clamp(g.x - 0.5, 0.0, double(width - 1)), y = std::clamp(g.y - 0.5, 0.0, double(height - 1));
-  const int c = std::min(int(x), width - 2 < 0 ? 0 : width - 2), r = std::min(int(y), height - 2 < 0 ? 0 : height - 2);
+  const int c = std::min(int(x), std::max(width - 2, 0)), r = std::min(int(y), std::max(height - 2, 0));
   const int c1 = std::min(c + 1, width - 1), r1 = std::min(r + 1, height - 1);
   const double fx = x - c, fy = y - r;
-  const double v00 = clearance[idx(c, r)], v10 = clearance[idx(c1, r)], v01 = clearance[idx(c, r1)],
-               v11 = clearance[idx(c1, r1)];
-  return (1 - fy) * ((1 - fx) * v00 + fx * v10) + fy * ((1 - fx) * v01 + fx * v11);
+  return (1 - fy) * ((1 - fx) * at(c, r) + fx * at(c1, r)) + fy * ((1 - fx) * at(c, r1) + fx * at(c1, r1));
 }
 
-Point CSpace::clearanceGradient(const Point& g) const {
+Point bilinearGradient(const std::vector<float>& f, int width, int height, const Point& g) {
+  const auto at = [&](int c, int r) { return double(f[size_t(r) * size_t(width) + size_t(c)]); };
   auto diff = [&](int c, int r) {
     const int cl = std::max(c - 1, 0), cr = std::min(c + 1, width - 1);
     const int rd = std::max(r - 1, 0), ru = std::min(r + 1, height - 1);
-    return Point{(clearance[idx(cr, r)] - clearance[idx(cl, r)]) / std::max(1, cr - cl),
-                 (clearance[idx(c, ru)] - clearance[idx(c, rd)]) / std::max(1, ru - rd)};
+    return Point{(at(cr, r) - at(cl, r)) / std::max(1, cr - cl), (at(c, ru) - at(c, rd)) / std::max(1, ru - rd)};
   };
   const double x = std::clamp(g.x - 0.5, 0.0, double(width - 1)), y = std::clamp(g.y - 0.5, 0.0, double(height - 1));
   const int c = std::min(int(x), std::max(width - 2, 0)), r = std::min(int(y), std::max(height - 2, 0));
@@ -93,6 +92,10 @@ Point CSpace::clearanceGradient(const Point& g) const {
   return {(1 - fy) * ((1 - fx) * d00.x + fx * d10.x) + fy * ((1 - fx) * d01.x + fx * d11.x),
           (1 - fy) * ((1 - fx) * d00.y + fx * d10.y) + fy * ((1 - fx) * d01.y + fx * d11.y)};
 }
+
+double CSpace::clearanceSmooth(const Point& g) const { return bilinear(clearance, width, height, g); }
+
+Point CSpace::clearanceGradient(const Point& g) const { return bilinearGradient(clearance, width, height, g); }
 
 bool CSpace::segmentFreeFast(const Point& a, const Point& b) const {
   // A point p of a free cell with centre distance d to the nearest non-free cell centre is at least

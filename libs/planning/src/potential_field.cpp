@@ -2,9 +2,10 @@
 // IJRR 5(1), 1986; Latombe 1991 ch. 7; Siegwart, Nourbakhsh, Scaramuzza ch. 6):
 //   attractive  paraboloid U_a = k_a rho^2 / 2, cone U_a = k_a rho, combined: paraboloid for rho <= rho_0, cone
 //               with k_b = rho_0 k_a beyond (continuous force);
-//   repulsive   U_r = k_r / gamma (1/eta - 1/eta_0)^gamma for eta <= eta_0 (eta: clearance of the robot from the
-//               nearest C-obstacle, bilinearly interpolated distance transform), F_r = k_r (1/eta - 1/eta_0)^(gamma-1)
-//               / eta^2 grad(eta);
+//   repulsive   U_r = sum_i k_r / gamma (1/eta_i - 1/eta_0)^gamma over the obstacle components i with eta_i <= eta_0
+//               (eta_i: clearance of the robot from the i-th connected component of the C-obstacles, from that
+//               component's own distance transform, bilinearly interpolated; the map border is one more obstacle),
+//               F_r = sum_i k_r (1/eta_i - 1/eta_0)^(gamma-1) / eta_i^2 grad(eta_i);
 //   motion      q' = F (gradient method), q'' = F - b q' (acceleration), m q'' = F - b q' (force, point mass);
 //               a local minimum is detected when the robot moves less than 2 cells in 2 s of motion.
 // Workarounds: best-first search on the potential grid (J. Barraquand, J.-C. Latombe, "Robot motion planning:
@@ -17,6 +18,7 @@
 #include "amr/planning/potential_field.hpp"
 
 #include <algorithm>
+#include <array>
 #include <iomanip>
 #include <sstream>
 
@@ -24,6 +26,7 @@
 #include "amr/core/error.hpp"
 #include "amr/planning/astar.hpp"
 #include "amr/core/graph_search.hpp"
+#include "amr/maps/distance_transform.hpp"
 
 namespace amr::planning {
 
@@ -44,7 +47,103 @@ double eta(const CSpace& cs, const Point& g, Point* grad) {
 }
 }  // namespace
 
-Point potentialForce(const CSpace& cs, const PotentialOptions& o, const Point& g, const Point& goal) {
+ObstacleComponents::ObstacleComponents(const CSpace& cs, double eta0) {
+  const int W = cs.width, H = cs.height;
+  w_ = W;
+  // 8-connected components of the non-free cells (flood fill with a stack).
+  label_.assign(cs.freeMask.size(), -1);
+  std::vector<int32_t> stack;
+  std::vector<std::array<int, 4>> box;  // bounding box of the component's workspace obstacle cells
+  for (int r0 = 0; r0 < H; ++r0)
+    for (int c0 = 0; c0 < W; ++c0) {
+      if (cs.freeMask[cs.idx(c0, r0)] || label_[cs.idx(c0, r0)] >= 0) continue;
+      const int id = int(box.size());
+      box.push_back({W, H, -1, -1});
+      label_[cs.idx(c0, r0)] = id;
+      stack.push_back(int32_t(cs.idx(c0, r0)));
+      while (!stack.empty()) {
+        const int32_t u = stack.back();
+        stack.pop_back();
+        const int c = u % W, r = u / W;
+        if (cs.clearance[size_t(u)] == 0) {  // a workspace obstacle cell (EDT seed)
+          auto& b = box.back();
+          b = {std::min(b[0], c), std::min(b[1], r), std::max(b[2], c), std::max(b[3], r)};
+        }
+        for (int dr = -1; dr <= 1; ++dr)
+          for (int dc = -1; dc <= 1; ++dc) {
+            const int cc = c + dc, rr = r + dr;
+            if (!cs.inside(cc, rr) || cs.freeMask[cs.idx(cc, rr)] || label_[cs.idx(cc, rr)] >= 0) continue;
+            label_[cs.idx(cc, rr)] = id;
+            stack.push_back(int32_t(cs.idx(cc, rr)));
+          }
+      }
+    }
+  // Each component's EDT on its box grown by the influence distance (+ 2 cells for the interpolation).
+  const int margin = int(std::ceil((eta0 + cs.robotRadius) / cs.resolution)) + 2;
+  bw_ = (W + kBlock - 1) / kBlock;
+  blocks_.assign(size_t(bw_) * size_t((H + kBlock - 1) / kBlock), {});
+  for (size_t i = 0; i < box.size(); ++i) {
+    Component k;
+    if (box[i][2] < 0) {  // no workspace obstacle cell (cannot happen: C-obstacles grow from them)
+      comps_.push_back({0, 0, 0, 0, {}});
+      continue;
+    }
+    k.x0 = std::max(box[i][0] - margin, 0);
+    k.y0 = std::max(box[i][1] - margin, 0);
+    k.w = std::min(box[i][2] + margin, W - 1) - k.x0 + 1;
+    k.h = std::min(box[i][3] + margin, H - 1) - k.y0 + 1;
+    std::vector<uint8_t> seed(size_t(k.w) * size_t(k.h), 0);
+    for (int r = 0; r < k.h; ++r)
+      for (int c = 0; c < k.w; ++c) {
+        const size_t p = cs.idx(k.x0 + c, k.y0 + r);
+        seed[size_t(r) * size_t(k.w) + size_t(c)] = label_[p] == int(i) && cs.clearance[p] == 0;
+      }
+    k.dist = maps::euclideanDistanceTransform(seed, k.w, k.h, false).dist;
+    for (int by = k.y0 / kBlock; by <= (k.y0 + k.h - 1) / kBlock; ++by)
+      for (int bx = k.x0 / kBlock; bx <= (k.x0 + k.w - 1) / kBlock; ++bx)
+        blocks_[size_t(by) * size_t(bw_) + size_t(bx)].push_back(int32_t(i));
+    comps_.push_back(std::move(k));
+  }
+}
+
+double ObstacleComponents::clearanceFrom(const CSpace& cs, size_t i, const Point& g, Point* grad) const {
+  const Component& k = comps_[i];
+  const Point l{g.x - k.x0, g.y - k.y0};
+  if (k.dist.empty() || l.x < 0 || l.y < 0 || l.x > k.w || l.y > k.h) return INFINITY;
+  if (grad) *grad = bilinearGradient(k.dist, k.w, k.h, l);
+  return bilinear(k.dist, k.w, k.h, l) * cs.resolution - cs.robotRadius;
+}
+
+double ObstacleComponents::repulsion(const CSpace& cs, const PotentialOptions& o, const Point& g, Point* force) const {
+  double u = 0;
+  auto add = [&](double e, const Point& grad) {
+    e = std::max(e, 1e-3);
+    if (!(e < o.eta0)) return;
+    const double a = 1.0 / e - 1.0 / o.eta0;
+    u += o.kRep / o.gamma * std::pow(a, o.gamma);
+    if (force) {
+      const double m = o.kRep * std::pow(a, o.gamma - 1) / (e * e);  // grad is in cells per cell = m per m
+      force->x += m * grad.x;
+      force->y += m * grad.y;
+    }
+  };
+  const int bx = std::clamp(int(std::floor(g.x)), 0, w_ - 1) / kBlock;
+  const int by = std::clamp(int(std::floor(g.y)), 0, cs.height - 1) / kBlock;
+  for (const int32_t i : blocks_[size_t(by) * size_t(bw_) + size_t(bx)]) {
+    Point grad{0, 0};
+    const double e = clearanceFrom(cs, size_t(i), g, force ? &grad : nullptr);
+    if (e < o.eta0) add(e, grad);
+  }
+  // The map border (outside the map is not free either).
+  const double b[4] = {g.x, cs.width - g.x, g.y, cs.height - g.y};
+  const Point inward[4] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  const int k = int(std::min_element(b, b + 4) - b);
+  add(b[k] * cs.resolution, inward[k]);
+  return u;
+}
+
+Point potentialForce(const CSpace& cs, const ObstacleComponents& obs, const PotentialOptions& o, const Point& g,
+                     const Point& goal) {
   const double res = cs.resolution;
   const double dx = (g.x - goal.x) * res, dy = (g.y - goal.y) * res, rho = std::hypot(dx, dy);
   Point f{0, 0};
@@ -57,18 +156,12 @@ Point potentialForce(const CSpace& cs, const PotentialOptions& o, const Point& g
     }
     f = {-s * dx, -s * dy};
   }
-  Point grad;
-  const double e = std::max(eta(cs, g, &grad), 1e-3);
-  if (e < o.eta0) {
-    const double m = o.kRep * std::pow(1.0 / e - 1.0 / o.eta0, o.gamma - 1) / (e * e);
-    // grad is in cells per cell = metres per metre.
-    f.x += m * grad.x;
-    f.y += m * grad.y;
-  }
+  if (o.kRep != 0) obs.repulsion(cs, o, g, &f);
   return f;
 }
 
-double potentialValue(const CSpace& cs, const PotentialOptions& o, const Point& g, const Point& goal) {
+double potentialValue(const CSpace& cs, const ObstacleComponents& obs, const PotentialOptions& o, const Point& g,
+                      const Point& goal) {
   if (!cs.pointFree(g)) return INFINITY;
   const double rho = dist(g, goal) * cs.resolution;
   double u;
@@ -77,8 +170,7 @@ double potentialValue(const CSpace& cs, const PotentialOptions& o, const Point& 
     case Attractive::Conical: u = o.kAtt * rho; break;
     default: u = rho <= o.rho ? 0.5 * o.kAtt * rho * rho : o.rho * o.kAtt * rho - 0.5 * o.kAtt * o.rho * o.rho; break;
   }
-  const double e = std::max(eta(cs, g, nullptr), 1e-3);
-  if (e < o.eta0) u += o.kRep / o.gamma * std::pow(1.0 / e - 1.0 / o.eta0, o.gamma);
+  if (o.kRep != 0) u += obs.repulsion(cs, o, g, nullptr);
   return u;
 }
 
@@ -101,7 +193,16 @@ class PotentialFieldPlanner : public Planner {
       default: return "apf";
     }
   }
-  void setup(const CSpace& cs) override { cs_ = &cs; }
+  void setup(const CSpace& cs) override {
+    cs_ = &cs;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (m_ != FieldMethod::NavigationFunction) obs_ = ObstacleComponents(cs, o_.eta0);
+    componentsMs_ = msSince(t0);
+  }
+  nlohmann::json setupStats() const override {
+    if (m_ == FieldMethod::NavigationFunction) return nlohmann::json::object();
+    return {{"obstacle_components", obs_.size()}, {"components_ms", componentsMs_}};
+  }
   using Planner::solve;
   Plan solve(const Query& q, const SolveOptions& opt) override {
     const auto t0 = std::chrono::steady_clock::now();
@@ -125,7 +226,7 @@ class PotentialFieldPlanner : public Planner {
     plan.heat.assign(cs.freeMask.size(), NAN);
     for (int r = 0; r < cs.height; ++r)
       for (int c = 0; c < cs.width; ++c)
-        if (cs.isFree(c, r)) plan.heat[cs.idx(c, r)] = float(potentialValue(cs, o_, {c + 0.5, r + 0.5}, q.goal));
+        if (cs.isFree(c, r)) plan.heat[cs.idx(c, r)] = float(potentialValue(cs, obs_, o_, {c + 0.5, r + 0.5}, q.goal));
   }
 
   /// Motion in the force field until the goal tolerance, a local minimum, or the step budget.
@@ -164,10 +265,10 @@ class PotentialFieldPlanner : public Planner {
         const double keep = 4.0 * (followEta - e);
         f = {o_.maxSpeed * -o_.vortexDirection * g.y + keep * g.x, o_.maxSpeed * o_.vortexDirection * g.x + keep * g.y};
         // Leave when closer to the goal than at the minimum and the attraction points away from the obstacle.
-        const Point fa = potentialForce(cs, attractOnly, p, q.goal);
+        const Point fa = potentialForce(cs, obs_, attractOnly, p, q.goal);
         if (dist(p, q.goal) < leaveDist && fa.x * g.x + fa.y * g.y > 0) following = false, lastSwitch = plan.waypoints.size();
       } else {
-        f = potentialForce(cs, o_, p, q.goal);
+        f = potentialForce(cs, obs_, o_, p, q.goal);
       }
       if (o_.motion == Motion::Velocity || following) {
         v = f;
@@ -223,7 +324,7 @@ class PotentialFieldPlanner : public Planner {
     const int s = int(cs.idx(int(q.start.x), int(q.start.y))), t = int(cs.idx(int(q.goal.x), int(q.goal.y)));
     std::vector<double> u(cs.freeMask.size(), INFINITY);
     auto U = [&](int v) {
-      if (std::isinf(u[size_t(v)])) u[size_t(v)] = potentialValue(cs, o_, {v % cs.width + 0.5, v / cs.width + 0.5}, q.goal);
+      if (std::isinf(u[size_t(v)])) u[size_t(v)] = potentialValue(cs, obs_, o_, {v % cs.width + 0.5, v / cs.width + 0.5}, q.goal);
       return u[size_t(v)];
     };
     // Zero edge costs and the potential as the priority: expands the open cell of lowest potential.
@@ -276,6 +377,8 @@ class PotentialFieldPlanner : public Planner {
   FieldMethod m_;
   PotentialOptions o_;
   const CSpace* cs_ = nullptr;
+  ObstacleComponents obs_;
+  double componentsMs_ = 0;
 };
 
 }  // namespace

@@ -57,6 +57,12 @@ struct CSpace {
   Point clearanceGradient(const Point& g) const;
 };
 
+/// A field of cell values (row-major, width x height) bilinearly interpolated between cell centres at grid
+/// point g (clamped to the outermost centres), and its gradient (central differences, interpolated the same
+/// way, so it is continuous).
+double bilinear(const std::vector<float>& f, int width, int height, const Point& g);
+Point bilinearGradient(const std::vector<float>& f, int width, int height, const Point& g);
+
 /// Builds the C-space; `robotRadius` in metres.
 CSpace buildCSpace(const maps::OccupancyGrid& map, double robotRadius, bool unknownFree);
 

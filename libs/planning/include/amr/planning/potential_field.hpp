@@ -26,13 +26,41 @@ struct PotentialOptions {
   double vortexDirection = 1;  ///< vortex: the gradient rotated +90 degrees (+1) or -90 degrees (-1)
 };
 
-/// Total force (m/s in velocity motion) at grid point g: attractive to `goal` plus repulsive from the nearest
-/// C-obstacle through the distance transform; `vortex` adds the repulsive force rotated by 90 degrees.
-/// Total force (m/s in velocity motion) at grid point g: attractive to `goal` plus repulsive from the nearest
-/// C-obstacle through the distance transform.
-Point potentialForce(const CSpace& cs, const PotentialOptions& o, const Point& g, const Point& goal);
+/// The obstacles of the repulsive potential: the 8-connected components of the C-obstacles (non-free cells),
+/// each with the exact EDT of its workspace obstacle cells on its bounding box grown by eta_0 + the robot radius
+/// (so the field is exact wherever that component is within eta_0), plus the map border as one more obstacle.
+class ObstacleComponents {
+ public:
+  ObstacleComponents() = default;
+  ObstacleComponents(const CSpace& cs, double eta0);
+  size_t size() const { return comps_.size(); }  ///< number of C-obstacle components (the border not counted)
+  int labelAt(int c, int r) const { return label_[size_t(r) * size_t(w_) + size_t(c)]; }  ///< -1 on free cells
+  /// Sum over the components (and the border) within eta_0 of g of the repulsive potential
+  /// k_r / gamma (1/eta_i - 1/eta_0)^gamma, eta_i the clearance (m) of the robot centre from component i; adds the
+  /// repulsive force (minus the gradient) to *force when given.
+  double repulsion(const CSpace& cs, const PotentialOptions& o, const Point& g, Point* force) const;
+  /// Clearance (m) of grid point g from component i (bilinear in its distance field; large outside its box).
+  double clearanceFrom(const CSpace& cs, size_t i, const Point& g, Point* grad = nullptr) const;
+
+ private:
+  struct Component {
+    int x0, y0, w, h;         ///< box in cells
+    std::vector<float> dist;  ///< EDT (cells) of the component's workspace obstacle cells on the box
+  };
+  static constexpr int kBlock = 16;
+  int w_ = 0, bw_ = 0;
+  std::vector<int32_t> label_;
+  std::vector<Component> comps_;
+  std::vector<std::vector<int32_t>> blocks_;  ///< components whose box meets each kBlock x kBlock block
+};
+
+/// Total force (m/s in velocity motion) at grid point g: attractive to `goal` plus the repulsion of every
+/// obstacle component within eta_0 (gradients of the interpolated per-component distance transforms).
+Point potentialForce(const CSpace& cs, const ObstacleComponents& obs, const PotentialOptions& o, const Point& g,
+                     const Point& goal);
 /// Total potential at grid point g (infinite in C-obstacles).
-double potentialValue(const CSpace& cs, const PotentialOptions& o, const Point& g, const Point& goal);
+double potentialValue(const CSpace& cs, const ObstacleComponents& obs, const PotentialOptions& o, const Point& g,
+                      const Point& goal);
 /// Numerical navigation function: the 8-connected path cost (cells) to `goalCell` of every cell (INFINITY when
 /// unreachable).
 std::vector<double> navigationFunction(const CSpace& cs, int goalCell);
