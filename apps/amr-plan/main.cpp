@@ -19,6 +19,7 @@
 #include "amr/core/version.hpp"
 #include "amr/maps/map_io.hpp"
 #include "amr/planning/benchmark.hpp"
+#include "amr/planning/bspline.hpp"
 #include "amr/planning/movingai.hpp"
 #include "amr/planning/plan_output.hpp"
 #include "amr/planning/planner.hpp"
@@ -45,6 +46,7 @@ struct Common {
   double maxTimeMs = 0;
   double maxIterations = 0;
   bool smooth = false;
+  bool spline = false;
   std::string roadmap;
   double polyResolution = 0.05;
   double maxCells = kDefaultMaxCells;
@@ -168,7 +170,7 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
                     {"goal", g},               {"robot_radius", opt.robotRadius}, {"unknown", opt.unknown},
                     {"params", opt.params},    {"max_cells", opt.maxCells},  {"seed", opt.seed},
                     {"max_time_ms", opt.maxTimeMs}, {"max_iterations", opt.maxIterations}, {"smooth", opt.smooth},
-                    {"roadmap", opt.roadmap}};
+                    {"spline", opt.spline}, {"roadmap", opt.roadmap}};
     log.addInput(mapFile);
     if (s[0] == g[0] && s[1] == g[1]) throw BadInput("--start and --goal are the same point (" + startText + ")");
     LoadedMap m = loadAnyMap(mapFile, opt);
@@ -198,10 +200,18 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
       prm->saveRoadmap(opt.roadmap);
     }
     nlohmann::json j = planToJson(cs, plan, opt.method);
-    if (plan.found && opt.smooth && plan.controls.empty()) {
+    if (plan.found && (opt.smooth || opt.spline) && plan.controls.empty()) {
       // The raw path stays in the statistics; plan.json/csv/png carry the smoothed one.
       const auto t1 = std::chrono::steady_clock::now();
-      const Polyline sm = shortcutPath(cs, plan.waypoints, opt.seed);
+      Polyline sm = shortcutPath(cs, plan.waypoints, opt.seed);
+      if (opt.spline) {
+        j["shortcut_length"] = pathLength(sm) * cs.resolution;
+        const SplineFit fit = fitBSpline(cs, sm);
+        sm = fit.path;
+        plan.stats["spline_fitted"] = fit.fitted;
+        plan.stats["spline_refinements"] = fit.refinements;
+        plan.stats["spline_max_curvature"] = fit.maxCurvature / cs.resolution;  // 1/m
+      }
       const double smoothMs = msSince(t1);
       j["raw_length"] = j["length"];
       j["raw_waypoints"] = j["waypoints"];
@@ -229,7 +239,7 @@ int runPlan(int argc, char** argv, Common& opt, const std::string& mapFile, cons
                      {"waypoints", plan.waypoints.size()}, {"stats", plan.stats}};
     if (!plan.found) throw NoSolution("no path: " + plan.reason);
     std::cout << "found path of " << j["length"].get<double>() << " m";
-    if (opt.smooth) std::cout << " (smoothed; raw " << j["raw_length"].get<double>() << " m)";
+    if (j.contains("raw_length")) std::cout << " (smoothed; raw " << j["raw_length"].get<double>() << " m)";
     std::cout << " (" << plan.waypoints.size() << " waypoints) in " << j["time_ms"].get<double>() << " ms -> "
               << opt.outDir << "\n";
     log.finish(kExitOk);
@@ -407,6 +417,9 @@ int main(int argc, char** argv) {
     a.add_option("--max-iterations", opt.maxIterations, "sampling planners: iteration budget per query, 0 = none")
         ->capture_default_str();
     a.add_flag("--smooth", opt.smooth, "shortcut the path (reported separately from the raw path)");
+    if (!bench)
+      a.add_flag("--spline", opt.spline,
+                 "--smooth, then fit a cubic B-spline kept collision-free (curvature in stats.spline_max_curvature)");
     a.add_option("--resolution", opt.polyResolution, "cell size (m) when rasterizing a .poly polygon file")
         ->capture_default_str();
     a.add_option("--max-cells", opt.maxCells, "refuse maps with more cells than this")->capture_default_str();

@@ -81,6 +81,25 @@ TEST_F(AppTest, FindsPathWritesOutputs) {
   }
 }
 
+// --spline (every method): the raw, shortcut and spline lengths reported separately, each not longer than the
+// previous; the app itself refuses to write a colliding path (exit 1), so exit 0 means collision-free.
+TEST_F(AppTest, SplineSmoothingReportedSeparately) {
+  for (const char* m : {"astar", "retraction", "trapezoid", "birrt", "apf-bestfirst"}) {
+    const fs::path out = dir / m;
+    const Result r = run("--map " + map + " --start 0.3,1.8 --goal 2.5,1.8 --method " + m + " --spline -o " +
+                         out.string());  // through the door (y 0.8-1.2 m): it must bend
+    ASSERT_EQ(r.code, 0) << m << ": " << r.out;
+    const auto plan = readJson(out / "plan.json");
+    const double raw = plan["raw_length"], shortcut = plan["shortcut_length"], spline = plan["length"];
+    EXPECT_LE(shortcut, raw + 1e-9) << m;
+    EXPECT_LE(spline, shortcut + 1e-9) << m;
+    EXPECT_GE(spline, std::hypot(1.2, 0.6) + std::hypot(0.9, 0.6) - 1e-9) << m;  // below y 1.2 m in the wall
+    EXPECT_TRUE(plan["stats"]["spline_fitted"].get<bool>()) << m;
+    EXPECT_GT(plan["stats"]["spline_max_curvature"].get<double>(), 0) << m;  // it bends through the door
+    EXPECT_GT(plan["waypoints"].size(), plan["raw_waypoints"].size() / 4) << m;
+  }
+}
+
 TEST_F(AppTest, NoPathExitsThree) {
   // Goal inside the sealed pocket (pixels rows 3..7, cols 31..36 -> x 3.1..3.7, y 1.2..1.7).
   const fs::path out = dir / "nopath";

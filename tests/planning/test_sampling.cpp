@@ -7,6 +7,7 @@
 #include "amr/core/random.hpp"
 #include "amr/maps/map_io.hpp"
 #include "amr/planning/astar.hpp"
+#include "amr/planning/bspline.hpp"
 #include "amr/planning/prm.hpp"
 #include "amr/planning/shortcut.hpp"
 #include "test_util.hpp"
@@ -53,7 +54,8 @@ TEST_P(SamplingOnMaps, EveryPathCollisionFreeAndSmoothingShortens) {
     auto planner = makePlanner(GetParam());
     planner->setup(cs);
     Random rng(7);
-    int solved = 0, solvable = 0;
+    int solved = 0, solvable = 0, fitted = 0;
+    double maxTurn = 0;
     for (int k = 0; k < 12; ++k) {
       const Point s = randomFree(cs, rng), g = randomFree(cs, rng);
       const GridPath opt = astarGrid(cs, int(s.x), int(s.y), int(g.x), int(g.y));
@@ -73,8 +75,26 @@ TEST_P(SamplingOnMaps, EveryPathCollisionFreeAndSmoothingShortens) {
       EXPECT_LE(pathLength(sm), pathLength(plan.waypoints) + 1e-9);
       // Any-angle paths are at least 0.92 x the 8-connected optimum between the end cells.
       EXPECT_GE(pathLength(sm), opt.cost * 0.92 - 2.0);  // points anywhere in the end cells
+      // The B-spline fit: collision-free, not longer, same ends, and its curvature bounded by the reported
+      // maximum (the turning of the sampled curve per length never exceeds it by more than the sampling error).
+      const SplineFit fit = fitBSpline(cs, sm);
+      ASSERT_EQ(firstCollision(cs, fit.path), -1) << "spline on " << mc.file << " query " << k;
+      EXPECT_LE(pathLength(fit.path), pathLength(sm) + 1e-9);
+      EXPECT_EQ(fit.path.front().x, s.x);
+      EXPECT_EQ(fit.path.back().y, g.y);
+      if (!fit.fitted) continue;
+      ++fitted;
+      ASSERT_TRUE(std::isfinite(fit.maxCurvature));
+      for (size_t i = 1; i + 1 < fit.path.size(); ++i) {
+        const Point &a = fit.path[i - 1], &b = fit.path[i], &c = fit.path[i + 1];
+        const double turn = std::abs(std::atan2((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x),
+                                                (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y)));
+        maxTurn = std::max(maxTurn, turn);
+        EXPECT_LE(turn / (0.5 * (dist(a, b) + dist(b, c))), 1.2 * fit.maxCurvature + 0.05) << mc.file << " " << k;
+      }
     }
     EXPECT_EQ(solved, solvable) << GetParam() << " on " << mc.file;
+    EXPECT_GE(fitted, solved * 3 / 4) << GetParam() << " on " << mc.file;
   }
   EXPECT_GE(maps, 5u);
 }
