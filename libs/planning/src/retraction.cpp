@@ -11,6 +11,7 @@
 // Planning: q -> r(q) by steepest ascent of d (8-neighbour moves, no corner cutting) until a GVD cell;
 // Dijkstra over the arcs; the path is q_s -> r(q_s) -> arcs -> r(q_g) -> q_g.
 #include <algorithm>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -43,12 +44,22 @@ const int kDr[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 // Yokoi's 4-connectivity number: N4 = sum_{k in {0,2,4,6}} x_k - x_k x_{k+1} x_{k+2}.
 struct SimpleLut {
   uint8_t simple[256];
+  /// The same by 3x3 window in raster order: bit 3 r + c for row r (0 = below), column c (0 = west).
+  uint8_t simple9[512];
+  /// 8-neighbour mask (order E, NE, N, NW, W, SW, S, SE) of a 3x3 window.
+  uint8_t mask9[512];
   SimpleLut() {
     for (int m = 0; m < 256; ++m) {
       auto x = [&](int k) { return (m >> (k & 7)) & 1; };
       int n4 = 0;
       for (int k = 0; k < 8; k += 2) n4 += x(k) - x(k) * x(k + 1) * x(k + 2);
       simple[m] = n4 == 1;
+    }
+    for (int w = 0; w < 512; ++w) {
+      int m = 0;
+      for (int k = 0; k < 8; ++k) m |= ((w >> (3 * (1 + kDr[k]) + 1 + kDc[k])) & 1) << k;
+      mask9[w] = uint8_t(m);
+      simple9[w] = simple[m];
     }
   }
 };
@@ -77,7 +88,7 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   // Thinning state in the padded layout (no bounds checks), one byte per cell: bit 0 foreground, bit 1 anchor
   // (medial), bit 2 visited — one cache line holds all three for a neighbourhood.
   constexpr uint8_t kFg = 1, kAnchor = 2, kVisited = 4;
-  std::vector<uint8_t> fp(size_t(PW) * PH, 0);
+  std::vector<uint8_t> fp(size_t(PW) * PH + 4, 0);  // + 4: the last window's 4-byte load
   g.dist.resize(n);
   int maxKey = 0;
   for (int r = 0; r < H; ++r)
@@ -133,12 +144,16 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c)
       if (g.medial[cs.idx(c, r)]) fp[size_t(r + 1) * PW + c + 1] |= kAnchor;
-  auto mask = [&](long q) {
-    int m = 0;
-    for (int k = 0; k < 8; ++k) m |= int(fp[size_t(q + off[k])] & kFg) << k;
-    return m;
+  // 3x3 window of foreground bits from three 4-byte loads (bit 0 of bytes 0, 1, 2 -> bits 0, 1, 2).
+  auto row3 = [&](long q) {
+    uint32_t v;
+    std::memcpy(&v, &fp[size_t(q - 1)], 4);
+    v &= 0x010101u;
+    return (v | v >> 7 | v >> 14) & 7u;
   };
+  auto window = [&](long q) { return row3(q - PW) | row3(q) << 3 | row3(q + PW) << 6; };
   const SimpleLut& L = lut();
+  auto mask = [&](long q) { return int(L.mask9[window(q)]); };
   std::vector<int32_t> stack;
   for (const int32_t q0 : order) {
     fp[size_t(q0)] |= kVisited;
@@ -147,7 +162,7 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
     while (!stack.empty()) {
       const long q = stack.back();
       stack.pop_back();
-      if (!(fp[size_t(q)] & kFg) || !L.simple[mask(q)]) continue;
+      if (!(fp[size_t(q)] & kFg) || !L.simple9[window(q)]) continue;
       fp[size_t(q)] &= uint8_t(~kFg);
       for (int k = 0; k < 8; ++k) {
         const long r = q + off[k];
