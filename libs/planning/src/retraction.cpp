@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstring>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -79,8 +80,13 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   // EDT of the padded grid so that the map border is an obstacle too.
   const int PW = W + 2, PH = H + 2;
   std::vector<uint8_t> seed(size_t(PW) * PH, 1);
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c) seed[size_t(r + 1) * PW + c + 1] = cs.freeMask[cs.idx(c, r)] ? 0 : 1;
+  // Row pointers in the per-cell loops: byte stores through vector indexing would alias everything and block
+  // vectorization.
+  for (int r = 0; r < H; ++r) {
+    const uint8_t* f = cs.freeMask.data() + cs.idx(0, r);
+    uint8_t* sd = seed.data() + size_t(r + 1) * PW + 1;
+    for (int c = 0; c < W; ++c) sd[c] = uint8_t(f[c] ^ 1);  // freeMask is 0 / 1
+  }
   maps::DistanceField df = maps::euclideanDistanceTransform(seed, PW, PH, true);
   seed = {};
   const std::vector<int32_t>& feat = df.nearest;  // padded layout
@@ -91,16 +97,19 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   std::vector<uint8_t> fp(size_t(PW) * PH + 4, 0);  // + 4: the last window's 4-byte load
   g.dist.resize(n);
   int maxKey = 0;
-  for (int r = 0; r < H; ++r)
+  for (int r = 0; r < H; ++r) {
+    const float* ds = df.dist.data() + size_t(r + 1) * PW + 1;
+    const uint8_t* f = fr.data() + cs.idx(0, r);
+    float* dd = g.dist.data() + cs.idx(0, r);
+    uint8_t* o = fp.data() + size_t(r + 1) * PW + 1;
+    float dmax = 0;
     for (int c = 0; c < W; ++c) {
-      const size_t p = cs.idx(c, r), q = size_t(r + 1) * PW + c + 1;
-      const float d = df.dist[q];
-      g.dist[p] = d;
-      if (fr[p]) {
-        fp[q] = kFg;
-        maxKey = std::max(maxKey, int(double(d) * d + 0.5));
-      }
+      dd[c] = ds[c];
+      o[c] = f[c];  // kFg
+      dmax = std::max(dmax, f[c] ? ds[c] : 0.0f);
     }
+    maxKey = std::max(maxKey, int(double(dmax) * dmax + 0.5));
+  }
   // Medial cells: feature-transform discontinuities between 4-neighbours p, q with nearest obstacle cells
   // A, B more than 2 cells apart whose midpoint M is itself clear (d(M) >= max(1.5, |AB|/4)). The midpoint
   // test keeps corridors (M on the axis) and concave corners (d(M) = |AB| / 2 sqrt 2) and rejects the
@@ -141,9 +150,11 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
       if (fp[q]) order[size_t(start[size_t(key(q))]++)] = int32_t(q);
   }
   df = {};
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c)
-      if (g.medial[cs.idx(c, r)]) fp[size_t(r + 1) * PW + c + 1] |= kAnchor;
+  for (int r = 0; r < H; ++r) {
+    const uint8_t* m = g.medial.data() + cs.idx(0, r);
+    uint8_t* f = fp.data() + size_t(r + 1) * PW + 1;
+    for (int c = 0; c < W; ++c) f[c] = uint8_t(f[c] | (m[c] << 1));  // kAnchor
+  }
   // 3x3 window of foreground bits from three 4-byte loads (bit 0 of bytes 0, 1, 2 -> bits 0, 1, 2).
   auto row3 = [&](long q) {
     uint32_t v;
@@ -162,11 +173,12 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
     while (!stack.empty()) {
       const long q = stack.back();
       stack.pop_back();
-      if (!(fp[size_t(q)] & kFg) || !L.simple9[window(q)]) continue;
+      const unsigned w9 = window(q);
+      if (!(fp[size_t(q)] & kFg) || !L.simple9[w9]) continue;
       fp[size_t(q)] &= uint8_t(~kFg);
-      for (int k = 0; k < 8; ++k) {
-        const long r = q + off[k];
-        if ((fp[size_t(r)] & (kFg | kAnchor | kVisited)) == (kFg | kVisited)) stack.push_back(int32_t(r));
+      for (unsigned m = L.mask9[w9]; m; m &= m - 1) {  // the foreground neighbours, in the order of off[]
+        const long r = q + off[__builtin_ctz(m)];
+        if ((fp[size_t(r)] & (kAnchor | kVisited)) == kVisited) stack.push_back(int32_t(r));
       }
     }
   }
@@ -191,8 +203,11 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
     }
   }
   fg.resize(n);
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c) fg[cs.idx(c, r)] = fp[size_t(r + 1) * PW + c + 1] & kFg;
+  for (int r = 0; r < H; ++r) {
+    const uint8_t* f = fp.data() + size_t(r + 1) * PW + 1;
+    uint8_t* o = fg.data() + cs.idx(0, r);
+    for (int c = 0; c < W; ++c) o[c] = f[c] & kFg;
+  }
   fp = {};
   // Graph: nodes = clusters of GVD cells whose 4-degree != 2; arcs = chains of degree-2 cells.
   auto deg = [&](int c, int r) {
@@ -326,8 +341,15 @@ class RetractionPlanner : public Planner {
   std::string name() const override { return "retraction"; }
   void setup(const CSpace& cs) override {
     cs_ = &cs;
+    auto cpuMs = [] {
+      timespec t{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+      return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+    };
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuMs();
     gvd_ = buildRasterGvd(cs);
+    buildCpuMs_ = cpuMs() - c0;
     buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     // Arc weights: length of the arc after staircase shortcuts.
     weight_.clear();
@@ -339,7 +361,7 @@ class RetractionPlanner : public Planner {
       cells += gvd_.skeleton[i];
       medial += gvd_.medial[i];
     }
-    return {{"gvd_build_ms", buildMs_}, {"gvd_nodes", gvd_.graph.nodes.size()}, {"gvd_arcs", gvd_.graph.arcs.size()},
+    return {{"gvd_build_ms", buildMs_}, {"gvd_build_cpu_ms", buildCpuMs_}, {"gvd_nodes", gvd_.graph.nodes.size()}, {"gvd_arcs", gvd_.graph.arcs.size()},
             {"gvd_cells", cells}, {"medial_cells", medial}, {"gvd_components", gvd_.graph.components()}};
   }
 
@@ -530,7 +552,7 @@ class RetractionPlanner : public Planner {
   RasterGvd gvd_;
   std::vector<double> weight_;
   std::vector<std::vector<std::pair<int, int>>> adj_;
-  double buildMs_ = 0;
+  double buildMs_ = 0, buildCpuMs_ = 0;  ///< wall and CPU (this thread) time of buildRasterGvd
 
   friend std::unique_ptr<Planner> makeRetractionPlanner();
 };
