@@ -7,7 +7,7 @@
 // goal bias 0.05 for RRT, every planner stops at its first solution (OMPL PRM with an infinite cost
 // threshold), 5 s limit. Runs alternate planner by planner on each query so all see the same load; each
 // PRM starts from an empty roadmap (OMPL's benchmark clears planners between runs too).
-// Usage: bench_planning_sampling [OUT_DIR] [QUERIES_PER_MAP]; writes OUT_DIR/benchmark.log (one OMPL log
+// Usage: bench_planning_sampling [OUT_DIR] [QUERIES_PER_MAP] [MAP_NAME]; writes OUT_DIR/benchmark.log (one OMPL log
 // with all planners and maps) and prints a markdown table.
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -111,6 +111,7 @@ struct OmplRunner {
 int main(int argc, char** argv) {
   const fs::path out = argc > 1 ? argv[1] : "bench_sampling_out";
   const int perMap = argc > 2 ? std::atoi(argv[2]) : 100;
+  const std::string only = argc > 3 ? argv[3] : "";  // optional: run only the map of this name (e.g. maze)
   fs::create_directories(out);
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(1);
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
   std::cout << "| map | radius (m) | planner | success | collision-free (exact rule) | median time (ms) | mean time (ms) | "
                "median length (m) |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [file, radius] : maps) {
+    if (!only.empty() && file.stem().string() != only) continue;
     const CSpace cs = buildCSpace(maps::loadMap(file), radius, false);
     Random rng(2024);
     std::vector<BenchQuery> qs;
