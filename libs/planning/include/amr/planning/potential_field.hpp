@@ -39,7 +39,8 @@ class ObstacleComponents {
   /// k_r / gamma (1/eta_i - 1/eta_0)^gamma, eta_i the clearance (m) of the robot centre from component i; adds the
   /// repulsive force (minus the gradient) to *force when given.
   double repulsion(const CSpace& cs, const PotentialOptions& o, const Point& g, Point* force) const;
-  /// Clearance (m) of grid point g from component i (bilinear in its distance field; large outside its box).
+  /// Clearance (m) of grid point g from component i (bilinear in its distance field; INFINITY outside its box,
+  /// which holds every point within eta_0 of it). Build with the eta_0 of the options passed to repulsion().
   double clearanceFrom(const CSpace& cs, size_t i, const Point& g, Point* grad = nullptr) const;
 
  private:
