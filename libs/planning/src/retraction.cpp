@@ -11,7 +11,9 @@
 // Planning: q -> r(q) by steepest ascent of d (8-neighbour moves, no corner cutting) until a GVD cell;
 // Dijkstra over the arcs; the path is q_s -> r(q_s) -> arcs -> r(q_g) -> q_g.
 #include <algorithm>
+#include <cstring>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -19,7 +21,7 @@
 #include <queue>
 
 #include "amr/maps/distance_transform.hpp"
-#include "amr/planning/graph_search.hpp"
+#include "amr/core/graph_search.hpp"
 #include "amr/planning/retraction.hpp"
 
 namespace amr::planning {
@@ -43,12 +45,22 @@ const int kDr[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 // Yokoi's 4-connectivity number: N4 = sum_{k in {0,2,4,6}} x_k - x_k x_{k+1} x_{k+2}.
 struct SimpleLut {
   uint8_t simple[256];
+  /// The same by 3x3 window in raster order: bit 3 r + c for row r (0 = below), column c (0 = west).
+  uint8_t simple9[512];
+  /// 8-neighbour mask (order E, NE, N, NW, W, SW, S, SE) of a 3x3 window.
+  uint8_t mask9[512];
   SimpleLut() {
     for (int m = 0; m < 256; ++m) {
       auto x = [&](int k) { return (m >> (k & 7)) & 1; };
       int n4 = 0;
       for (int k = 0; k < 8; k += 2) n4 += x(k) - x(k) * x(k + 1) * x(k + 2);
       simple[m] = n4 == 1;
+    }
+    for (int w = 0; w < 512; ++w) {
+      int m = 0;
+      for (int k = 0; k < 8; ++k) m |= ((w >> (3 * (1 + kDr[k]) + 1 + kDc[k])) & 1) << k;
+      mask9[w] = uint8_t(m);
+      simple9[w] = simple[m];
     }
   }
 };
@@ -68,27 +80,45 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   // EDT of the padded grid so that the map border is an obstacle too.
   const int PW = W + 2, PH = H + 2;
   std::vector<uint8_t> seed(size_t(PW) * PH, 1);
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c) seed[size_t(r + 1) * PW + c + 1] = cs.freeMask[cs.idx(c, r)] ? 0 : 1;
+  // Row pointers in the per-cell loops: byte stores through vector indexing would alias everything and block
+  // vectorization.
+  for (int r = 0; r < H; ++r) {
+    const uint8_t* f = cs.freeMask.data() + cs.idx(0, r);
+    uint8_t* sd = seed.data() + size_t(r + 1) * PW + 1;
+    for (int c = 0; c < W; ++c) sd[c] = uint8_t(f[c] ^ 1);  // freeMask is 0 / 1
+  }
   maps::DistanceField df = maps::euclideanDistanceTransform(seed, PW, PH, true);
-  g.dist.resize(n);
-  std::vector<int32_t> feat(n);
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c) {
-      const size_t pi = size_t(r + 1) * PW + c + 1;
-      g.dist[cs.idx(c, r)] = df.dist[pi];
-      feat[cs.idx(c, r)] = df.nearest[pi];
-    }
+  seed = {};
+  const std::vector<int32_t>& feat = df.nearest;  // padded layout
   const std::vector<uint8_t>& fr = cs.freeMask;
+  // Thinning state in the padded layout (no bounds checks), one byte per cell: bit 0 foreground, bit 1 anchor
+  // (medial), bit 2 visited — one cache line holds all three for a neighbourhood.
+  constexpr uint8_t kFg = 1, kAnchor = 2, kVisited = 4;
+  std::vector<uint8_t> fp(size_t(PW) * PH + 4, 0);  // + 4: the last window's 4-byte load
+  g.dist.resize(n);
+  int maxKey = 0;
+  for (int r = 0; r < H; ++r) {
+    const float* ds = df.dist.data() + size_t(r + 1) * PW + 1;
+    const uint8_t* f = fr.data() + cs.idx(0, r);
+    float* dd = g.dist.data() + cs.idx(0, r);
+    uint8_t* o = fp.data() + size_t(r + 1) * PW + 1;
+    float dmax = 0;
+    for (int c = 0; c < W; ++c) {
+      dd[c] = ds[c];
+      o[c] = f[c];  // kFg
+      dmax = std::max(dmax, f[c] ? ds[c] : 0.0f);
+    }
+    maxKey = std::max(maxKey, int(double(dmax) * dmax + 0.5));
+  }
   // Medial cells: feature-transform discontinuities between 4-neighbours p, q with nearest obstacle cells
   // A, B more than 2 cells apart whose midpoint M is itself clear (d(M) >= max(1.5, |AB|/4)). The midpoint
   // test keeps corridors (M on the axis) and concave corners (d(M) = |AB| / 2 sqrt 2) and rejects the
   // bisectors between bumps of one wall (M on the wall).
   g.medial.assign(n, 0);
-  auto farApart = [&](size_t p, size_t q) {
-    const int fp = feat[p], fq = feat[q];
-    if (fp == fq) return false;
-    const int ax = fp % PW, ay = fp / PW, bx = fq % PW, by = fq / PW;
+  auto farApart = [&](size_t p, size_t q) {  // padded indices
+    const int fp0 = feat[p], fq = feat[q];
+    if (fp0 == fq) return false;
+    const int ax = fp0 % PW, ay = fp0 / PW, bx = fq % PW, by = fq / PW;
     const double d2 = double(ax - bx) * (ax - bx) + double(ay - by) * (ay - by);
     if (d2 <= 4.0) return false;
     const int mx = (ax + bx) / 2, my = (ay + by) / 2;
@@ -97,96 +127,88 @@ RasterGvd buildRasterGvd(const CSpace& cs) {
   };
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
-      const size_t p = cs.idx(c, r);
-      if (!fr[p]) continue;
-      if (c + 1 < W && fr[p + 1] && farApart(p, p + 1)) g.medial[g.dist[p] >= g.dist[p + 1] ? p : p + 1] = 1;
-      if (r + 1 < H && fr[p + W] && farApart(p, p + W)) g.medial[g.dist[p] >= g.dist[p + W] ? p : p + W] = 1;
-    }
-  df = {};
-  // Distance-ordered homotopic thinning on integer d^2 levels, on a padded copy of the
-  // foreground (no bounds checks).
-  std::vector<uint8_t>& fg = g.skeleton;
-  std::vector<uint8_t> fp(size_t(PW) * PH, 0);
-  for (int r = 0; r < H; ++r) std::copy(fr.begin() + long(cs.idx(0, r)), fr.begin() + long(cs.idx(0, r)) + W, fp.begin() + long(size_t(r + 1) * PW + 1));
-  const long off[8] = {1, PW + 1, PW, PW - 1, -1, -PW - 1, -PW, -PW + 1};
-  // Buckets and medial flags in the padded layout (no index arithmetic in the inner loop).
-  std::vector<int32_t> bucketOf(fp.size(), 0);
-  std::vector<uint8_t> anchor(fp.size(), 0);
-  int maxKey = 0;
-  for (int r = 0; r < H; ++r)
-    for (int c = 0; c < W; ++c) {
-      const size_t p = cs.idx(c, r);
-      if (!fr[p]) continue;
       const size_t q = size_t(r + 1) * PW + c + 1;
-      const int k = int(double(g.dist[p]) * g.dist[p] + 0.5);
-      bucketOf[q] = k;
-      anchor[q] = g.medial[p];
-      maxKey = std::max(maxKey, k);
+      if (!fp[q]) continue;
+      const size_t p = cs.idx(c, r);
+      if (fp[q + 1] && farApart(q, q + 1)) g.medial[g.dist[p] >= g.dist[p + 1] ? p : p + 1] = 1;
+      if (fp[q + PW] && farApart(q, q + PW)) g.medial[g.dist[p] >= g.dist[p + W] ? p : p + W] = 1;
     }
-  std::vector<int> keyIndex(size_t(maxKey) + 1, -1);
-  for (size_t q = 0; q < fp.size(); ++q)
-    if (fp[q]) keyIndex[size_t(bucketOf[q])] = 0;
-  int nb = 0;
-  for (auto& k : keyIndex)
-    if (k == 0) k = nb++;
-  for (size_t q = 0; q < fp.size(); ++q)
-    if (fp[q]) bucketOf[q] = keyIndex[size_t(bucketOf[q])];
+  // Distance-ordered homotopic thinning on integer d^2 levels.
+  const long off[8] = {1, PW + 1, PW, PW - 1, -1, -PW - 1, -PW, -PW + 1};
   // Sequential DOHT: visit the free cells once in increasing d (counting sort; raster order within one
   // value, which keeps memory access local), delete a visited cell when simple; a deletion re-examines
   // the already visited, kept neighbours (a local stack) — they may have become simple.
-  std::vector<int32_t> start(size_t(nb) + 1, 0);
-  for (size_t q = 0; q < fp.size(); ++q)
-    if (fp[q]) ++start[size_t(bucketOf[q]) + 1];
-  for (int k = 0; k < nb; ++k) start[size_t(k) + 1] += start[size_t(k)];
-  std::vector<int32_t> order(static_cast<size_t>(start[size_t(nb)]));  // not size_t(...): clang reads a declaration
+  std::vector<int32_t> order;
   {
-    std::vector<int32_t> fill(start.begin(), start.end() - 1);
+    auto key = [&](size_t q) { return int(double(df.dist[q]) * df.dist[q] + 0.5); };
+    std::vector<int32_t> start(size_t(maxKey) + 2, 0);
     for (size_t q = 0; q < fp.size(); ++q)
-      if (fp[q]) order[size_t(fill[size_t(bucketOf[q])]++)] = int32_t(q);
+      if (fp[q]) ++start[size_t(key(q)) + 1];
+    for (int k = 0; k <= maxKey; ++k) start[size_t(k) + 1] += start[size_t(k)];
+    order.resize(size_t(start[size_t(maxKey) + 1]));
+    for (size_t q = 0; q < fp.size(); ++q)
+      if (fp[q]) order[size_t(start[size_t(key(q))]++)] = int32_t(q);
   }
-  std::vector<uint8_t> visited(fp.size(), 0);
-  auto mask = [&](long q) {
-    int m = 0;
-    for (int k = 0; k < 8; ++k) m |= int(fp[size_t(q + off[k])]) << k;
-    return m;
+  df = {};
+  for (int r = 0; r < H; ++r) {
+    const uint8_t* m = g.medial.data() + cs.idx(0, r);
+    uint8_t* f = fp.data() + size_t(r + 1) * PW + 1;
+    for (int c = 0; c < W; ++c) f[c] = uint8_t(f[c] | (m[c] << 1));  // kAnchor
+  }
+  // 3x3 window of foreground bits from three 4-byte loads (bit 0 of bytes 0, 1, 2 -> bits 0, 1, 2).
+  auto row3 = [&](long q) {
+    uint32_t v;
+    std::memcpy(&v, &fp[size_t(q - 1)], 4);
+    v &= 0x010101u;
+    return (v | v >> 7 | v >> 14) & 7u;
   };
+  auto window = [&](long q) { return row3(q - PW) | row3(q) << 3 | row3(q + PW) << 6; };
   const SimpleLut& L = lut();
+  auto mask = [&](long q) { return int(L.mask9[window(q)]); };
   std::vector<int32_t> stack;
   for (const int32_t q0 : order) {
-    visited[size_t(q0)] = 1;
-    if (anchor[size_t(q0)]) continue;
+    fp[size_t(q0)] |= kVisited;
+    if (fp[size_t(q0)] & kAnchor) continue;
     stack.push_back(q0);
     while (!stack.empty()) {
       const long q = stack.back();
       stack.pop_back();
-      if (!fp[size_t(q)] || !L.simple[mask(q)]) continue;
-      fp[size_t(q)] = 0;
-      for (int k = 0; k < 8; ++k) {
-        const long r = q + off[k];
-        if (fp[size_t(r)] && visited[size_t(r)] && !anchor[size_t(r)]) stack.push_back(int32_t(r));
+      const unsigned w9 = window(q);
+      if (!(fp[size_t(q)] & kFg) || !L.simple9[w9]) continue;
+      fp[size_t(q)] &= uint8_t(~kFg);
+      for (unsigned m = L.mask9[w9]; m; m &= m - 1) {  // the foreground neighbours, in the order of off[]
+        const long r = q + off[__builtin_ctz(m)];
+        if ((fp[size_t(r)] & (kAnchor | kVisited)) == kVisited) stack.push_back(int32_t(r));
       }
     }
   }
+  order = {};
+  std::vector<uint8_t>& fg = g.skeleton;
   std::vector<long> rest;
   for (size_t p = 0; p < n; ++p)
     if (g.medial[p]) {
       const long q = long(p / size_t(W) + 1) * PW + long(p % size_t(W)) + 1;
-      if (fp[size_t(q)]) rest.push_back(q);
+      if (fp[size_t(q)] & kFg) rest.push_back(q);
     }
   for (bool changed = true; changed;) {
     changed = false;
     for (long q : rest) {
-      if (!fp[size_t(q)]) continue;
+      if (!(fp[size_t(q)] & kFg)) continue;
       const int m = mask(q);
       const int n4 = (m & 1) + ((m >> 2) & 1) + ((m >> 4) & 1) + ((m >> 6) & 1);
       if (n4 >= 2 && L.simple[m]) {
-        fp[size_t(q)] = 0;
+        fp[size_t(q)] &= uint8_t(~kFg);
         changed = true;
       }
     }
   }
-  fg.assign(n, 0);
-  for (int r = 0; r < H; ++r) std::copy(fp.begin() + long(size_t(r + 1) * PW + 1), fp.begin() + long(size_t(r + 1) * PW + 1) + W, fg.begin() + long(cs.idx(0, r)));
+  fg.resize(n);
+  for (int r = 0; r < H; ++r) {
+    const uint8_t* f = fp.data() + size_t(r + 1) * PW + 1;
+    uint8_t* o = fg.data() + cs.idx(0, r);
+    for (int c = 0; c < W; ++c) o[c] = f[c] & kFg;
+  }
+  fp = {};
   // Graph: nodes = clusters of GVD cells whose 4-degree != 2; arcs = chains of degree-2 cells.
   auto deg = [&](int c, int r) {
     int d = 0;
@@ -319,8 +341,15 @@ class RetractionPlanner : public Planner {
   std::string name() const override { return "retraction"; }
   void setup(const CSpace& cs) override {
     cs_ = &cs;
+    auto cpuMs = [] {
+      timespec t{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+      return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+    };
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuMs();
     gvd_ = buildRasterGvd(cs);
+    buildCpuMs_ = cpuMs() - c0;
     buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     // Arc weights: length of the arc after staircase shortcuts.
     weight_.clear();
@@ -332,7 +361,7 @@ class RetractionPlanner : public Planner {
       cells += gvd_.skeleton[i];
       medial += gvd_.medial[i];
     }
-    return {{"gvd_build_ms", buildMs_}, {"gvd_nodes", gvd_.graph.nodes.size()}, {"gvd_arcs", gvd_.graph.arcs.size()},
+    return {{"gvd_build_ms", buildMs_}, {"gvd_build_cpu_ms", buildCpuMs_}, {"gvd_nodes", gvd_.graph.nodes.size()}, {"gvd_arcs", gvd_.graph.arcs.size()},
             {"gvd_cells", cells}, {"medial_cells", medial}, {"gvd_components", gvd_.graph.components()}};
   }
 
@@ -523,7 +552,7 @@ class RetractionPlanner : public Planner {
   RasterGvd gvd_;
   std::vector<double> weight_;
   std::vector<std::vector<std::pair<int, int>>> adj_;
-  double buildMs_ = 0;
+  double buildMs_ = 0, buildCpuMs_ = 0;  ///< wall and CPU (this thread) time of buildRasterGvd
 
   friend std::unique_ptr<Planner> makeRetractionPlanner();
 };
