@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   double unknownGap = 0;
   int minBlob = 0;
   std::string otherFile, otherLabel = "other", modelText = "field";
-  double fieldMax = 1.0;
+  double fieldMax = 1.0, fieldUnknown = 2.0;
   bool noRecovery = false;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
@@ -58,8 +58,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--field-max", fieldMax, "field: distances clamped at this (m); farther endpoints are outliers")
       ->capture_default_str();
-  app.add_flag("--learn-field-bias", cfg.scan.learnFieldBias,
-               "field: learn where endpoints lie relative to the border cells' centres (simulators that hit the cell face)");
+  app.add_option("--field-unknown", fieldUnknown,
+                 "field: unknown regions wider than twice this many cells are surfaces (negative: never)")
+      ->capture_default_str();
+  app.add_flag("--learn-field-bias,!--no-learn-field-bias", cfg.scan.learnFieldBias,
+               "field: learn where endpoints lie relative to the border cells' centres (default on)");
   app.add_flag("--no-recovery", noRecovery,
                "Do not re-localize by a correlative search when the scan track is lost (nor re-gate starved landmarks)");
   app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m); each beam adds the scan's measured roughness unless --no-roughness")->capture_default_str();
@@ -113,6 +116,7 @@ int main(int argc, char** argv) {
     else
       throw BadInput("--model: '" + modelText + "' is not one of field, raycast");
     if (!(cfg.scan.fieldStd > 0) || !(fieldMax > 0)) throw BadInput("--field-std and --field-max must be > 0");
+    if (!std::isfinite(fieldUnknown)) throw BadInput("--field-unknown must be a number");
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
@@ -132,6 +136,7 @@ int main(int argc, char** argv) {
     jc["model"] = modelText;
     jc["field_std"] = cfg.scan.fieldStd;
     jc["field_max"] = fieldMax;
+    jc["field_unknown_cells"] = fieldUnknown;
     jc["recovery"] = !noRecovery;
     jc["learn_field_bias"] = cfg.scan.learnFieldBias;
     jc["association"] = association;
@@ -158,7 +163,7 @@ int main(int argc, char** argv) {
       run.addInput(mapFile);
       map = maps::loadMap(mapFile);
       caster.emplace(*map, unknownGap, minBlob);
-      field.emplace(*map, fieldMax);
+      field.emplace(*map, fieldMax, fieldUnknown);
     }
     std::optional<CorrelativeMatcher> matcher;
     if (field) matcher.emplace(*field, *map);

@@ -27,14 +27,27 @@ inline void cubicWeights(double t, double w[4], double dw[4]) {
 }
 }  // namespace
 
-LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDistance)
+LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDistance, double unknownSurfaceCells)
     : res_(map.resolution()), maxD_(maxDistance), origin_(map.origin()) {
   const int W = map.width(), H = map.height();
-  std::vector<uint8_t> occ(size_t(W) * size_t(H)), non(size_t(W) * size_t(H));
+  const size_t n = size_t(W) * size_t(H);
+  // Surfaces: the occupied cells, and the unknown regions that survive a morphological opening of radius
+  // `unknownSurfaceCells` (erode: unknown cells farther than it from any known cell; dilate back within the unknown).
+  std::vector<uint8_t> surface(n, 0);
+  if (unknownSurfaceCells >= 0) {
+    std::vector<uint8_t> known(n), core(n);
+    for (int r = 0; r < H; ++r)
+      for (int c = 0; c < W; ++c) known[size_t(r) * size_t(W) + size_t(c)] = !map.isUnknown(c, r);
+    const auto dKnown = maps::euclideanDistanceTransform(known, W, H);
+    for (size_t i = 0; i < n; ++i) core[i] = !known[i] && dKnown.dist[i] > unknownSurfaceCells;
+    const auto dCore = maps::euclideanDistanceTransform(core, W, H);
+    for (size_t i = 0; i < n; ++i) surface[i] = !known[i] && dCore.dist[i] <= unknownSurfaceCells + 0.5;
+  }
+  std::vector<uint8_t> occ(n), non(n);
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
       const size_t i = size_t(r) * size_t(W) + size_t(c);
-      occ[i] = map.isOccupied(c, r);
+      occ[i] = map.isOccupied(c, r) || surface[i];
       non[i] = !occ[i];
     }
   const auto dOcc = maps::euclideanDistanceTransform(occ, W, H);
@@ -45,7 +58,7 @@ LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDista
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
       const size_t i = size_t(r) * size_t(W) + size_t(c);
-      // Zero on the occupied cells that touch free/unknown space; one cell per cell away from them.
+      // Zero on the surface cells that touch free (or small unknown) space; one cell per cell away from them.
       const double cells = occ[i] ? 1.0 - double(dNon.dist[i]) : double(dOcc.dist[i]);
       const double m = std::isfinite(cells) ? cells * res_ : maxD_;
       f_[size_t(r + kPad) * size_t(w_) + size_t(c + kPad)] = float(std::clamp(m, -maxD_, maxD_));

@@ -18,6 +18,7 @@ EkfConfig defaultEkfConfig() {
   EkfConfig c;
   c.scan.model = ScanMeasurement::LikelihoodField;
   c.scan.fieldStd = 0.1;
+  c.scan.learnFieldBias = true;
   c.scan.maxBeams = 120;
   c.scan.rangeStd = 0.05;
   c.scan.iterations = 8;
