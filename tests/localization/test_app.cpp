@@ -97,3 +97,19 @@ TEST_F(AppFixture, OdometryCovarianceFromTheRawlog) {
   std::cout << "ATE default model " << m["ate_rmse_m"] << " m (NEES " << m["nees_mean"] << "), --odo-cov "
             << c["ate_rmse_m"] << " m (NEES " << c["nees_mean"] << ")\n";
 }
+
+// Issue 9: the bundled office simulation (datasets/office_laser.rawlog, exact ray-cast hits on the cell face, an
+// unknown strip the simulator's rays stop at) with amr-localize's defaults (likelihood field) tracks to within a
+// centimetre. Before the unknown regions counted as surfaces and the endpoint bias was learnt: 0.18 m.
+TEST_F(AppFixture, BundledOfficeSimulationWithDefaults) {
+  const fs::path src = AMR_SOURCE_DIR;
+  ASSERT_EQ(run(loc() + " --rawlog " + (src / "datasets/office_laser.rawlog").string() + " --map " +
+                (src / "maps/office.yaml").string() + " --gt " + (src / "datasets/office_laser.gt.tum").string() +
+                " -o " + (dir / "office").string()),
+            0);
+  std::ifstream f(dir / "office" / "run.json");
+  const auto m = nlohmann::json::parse(f)["metrics"];
+  std::cout << "office defaults: ATE " << m["ate_rmse_m"] << " m, NEES " << m["nees_mean"] << "\n";
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.01);
+  EXPECT_EQ(m["recoveries_scan"].get<int>(), 0);
+}
