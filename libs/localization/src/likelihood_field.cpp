@@ -28,7 +28,8 @@ inline void cubicWeights(double t, double w[4], double dw[4]) {
 }  // namespace
 
 LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDistance, double unknownSurfaceCells)
-    : res_(map.resolution()), maxD_(maxDistance), origin_(map.origin()) {
+    : res_(map.resolution()), maxD_(maxDistance), origin_(map.origin()), cosYaw_(std::cos(origin_.yaw)),
+      sinYaw_(std::sin(origin_.yaw)) {
   const int W = map.width(), H = map.height();
   const size_t n = size_t(W) * size_t(H);
   // Surfaces: the occupied cells, and the unknown regions that survive a morphological opening of radius
@@ -67,14 +68,14 @@ LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDista
 
 bool LikelihoodField::inside(double x, double y) const {
   const double dx = x - origin_.x, dy = y - origin_.y;
-  const double c = std::cos(origin_.yaw), s = std::sin(origin_.yaw);
+  const double c = cosYaw_, s = sinYaw_;
   const double gx = (c * dx + s * dy) / res_, gy = (-s * dx + c * dy) / res_;
   return gx >= 0 && gy >= 0 && gx < w_ - 2 * kPad && gy < h_ - 2 * kPad;
 }
 
 double LikelihoodField::value(double x, double y, double* gxOut, double* gyOut) const {
   const double dx = x - origin_.x, dy = y - origin_.y;
-  const double cy = std::cos(origin_.yaw), sy = std::sin(origin_.yaw);
+  const double cy = cosYaw_, sy = sinYaw_;
   // Grid coordinates of the sample lattice (cell centres at integer + 0.5 of the unpadded grid).
   const double u = (cy * dx + sy * dy) / res_ - 0.5 + kPad, v = (-sy * dx + cy * dy) / res_ - 0.5 + kPad;
   const double fu = std::floor(u), fv = std::floor(v);

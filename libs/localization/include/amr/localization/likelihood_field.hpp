@@ -33,6 +33,7 @@ class LikelihoodField {
   int w_ = 0, h_ = 0;  // padded size
   double res_ = 0, maxD_ = 0;
   Pose2 origin_;
+  double cosYaw_ = 1, sinYaw_ = 0;  // of origin_.yaw (each lookup rotates into the grid frame)
   std::vector<float> f_;  // padded by kPad cells of maxDistance
 };
 
