@@ -78,13 +78,16 @@ double LikelihoodField::value(double x, double y, double* gxOut, double* gyOut) 
   const double cy = cosYaw_, sy = sinYaw_;
   // Grid coordinates of the sample lattice (cell centres at integer + 0.5 of the unpadded grid).
   const double u = (cy * dx + sy * dy) / res_ - 0.5 + kPad, v = (-sy * dx + cy * dy) / res_ - 0.5 + kPad;
-  const double fu = std::floor(u), fv = std::floor(v);
-  const int i0 = int(fu) - 1, j0 = int(fv) - 1;
-  if (!(u == u) || !(v == v) || i0 < 0 || j0 < 0 || i0 + 3 >= w_ || j0 + 3 >= h_) {
+  // The 4 x 4 samples around (u, v) lie inside the padded grid (false for NaN too); then u, v >= 1 and truncation
+  // is the floor (std::floor is a library call without SSE4.1).
+  if (!(u >= 1 && v >= 1 && u < w_ - 2 && v < h_ - 2)) {
     if (gxOut) *gxOut = 0;
     if (gyOut) *gyOut = 0;
     return maxD_;
   }
+  const int iu = int(u), iv = int(v);
+  const double fu = iu, fv = iv;
+  const int i0 = iu - 1, j0 = iv - 1;
   double wu[4], dwu[4], wv[4], dwv[4];
   cubicWeights(u - fu, wu, dwu);
   cubicWeights(v - fv, wv, dwv);
