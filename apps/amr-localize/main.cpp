@@ -94,6 +94,11 @@ int main(int argc, char** argv) {
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
   app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
   app.add_option("--iterations", cfg.scan.iterations, "IEKF iterations per scan")->capture_default_str();
+  app.add_option("--convergence", cfg.scan.convergence, "IEKF: stop when an iterate moves less than this (m, rad)")
+      ->capture_default_str();
+  app.add_option("--search-stride", cfg.scan.searchBeamStride,
+                 "Multi-start candidates scored on every N-th beam (the chosen start on all)")
+      ->capture_default_str();
   app.add_option("--min-incidence", cfg.scan.minIncidence, "Reject beams with |cos(incidence)| below")->capture_default_str();
   app.add_option("--association", association, "Landmarks: known | nn | jcbb")->capture_default_str();
   app.add_option("--lm-range-std", cfg.landmarks.rangeStd, "Landmark range sigma (m) if the rawlog has none")
@@ -117,6 +122,8 @@ int main(int argc, char** argv) {
       throw BadInput("--model: '" + modelText + "' is not one of field, raycast");
     if (!(cfg.scan.fieldStd > 0) || !(fieldMax > 0)) throw BadInput("--field-std and --field-max must be > 0");
     if (!std::isfinite(fieldUnknown)) throw BadInput("--field-unknown must be a number");
+    if (!(cfg.scan.convergence >= 0)) throw BadInput("--convergence must be >= 0");
+    if (cfg.scan.searchBeamStride < 1) throw BadInput("--search-stride must be >= 1");
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
@@ -143,6 +150,8 @@ int main(int argc, char** argv) {
     jc["range_std"] = cfg.scan.rangeStd;
     jc["beams"] = cfg.scan.maxBeams;
     jc["iterations"] = cfg.scan.iterations;
+    jc["convergence"] = cfg.scan.convergence;
+    jc["search_stride"] = cfg.scan.searchBeamStride;
     jc["gate"] = cfg.scan.gateProb;
     jc["hit_offset"] = cfg.scan.hitOffset;
     jc["yaw_search"] = cfg.scan.yawSearch;

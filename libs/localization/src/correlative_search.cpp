@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace amr::localization {
 
@@ -56,14 +57,19 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
   const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
   const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
   std::vector<int> ix(e.x.size()), iy(e.x.size());
+  std::vector<ptrdiff_t> lin(e.x.size());  // ix + iy * w_: a shift whose endpoints all stay inside is one offset
   const int nT = halfCells / std::max(1, cellStep);
   const double inv = 1.0 / double(e.x.size());
   for (int a = -nA; a <= nA; ++a) {
     const double th = centre.yaw + a * angleStep;
     const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw);
+    int minX = w_, maxX = -1, minY = h_, maxY = -1;
     for (size_t b = 0; b < e.x.size(); ++b) {  // endpoint cell relative to the centre, grid frame
       ix[b] = int(std::floor(cgx + (c * e.x[b] - s * e.y[b]) / res_));
       iy[b] = int(std::floor(cgy + (s * e.x[b] + c * e.y[b]) / res_));
+      lin[b] = ptrdiff_t(iy[b]) * w_ + ix[b];
+      minX = std::min(minX, ix[b]), maxX = std::max(maxX, ix[b]);
+      minY = std::min(minY, iy[b]), maxY = std::max(maxY, iy[b]);
     }
     for (int j = -nT; j <= nT; ++j)
       for (int i = -nT; i <= nT; ++i) {
@@ -73,9 +79,14 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
           if (rc < 0 || rr < 0 || rc >= w_ || rr >= h_ || !(*onlyFree)[size_t(rr) * size_t(w_) + size_t(rc)]) continue;
         }
         double sum = 0;
-        for (size_t b = 0; b < ix.size(); ++b) {
-          const int q = ix[b] + di, r = iy[b] + dj;
-          if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += score_[size_t(r) * size_t(w_) + size_t(q)];
+        if (minX + di >= 0 && minY + dj >= 0 && maxX + di < w_ && maxY + dj < h_) {
+          const float* sc0 = score_.data() + (ptrdiff_t(dj) * w_ + di);
+          for (size_t b = 0; b < lin.size(); ++b) sum += sc0[lin[b]];
+        } else {
+          for (size_t b = 0; b < ix.size(); ++b) {
+            const int q = ix[b] + di, r = iy[b] + dj;
+            if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += score_[size_t(r) * size_t(w_) + size_t(q)];
+          }
         }
         double sc = sum * inv;
         const double gx = di * res_, gy = dj * res_;

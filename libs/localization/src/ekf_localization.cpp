@@ -134,14 +134,15 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   std::vector<BeamPrediction> cached(beams.size());
   Pose2 cachedAt{std::numeric_limits<double>::quiet_NaN(), 0, 0};
   int costBeams = 0, costInliers = 0;  // of the last cost evaluation: beams with a prediction, inside the gate
-  auto cost = [&](const Pose2& x) {
+  auto cost = [&](const Pose2& x, size_t stride = 1) {
     costBeams = costInliers = 0;
     const Eigen::Vector3d d = boxMinus(x, xbar);
     double J = d.dot(Pinv * d);
-    cachedAt = x;
-    for (size_t i = 0; i < beams.size(); ++i) {
+    if (stride == 1) cachedAt = x;
+    for (size_t i = 0; i < beams.size(); i += stride) {
       if (meas[i] != BeamStatus::Used) continue;
-      const BeamPrediction& bp = cached[i] = predict(x, i);
+      const BeamPrediction bp = predict(x, i);
+      if (stride == 1) cached[i] = bp;
       // Beams without a prediction do not count, except when x puts the sensor inside an obstacle or off the map:
       // those cost the gate, so that such a pose (where no beam can be predicted) is never the cheapest.
       if (bp.status == BeamStatus::PredictedOutside) J += gate;
@@ -157,12 +158,16 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
 
   Pose2 xi = xbar;
   double Ji = std::numeric_limits<double>::quiet_NaN();
+  const size_t msStride = size_t(std::max(1, c.searchBeamStride));
+  const double convTol = c.convergence;
   if (c.yawSearch > 0) Ji = cost(xi);
   // Multi-start in heading (and position): keep the start with the lowest cost — only when the prior fits
   // poorly (fewer than searchInlierFraction of the predicted beams inside the gate).
   if (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 || costInliers < c.searchInlierFraction * costBeams)) {
     const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
     const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
+    double Jbest = msStride > 1 ? cost(xbar, msStride) : Ji;
+    bool moved = false;
     for (int m = 1; m <= c.yawSearch; ++m)
       for (int sg : {-1, 1})
         for (int axis = 0; axis < (c.positionSearch ? 3 : 1); ++axis) {
@@ -170,12 +175,15 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
           if (axis == 0) xs.yaw = wrapAngle(xbar.yaw + sg * m * sYaw);
           if (axis == 1) xs.x += sg * m * sX;
           if (axis == 2) xs.y += sg * m * sY;
-          const double Js = cost(xs);
-          if (Js < Ji) {
-            Ji = Js;
+          const double Js = cost(xs, msStride);
+          if (Js < Jbest) {
+            Jbest = Js;
             xi = xs;
+            moved = true;
           }
         }
+    if (msStride == 1) Ji = Jbest;
+    else if (moved) Ji = cost(xi);
   }
   Eigen::Matrix3d A = Pinv;
   const int iters = std::max(1, c.iterations);
@@ -223,12 +231,14 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
       st.dof = used;
       if (!std::isfinite(Ji)) Ji = cost(xi);
     }
-    // Candidate, with step halving until the cost decreases.
+    // Candidate, with step halving until the cost decreases (not below the convergence step: a smaller step would
+    // end the iteration anyway).
     const Pose2 xc = boxPlus(xbar, dx);
     const Eigen::Vector3d step = boxMinus(xc, xi);
     bool accepted = false;
     Pose2 xn = xc;
-    for (double f = 1.0; f >= 0.124; f *= 0.5) {
+    const double stepNorm = step.norm();
+    for (double f = 1.0; f >= 0.124 && (f == 1.0 || f * stepNorm >= convTol); f *= 0.5) {
       xn = boxPlus(xi, f * step);
       const double Jn = cost(xn);
       if (Jn <= Ji) {
@@ -243,7 +253,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
     if (!accepted) break;
     const double change = boxMinus(xn, xi).norm();
     xi = xn;
-    if (change < 1e-5) break;
+    if (change < convTol) break;
   }
   st.byStatus = counts;
   st.used = counts[size_t(BeamStatus::Used)];
@@ -255,9 +265,10 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   if (field && st.applied && c.learnFieldBias && st.used >= c.minBeams) {
     double sum = 0;
     int n = 0;
+    const bool useCache = cachedAt.x == x_.x && cachedAt.y == x_.y && cachedAt.yaw == x_.yaw;
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
-      const double f = predict(x_, i).predicted;
+      const double f = useCache ? cached[i].predicted : predict(x_, i).predicted;
       if (std::abs(f - fieldBias_) * std::abs(f - fieldBias_) <= gate * R0[i]) sum += f, ++n;
     }
     if (n >= c.minBeams) {

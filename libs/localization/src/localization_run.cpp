@@ -24,6 +24,8 @@ EkfConfig defaultEkfConfig() {
   c.scan.iterations = 8;
   c.scan.yawSearch = 2;
   c.scan.positionSearch = true;
+  c.scan.searchBeamStride = 3;
+  c.scan.convergence = 1e-3;
   c.motion = {0.01, 0.0005, 0.001, 0.01, 0.05 * 0.05, std::pow(deg2rad(3.0), 2)};
   return c;
 }

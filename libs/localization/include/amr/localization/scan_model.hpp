@@ -52,6 +52,9 @@ struct ScanModelConfig {
   int yawSearch = 0;           ///< > 0: before iterating, try the prior yaw +- 1..yawSearch sigmas and start from the
                                ///< lowest MAP cost (widens the basin when odometry's heading error is large)
   bool positionSearch = false; ///< the same multi-start also along x and y (+- 1..yawSearch sigmas)
+  int searchBeamStride = 1;    ///< the multi-start scores its candidates on every searchBeamStride-th beam (the
+                               ///< chosen start is then costed on all)
+  double convergence = 1e-5;   ///< IEKF: stop when an iterate moves less than this (m, rad; Euclidean norm)
   double searchInlierFraction = 1.01;  ///< the multi-start runs only when fewer predicted beams than this fraction
                                        ///< fall inside the gate at the prior (> 1: always)
   double hitOffset = 0.0;     ///< m added to a predicted hit (maps built from scans put the surface inside the
