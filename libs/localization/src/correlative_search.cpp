@@ -60,8 +60,21 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
   std::vector<ptrdiff_t> lin(e.x.size());  // ix + iy * w_: a shift whose endpoints all stay inside is one offset
   const int nT = halfCells / std::max(1, cellStep);
   const double inv = 1.0 / double(e.x.size());
+  // A Gaussian prior on the displacement (as Cartographer weights its candidates): its translation factor per
+  // lattice offset, computed once (the heading factor once per heading).
+  const int nSide = 2 * nT + 1;
+  std::vector<double> wT(prior ? size_t(nSide) * size_t(nSide) : 0);
+  for (int j = -nT; j <= nT && prior; ++j)
+    for (int i = -nT; i <= nT; ++i) {
+      const double gx = i * cellStep * res_, gy = j * cellStep * res_;
+      const double px = centre.x + oc * gx - os * gy, py = centre.y + os * gx + oc * gy;
+      wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] =
+          std::exp(-0.5 * (std::pow(px - prior->x, 2) + std::pow(py - prior->y, 2)) / (sigmaT * sigmaT));
+    }
   for (int a = -nA; a <= nA; ++a) {
     const double th = centre.yaw + a * angleStep;
+    const double dr = prior ? wrapAngle(wrapAngle(th) - prior->yaw) : 0.0;
+    const double wR = prior ? std::exp(-0.5 * dr * dr / (sigmaR * sigmaR)) : 1.0;
     const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw);
     int minX = w_, maxX = -1, minY = h_, maxY = -1;
     for (size_t b = 0; b < e.x.size(); ++b) {  // endpoint cell relative to the centre, grid frame
@@ -89,16 +102,11 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
           }
         }
         double sc = sum * inv;
-        const double gx = di * res_, gy = dj * res_;
-        const Pose2 p{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)};
-        if (prior) {  // a Gaussian prior on the displacement (as Cartographer weights its candidates)
-          const double dt2 = std::pow(p.x - prior->x, 2) + std::pow(p.y - prior->y, 2);
-          const double dr = wrapAngle(p.yaw - prior->yaw);
-          sc *= std::exp(-0.5 * (dt2 / (sigmaT * sigmaT) + dr * dr / (sigmaR * sigmaR)));
-        }
+        if (prior) sc *= wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * wR;
         if (sc > best.score) {
+          const double gx = di * res_, gy = dj * res_;
           best.score = sc;
-          best.pose = p;
+          best.pose = {centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)};
         }
       }
   }
