@@ -126,8 +126,13 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
   const int step = std::max(1, half / 12);
   const double aStep = std::max(0.0087, opt.angularWindow / 30);
   const double sT = 3 * opt.linearWindow, sR = 3 * opt.angularWindow;
-  CorrelativeMatch m = grid(e, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR);
+  // The coarse lattice scores every coarseStride-th endpoint.
+  Endpoints ec;
+  const size_t cs = size_t(std::max(1, opt.coarseStride));
+  for (size_t b = 0; b < e.x.size(); b += cs) ec.x.push_back(e.x[b]), ec.y.push_back(e.y[b]);
+  CorrelativeMatch m = grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR);
   if (m.score < 0) return m;
+  if (cs > 1) m.score = grid(e, m.pose, 0, 1, 0, 1, nullptr, &centre, sT, sR).score;
   // Fine: one cell and a quarter of the coarse heading step around the best.
   for (int pass = 0; pass < 2; ++pass) {
     const CorrelativeMatch f = grid(e, m.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);

@@ -16,6 +16,7 @@ struct CorrelativeSearchOptions {
   double linearWindow = 1.0;    ///< search x, y within +- this (m)
   double angularWindow = 0.8;   ///< and the heading within +- this (rad)
   int maxBeams = 90;            ///< endpoints used (evenly spread over the valid beams)
+  int coarseStride = 1;         ///< the coarse lattice scores every coarseStride-th of them (the fine passes all)
 };
 
 struct CorrelativeMatch {

@@ -50,11 +50,11 @@ struct LocalizationRunOptions {
   double recoveryUsedFraction = 0.5;
   int recoveryNisSteps = 3;
   double recoveryMargin = 0.05;
-  CorrelativeSearchOptions recoveryWindow{1.5, 1.6, 90};
+  CorrelativeSearchOptions recoveryWindow{1.5, 1.6, 90, 2};
   Eigen::Vector3d recoveryStd{0.1, 0.1, 0.0873};  ///< m, m, rad
   /// A step after the first whose odometry increment is missing or exactly zero (a log without odometry between
   /// those scans: CARMEN Orebro, parts of Seattle) is searched within this window before its scan update.
-  CorrelativeSearchOptions unknownMotionWindow{3.5, 1.6, 90};
+  CorrelativeSearchOptions unknownMotionWindow{3.5, 1.6, 90, 2};
   /// Landmarks: after this many consecutive steps whose observations were all gated out, the covariance is
   /// inflated (x4 per try, up to 4 tries) and the observations re-gated (0 = off).
   int landmarkRegateSteps = 3;
