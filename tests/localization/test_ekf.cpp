@@ -291,3 +291,22 @@ TEST(EkfLocalization, DivergenceWatchFires) {
   EXPECT_EQ(fired, 4);
 }
 
+
+// Likelihood field surfaces: an unknown region wider than 2 x 2 cells bounds free space like a wall (a ray-cast
+// simulator stops at it), a one-cell unknown speck between the beams of a map from scans does not.
+TEST(LikelihoodFieldSurfaces, LargeUnknownRegionsAreSurfacesSpecksAreNot) {
+  // 4 m x 2 m of free 0.05 m cells; an unknown block over x >= 3 m; a one-cell unknown speck at (1.025, 1.025).
+  OccupancyGrid map(80, 40, 0.05, {}, OccupancyGrid::kFree);
+  for (int r = 0; r < 40; ++r)
+    for (int c = 60; c < 80; ++c) map.at(c, r) = OccupancyGrid::kUnknown;
+  map.at(20, 20) = OccupancyGrid::kUnknown;
+  const LikelihoodField field(map, 1.0);
+  // Half a cell in front of the block's border cells' centres = on the face of the block: half a cell away.
+  EXPECT_NEAR(field.value(3.0, 0.6), 0.025, 0.005);
+  EXPECT_NEAR(field.value(2.5, 0.6), 0.525, 0.01);  // 0.5 m further out
+  // The speck is no surface: the field there is far from zero (nothing occupied within the 1 m clamp but the block).
+  EXPECT_GT(field.value(1.025, 1.025), 0.9);
+  // Unknown never a surface: the block is open space as well.
+  const LikelihoodField open(map, 1.0, -1);
+  EXPECT_GT(open.value(3.0, 0.6), 0.9);
+}

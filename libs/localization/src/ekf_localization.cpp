@@ -7,7 +7,8 @@
 //   nu^T S^-1 nu = nu^T R^-1 nu - b^T (Pbar^-1 + H^T R^-1 H)^-1 b,  b = H^T R^-1 nu.
 // Safeguards for real maps: an iterate is accepted only if the MAP cost (prior term + per-beam quadratic truncated
 // at the gate) decreases (step halving, as in damped Gauss-Newton), and optionally the iteration starts from the
-// best of a few candidates around the prior (+-1..N sigmas in heading, x, y) to widen the basin of convergence.
+// best of a few candidates around the prior (+-1..N sigmas in heading, x, y; scored on a subset of the beams) to
+// widen the basin of convergence.
 #include "amr/localization/ekf_localization.hpp"
 
 #include <Eigen/Dense>
@@ -130,7 +131,8 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   // only if it lowers this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the
   // discontinuities of a ray-cast range.
   // The predictions of the last pose whose cost was taken are kept: an accepted iterate is the next
-  // linearisation point, so its beams are not cast twice.
+  // linearisation point, so its beams are not cast twice. stride > 1 (the multi-start's quick scores) takes every
+  // stride-th beam only and keeps nothing.
   std::vector<BeamPrediction> cached(beams.size());
   Pose2 cachedAt{std::numeric_limits<double>::quiet_NaN(), 0, 0};
   int costBeams = 0, costInliers = 0;  // of the last cost evaluation: beams with a prediction, inside the gate
