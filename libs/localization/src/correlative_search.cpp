@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace amr::localization {
 
@@ -56,14 +57,32 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
   const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
   const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
   std::vector<int> ix(e.x.size()), iy(e.x.size());
+  std::vector<ptrdiff_t> lin(e.x.size());  // ix + iy * w_: a shift whose endpoints all stay inside is one offset
   const int nT = halfCells / std::max(1, cellStep);
   const double inv = 1.0 / double(e.x.size());
+  // A Gaussian prior on the displacement (as Cartographer weights its candidates): its translation factor per
+  // lattice offset, computed once (the heading factor once per heading).
+  const int nSide = 2 * nT + 1;
+  std::vector<double> wT(prior ? size_t(nSide) * size_t(nSide) : 0);
+  for (int j = -nT; j <= nT && prior; ++j)
+    for (int i = -nT; i <= nT; ++i) {
+      const double gx = i * cellStep * res_, gy = j * cellStep * res_;
+      const double px = centre.x + oc * gx - os * gy, py = centre.y + os * gx + oc * gy;
+      wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] =
+          std::exp(-0.5 * (std::pow(px - prior->x, 2) + std::pow(py - prior->y, 2)) / (sigmaT * sigmaT));
+    }
   for (int a = -nA; a <= nA; ++a) {
     const double th = centre.yaw + a * angleStep;
+    const double dr = prior ? wrapAngle(wrapAngle(th) - prior->yaw) : 0.0;
+    const double wR = prior ? std::exp(-0.5 * dr * dr / (sigmaR * sigmaR)) : 1.0;
     const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw);
+    int minX = w_, maxX = -1, minY = h_, maxY = -1;
     for (size_t b = 0; b < e.x.size(); ++b) {  // endpoint cell relative to the centre, grid frame
       ix[b] = int(std::floor(cgx + (c * e.x[b] - s * e.y[b]) / res_));
       iy[b] = int(std::floor(cgy + (s * e.x[b] + c * e.y[b]) / res_));
+      lin[b] = ptrdiff_t(iy[b]) * w_ + ix[b];
+      minX = std::min(minX, ix[b]), maxX = std::max(maxX, ix[b]);
+      minY = std::min(minY, iy[b]), maxY = std::max(maxY, iy[b]);
     }
     for (int j = -nT; j <= nT; ++j)
       for (int i = -nT; i <= nT; ++i) {
@@ -73,21 +92,21 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
           if (rc < 0 || rr < 0 || rc >= w_ || rr >= h_ || !(*onlyFree)[size_t(rr) * size_t(w_) + size_t(rc)]) continue;
         }
         double sum = 0;
-        for (size_t b = 0; b < ix.size(); ++b) {
-          const int q = ix[b] + di, r = iy[b] + dj;
-          if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += score_[size_t(r) * size_t(w_) + size_t(q)];
+        if (minX + di >= 0 && minY + dj >= 0 && maxX + di < w_ && maxY + dj < h_) {
+          const float* sc0 = score_.data() + (ptrdiff_t(dj) * w_ + di);
+          for (size_t b = 0; b < lin.size(); ++b) sum += sc0[lin[b]];
+        } else {
+          for (size_t b = 0; b < ix.size(); ++b) {
+            const int q = ix[b] + di, r = iy[b] + dj;
+            if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += score_[size_t(r) * size_t(w_) + size_t(q)];
+          }
         }
         double sc = sum * inv;
-        const double gx = di * res_, gy = dj * res_;
-        const Pose2 p{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)};
-        if (prior) {  // a Gaussian prior on the displacement (as Cartographer weights its candidates)
-          const double dt2 = std::pow(p.x - prior->x, 2) + std::pow(p.y - prior->y, 2);
-          const double dr = wrapAngle(p.yaw - prior->yaw);
-          sc *= std::exp(-0.5 * (dt2 / (sigmaT * sigmaT) + dr * dr / (sigmaR * sigmaR)));
-        }
+        if (prior) sc *= wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * wR;
         if (sc > best.score) {
+          const double gx = di * res_, gy = dj * res_;
           best.score = sc;
-          best.pose = p;
+          best.pose = {centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)};
         }
       }
   }
@@ -107,8 +126,13 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
   const int step = std::max(1, half / 12);
   const double aStep = std::max(0.0087, opt.angularWindow / 30);
   const double sT = 3 * opt.linearWindow, sR = 3 * opt.angularWindow;
-  CorrelativeMatch m = grid(e, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR);
+  // The coarse lattice scores every coarseStride-th endpoint.
+  Endpoints ec;
+  const size_t cs = size_t(std::max(1, opt.coarseStride));
+  for (size_t b = 0; b < e.x.size(); b += cs) ec.x.push_back(e.x[b]), ec.y.push_back(e.y[b]);
+  CorrelativeMatch m = grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR);
   if (m.score < 0) return m;
+  if (cs > 1) m.score = grid(e, m.pose, 0, 1, 0, 1, nullptr, &centre, sT, sR).score;
   // Fine: one cell and a quarter of the coarse heading step around the best.
   for (int pass = 0; pass < 2; ++pass) {
     const CorrelativeMatch f = grid(e, m.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);

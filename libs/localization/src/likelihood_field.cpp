@@ -27,14 +27,28 @@ inline void cubicWeights(double t, double w[4], double dw[4]) {
 }
 }  // namespace
 
-LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDistance)
-    : res_(map.resolution()), maxD_(maxDistance), origin_(map.origin()) {
+LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDistance, double unknownSurfaceCells)
+    : res_(map.resolution()), maxD_(maxDistance), origin_(map.origin()), cosYaw_(std::cos(origin_.yaw)),
+      sinYaw_(std::sin(origin_.yaw)) {
   const int W = map.width(), H = map.height();
-  std::vector<uint8_t> occ(size_t(W) * size_t(H)), non(size_t(W) * size_t(H));
+  const size_t n = size_t(W) * size_t(H);
+  // Surfaces: the occupied cells, and the unknown regions that survive a morphological opening of radius
+  // `unknownSurfaceCells` (erode: unknown cells farther than it from any known cell; dilate back within the unknown).
+  std::vector<uint8_t> surface(n, 0);
+  if (unknownSurfaceCells >= 0) {
+    std::vector<uint8_t> known(n), core(n);
+    for (int r = 0; r < H; ++r)
+      for (int c = 0; c < W; ++c) known[size_t(r) * size_t(W) + size_t(c)] = !map.isUnknown(c, r);
+    const auto dKnown = maps::euclideanDistanceTransform(known, W, H);
+    for (size_t i = 0; i < n; ++i) core[i] = !known[i] && dKnown.dist[i] > unknownSurfaceCells;
+    const auto dCore = maps::euclideanDistanceTransform(core, W, H);
+    for (size_t i = 0; i < n; ++i) surface[i] = !known[i] && dCore.dist[i] <= unknownSurfaceCells + 0.5;
+  }
+  std::vector<uint8_t> occ(n), non(n);
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
       const size_t i = size_t(r) * size_t(W) + size_t(c);
-      occ[i] = map.isOccupied(c, r);
+      occ[i] = map.isOccupied(c, r) || surface[i];
       non[i] = !occ[i];
     }
   const auto dOcc = maps::euclideanDistanceTransform(occ, W, H);
@@ -45,7 +59,7 @@ LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDista
   for (int r = 0; r < H; ++r)
     for (int c = 0; c < W; ++c) {
       const size_t i = size_t(r) * size_t(W) + size_t(c);
-      // Zero on the occupied cells that touch free/unknown space; one cell per cell away from them.
+      // Zero on the surface cells that touch free (or small unknown) space; one cell per cell away from them.
       const double cells = occ[i] ? 1.0 - double(dNon.dist[i]) : double(dOcc.dist[i]);
       const double m = std::isfinite(cells) ? cells * res_ : maxD_;
       f_[size_t(r + kPad) * size_t(w_) + size_t(c + kPad)] = float(std::clamp(m, -maxD_, maxD_));
@@ -54,23 +68,26 @@ LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDista
 
 bool LikelihoodField::inside(double x, double y) const {
   const double dx = x - origin_.x, dy = y - origin_.y;
-  const double c = std::cos(origin_.yaw), s = std::sin(origin_.yaw);
+  const double c = cosYaw_, s = sinYaw_;
   const double gx = (c * dx + s * dy) / res_, gy = (-s * dx + c * dy) / res_;
   return gx >= 0 && gy >= 0 && gx < w_ - 2 * kPad && gy < h_ - 2 * kPad;
 }
 
 double LikelihoodField::value(double x, double y, double* gxOut, double* gyOut) const {
   const double dx = x - origin_.x, dy = y - origin_.y;
-  const double cy = std::cos(origin_.yaw), sy = std::sin(origin_.yaw);
+  const double cy = cosYaw_, sy = sinYaw_;
   // Grid coordinates of the sample lattice (cell centres at integer + 0.5 of the unpadded grid).
   const double u = (cy * dx + sy * dy) / res_ - 0.5 + kPad, v = (-sy * dx + cy * dy) / res_ - 0.5 + kPad;
-  const double fu = std::floor(u), fv = std::floor(v);
-  const int i0 = int(fu) - 1, j0 = int(fv) - 1;
-  if (!(u == u) || !(v == v) || i0 < 0 || j0 < 0 || i0 + 3 >= w_ || j0 + 3 >= h_) {
+  // The 4 x 4 samples around (u, v) lie inside the padded grid (false for NaN too); then u, v >= 1 and truncation
+  // is the floor (std::floor is a library call without SSE4.1).
+  if (!(u >= 1 && v >= 1 && u < w_ - 2 && v < h_ - 2)) {
     if (gxOut) *gxOut = 0;
     if (gyOut) *gyOut = 0;
     return maxD_;
   }
+  const int iu = int(u), iv = int(v);
+  const double fu = iu, fv = iv;
+  const int i0 = iu - 1, j0 = iv - 1;
   double wu[4], dwu[4], wv[4], dwv[4];
   cubicWeights(u - fu, wu, dwu);
   cubicWeights(v - fv, wv, dwv);
