@@ -112,4 +112,6 @@ TEST_F(AppFixture, BundledOfficeSimulationWithDefaults) {
   std::cout << "office defaults: ATE " << m["ate_rmse_m"] << " m, NEES " << m["nees_mean"] << "\n";
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.01);
   EXPECT_EQ(m["recoveries_scan"].get<int>(), 0);
+  EXPECT_GT(m["covariance_checks"].get<int>(), 500);  // every scan update's P checked, none indefinite
+  EXPECT_EQ(m["covariance_repairs"].get<int>(), 0);
 }

@@ -65,13 +65,12 @@ Eigen::Vector3d boxMinus(const Pose2& a, const Pose2& b) { return {a.x - b.x, a.
 bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 }  // namespace
 
-// Adopts the iterate and the covariance A^-1 (symmetrised) of an information-form update, when both
-// are finite; otherwise keeps the prior (never a NaN pose).
+// Adopts the iterate and the covariance A^-1 of an information-form update (symmetrised and checked PSD by
+// the guard), when both are finite; otherwise keeps the prior (never a NaN pose).
 bool EkfLocalizer::adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A) {
   if (!finitePose(xi)) return false;
   Eigen::Matrix3d Pn = A.inverse();
-  Pn = 0.5 * (Pn + Pn.transpose());
-  if (!Pn.allFinite()) return false;
+  if (!guard_.check(Pn, "EKF localization update")) return false;
   x_ = xi;
   P_ = Pn;
   return true;

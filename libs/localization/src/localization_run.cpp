@@ -179,6 +179,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     sum.odometryCovarianceSteps += r.odometryCovariance;
     if (onStep) onStep(k, r);
   }
+  sum.covarianceChecks = size_t(ekf.covarianceGuard().checks);
+  sum.covarianceRepairs = size_t(ekf.covarianceGuard().repairs);
   return sum;
 }
 

@@ -84,11 +84,10 @@ std::vector<EkfSlam::MapLandmark> EkfSlam::landmarks() const {
 }
 
 bool EkfSlam::healthy() const {
-  if (!x_.head(n_).allFinite() || !P_.topLeftCorner(n_, n_).allFinite()) return false;
-  for (int i = 0; i < n_; ++i)
-    if (!(P_(i, i) >= 0)) return false;
-  return (P_.topLeftCorner(n_, n_) - P_.topLeftCorner(n_, n_).transpose()).cwiseAbs().maxCoeff() <=
-         1e-9 * P_.topLeftCorner(n_, n_).diagonal().maxCoeff();
+  // Symmetry is exact after every update (the covariance guard symmetrises P) and the prediction writes the
+  // cross terms in mirrored pairs, so finiteness and the diagonal are what is left to check here.
+  if (!x_.head(n_).allFinite() || !P_.topLeftCorner(n_, n_).allFinite() || guard_.nonFinite > 0) return false;
+  return (P_.diagonal().head(n_).array() >= 0).all();
 }
 
 bool EkfSlam::predict(const Pose2* delta, const Eigen::Matrix3d* C) {

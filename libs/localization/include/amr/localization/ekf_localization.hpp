@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "amr/core/covariance_guard.hpp"
 #include "amr/core/pose2.hpp"
 #include "amr/localization/data_association.hpp"
 #include "amr/localization/landmark_model.hpp"
@@ -76,6 +77,8 @@ class EkfLocalizer {
   /// (cleared when it comes back inside).
   bool diverging() const { return aboveCount_ >= cfg_.divergenceSteps; }
   int nisAboveCount() const { return aboveCount_; }
+  /// The covariance checks after each measurement update (amr/core/covariance_guard.hpp).
+  const CovarianceGuard& covarianceGuard() const { return guard_; }
 
  private:
   void watch(UpdateStats& s);
@@ -88,6 +91,7 @@ class EkfLocalizer {
   Pose2 x_;
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
   int aboveCount_ = 0;
+  CovarianceGuard guard_;
 };
 
 }  // namespace amr::localization
