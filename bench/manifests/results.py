@@ -33,8 +33,8 @@ lines = ["# Results: the comparisons of docs/ re-measured by one manifest", "",
 
 lines += ["## Localization: amr-localize vs MRPT pf-localization (office_laser, 600 steps, ground truth)", "",
           "amr-localize from three starts 0.2-0.27 m / 3-5° off (σ 0.3 m / 10°), range σ 0.035 m; ray casting is the "
-          "model of the comparison in docs/localization.md, the likelihood field is the default since issue 9 (on this "
-          "simulator its default 0.05 m / 3° odometry floor is too loose: docs/localization.md).", "",
+          "model of the comparison in docs/localization.md; the likelihood field is the default (unknown regions as "
+          "surfaces, endpoint bias learnt: docs/localization.md).", "",
           "| | ATE RMSE (m) | mean step (ms) | ATE pf / amr | step time pf / amr |", "|---|---|---|---|---|"]
 pf_ate, pf_ms = mean("pf-localization", "office", "ate_rmse_m"), mean("pf-localization", "office", "step_ms_mean")
 lines.append("| pf-localization (40 000 particles, 3 runs) | %.4f | %.2f | 1 | 1 |" % (pf_ate, pf_ms))
