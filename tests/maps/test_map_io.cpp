@@ -181,7 +181,9 @@ TEST(BadInput, MessagesNameFileAndProblem) {
   expectBad(d / "missing.png", "no such file");
   // file name, content, what the message must say
   const std::vector<std::array<std::string, 3>> cases = {
-      {"text.png", "this is not an image", "not a readable image"},
+      {"text.png", "this is not an image", "not a map image"},
+      {"cut.png", "\x89PNG\r\n\x1a\n cut short", "not a readable image"},
+      {"dicom.pgm", std::string(128, '\0') + "DICM", "not a map image"},  // OpenCV would hand it to GDCM
       {"nores.yaml", "image: x.pgm\norigin: [0,0,0]\n", "resolution"},
       {"negres.yaml", "image: x.pgm\nresolution: -0.05\norigin: [0,0,0]\n", "resolution"},
       {"noimg.yaml", "image: nowhere.pgm\nresolution: 0.05\norigin: [0,0,0]\n", "does not exist"},

@@ -2,9 +2,11 @@
 #include <octomap/OcTree.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <set>
 
+#include "amr/core/error.hpp"
 #include "amr/maps3d/cloud_io.hpp"
 #include "amr_test_util.hpp"
 
@@ -68,4 +70,28 @@ TEST(Pcd, RoundTripKeepsOccupiedCells) {
   const auto back = amr::maps3d::loadPcd(d / "m.pcd", opt);
   EXPECT_EQ(occupiedCentres(back), occupiedCentres(g));
   EXPECT_EQ(back.counts().occupied, g.counts().occupied);
+}
+
+// OctoMap's own readers neither stop at the end of the node data nor at the tree depth; the loader walks the
+// nodes first. A .bt cut inside its node data, and one whose nodes nest deeper than 16 levels, are bad input,
+// and so is the .ot form of the same damage (the fuzz finding that ran for minutes is in tests/fuzz).
+TEST(Octomap, DamagedNodeDataIsBadInputNotEndless) {
+  const auto d = tempDir("btbad");
+  amr::maps3d::saveOctomap(sampleGrid(), d / "m.bt", 0.5);
+  std::ifstream in(d / "m.bt", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const auto data = bytes.find("data\n") + 5;
+  std::ofstream(d / "cut.bt", std::ios::binary) << bytes.substr(0, data + (bytes.size() - data) / 2);
+  std::ofstream(d / "deep.bt", std::ios::binary) << bytes.substr(0, data) << std::string(40, '\xff');
+  std::ofstream(d / "deep.ot", std::ios::binary) << "# Octomap OcTree file\nid OcTree\nsize 40\nres 0.1\ndata\n"
+                                                 << std::string(200, '\x01');
+  for (const char* f : {"cut.bt", "deep.bt", "deep.ot"}) {
+    try {
+      amr::maps3d::loadOctomap(d / f);
+      ADD_FAILURE() << f << " loaded";
+    } catch (const amr::BadInput& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged OctoMap"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(amr::maps3d::loadOctomap(d / "m.bt"));  // the intact file still loads
 }

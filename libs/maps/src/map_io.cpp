@@ -1,5 +1,7 @@
 #include "amr/maps/map_io.hpp"
 
+#include <cctype>
+#include <cstring>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -99,6 +101,23 @@ OccupancyGrid loadRosYaml(const fs::path& yamlFile) {
   return loadImage(meta.image, meta);
 }
 
+// OpenCV picks a decoder by the file's signature, not its name, and some of the decoders behind it do not
+// survive damaged input (fuzzing: a file named .pgm with "DICM" at byte 128 went to GDCM, which aborts on
+// an assertion). Map images are PNG, PNM (PGM/PPM/PBM), BMP, JPEG or TIFF: only their signatures are let
+// through, in OpenCV's own form, and those decoders come before the others in its list.
+static void requireMapImageSignature(const fs::path& file) {
+  unsigned char b[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::ifstream in(file, std::ios::binary);
+  in.read(reinterpret_cast<char*>(b), sizeof b);
+  const auto n = in.gcount();
+  const auto is = [&](const char* sig, int len) { return n >= len && std::memcmp(b, sig, size_t(len)) == 0; };
+  const bool pnm = n >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && std::isspace(b[2]);
+  if (pnm || is("\x89PNG\r\n\x1a\n", 8) || is("BM", 2) || is("\xff\xd8\xff", 3) || is("II*\0", 4) ||
+      is("MM\0*", 4))
+    return;
+  throwBadInput(file.string(), "not a map image (PNG, PGM/PPM/PBM, BMP, JPEG or TIFF by its first bytes)");
+}
+
 // Follows nav2_map_server's loadMapFromFile(): shade = mean of the colour channels in [0, 1],
 // occ = negate ? shade : 1 - shade; trinary: occ > occupied_thresh -> 100, occ < free_thresh -> 0,
 // else -1; scale: the same ends, in between rint(99 * (occ - free) / (occ_th - free)) and
@@ -106,6 +125,7 @@ OccupancyGrid loadRosYaml(const fs::path& yamlFile) {
 OccupancyGrid loadImage(const fs::path& imageFile, const RosMapMeta& meta) {
   requireFile(imageFile);
   const std::string f = imageFile.string();
+  requireMapImageSignature(imageFile);
   cv::Mat img;
   try {
     img = cv::imread(f, cv::IMREAD_UNCHANGED);

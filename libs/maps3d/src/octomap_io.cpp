@@ -4,6 +4,9 @@
 #include <octomap/AbstractOcTree.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
+#include <fstream>
 #include <memory>
 
 #include "amr/core/atomic_file.hpp"
@@ -16,6 +19,63 @@ using maps::OccupancyGrid;
 
 namespace {
 bool hasExt(const fs::path& f, const char* e) { return f.extension() == e; }
+
+// OctoMap's readers (OccupancyOcTreeBase::readBinaryNode for .bt, OcTreeBaseImpl::readNodesRecurs for .ot)
+// check neither the end of the data nor the tree's depth: on a damaged file they keep creating children from
+// a failed stream (fuzzing: 68 bytes ran for minutes). The node stream is walked here first, through OctoMap's
+// own header readers, with both checks; only a stream that ends where its last node does is handed to OctoMap.
+struct HeaderAccess : octomap::AbstractOcTree {  // never made: it only reaches the protected header readers
+  using octomap::AbstractOcTree::readHeader;
+};
+struct LegacyHeaderAccess : octomap::OcTree {
+  using octomap::OcTree::OcTree;
+  using octomap::OcTree::readBinaryLegacyHeader;
+};
+constexpr int kTreeDepth = 16;  // OctoMap's fixed tree depth
+
+/// Walks one node and its subtree; false when the data ends inside it or it is deeper than the tree.
+/// .bt: two bytes of 2-bit child codes (11 = inner child); .ot: the node's float value, then a byte of
+/// child-exists bits.
+bool walkNode(std::istream& s, int depth, bool binary) {
+  unsigned char b[4];
+  std::vector<int> inner;
+  if (binary) {
+    if (!s.read(reinterpret_cast<char*>(b), 2)) return false;
+    const unsigned bits = unsigned(b[0]) | unsigned(b[1]) << 8;
+    for (int i = 0; i < 8; ++i)
+      if (((bits >> (2 * i)) & 3u) == 3u) inner.push_back(i);
+  } else {
+    if (!s.read(reinterpret_cast<char*>(b), 4) || !s.read(reinterpret_cast<char*>(b), 1)) return false;
+    for (int i = 0; i < 8; ++i)
+      if (b[0] >> i & 1u) inner.push_back(i);
+  }
+  if (!inner.empty() && depth + 1 > kTreeDepth) return false;
+  for (size_t i = 0; i < inner.size(); ++i)
+    if (!walkNode(s, depth + 1, binary)) return false;
+  return true;
+}
+
+void checkOctomapNodes(const fs::path& file, bool binary) {
+  std::ifstream s(file, std::ios::binary);
+  std::string line, id;
+  std::getline(s, line);
+  unsigned size = 0;
+  double res = 0;
+  const bool header = line.rfind("# Octomap OcTree", 0) == 0;
+  if (header) {
+    if (!HeaderAccess::readHeader(s, id, size, res)) throwBadInput(file.string(), "not an OctoMap (bad header)");
+    if (id != "OcTree") throwBadInput(file.string(), "not an OcTree OctoMap (id '" + id + "')");
+  } else {
+    if (!binary) throwBadInput(file.string(), "not an OctoMap (no '# Octomap OcTree file' header)");
+    s.clear();
+    s.seekg(0);
+    LegacyHeaderAccess legacy(0.1);
+    if (!legacy.readBinaryLegacyHeader(s, size, res)) throwBadInput(file.string(), "not a binary OctoMap (.bt)");
+  }
+  if (size > 0 && !walkNode(s, 0, binary))
+    throwBadInput(file.string(), "damaged OctoMap: the node data ends early or goes deeper than " +
+                                     std::to_string(kTreeDepth) + " levels");
+}
 }  // namespace
 
 bool isOctomapFile(const fs::path& file) { return hasExt(file, ".bt") || hasExt(file, ".ot"); }
@@ -48,6 +108,7 @@ void saveOctomap(const OccupancyGrid& grid, const fs::path& file, double height)
 OccupancyGrid loadOctomap(const fs::path& file, const ProjectionOptions& opt) {
   if (!fs::is_regular_file(file)) throwBadInput(file.string(), "no such file");
   std::unique_ptr<octomap::OcTree> tree;
+  checkOctomapNodes(file, hasExt(file, ".bt"));
   if (hasExt(file, ".bt")) {
     tree = std::make_unique<octomap::OcTree>(0.1);
     if (!tree->readBinary(file.string())) throwBadInput(file.string(), "not a binary OctoMap (.bt)");
