@@ -214,7 +214,11 @@ TEST(AllocationLimit, RefusesAboveTheCapInsideTheScopeOnly) {
     EXPECT_EQ(AllocationLimit::current(), size_t(1) << 20);
     std::vector<char> small(1000);
     EXPECT_THROW(std::vector<char>(size_t(2) << 20), std::bad_alloc);
-    EXPECT_EQ(AllocationLimit::refusals(), refused + 1);
+    struct alignas(64) Block { char bytes[64]; };  // over-aligned: operator new(size_t, align_val_t)
+    std::vector<Block> fewBlocks(10);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(fewBlocks.data()) % 64, 0u);
+    EXPECT_THROW(std::vector<Block>(size_t(1) << 15), std::bad_alloc);
+    EXPECT_EQ(AllocationLimit::refusals(), refused + 2);
     {
       AllocationLimit wider(size_t(8) << 20);  // nested scopes keep the smaller cap
       EXPECT_EQ(AllocationLimit::current(), size_t(1) << 20);

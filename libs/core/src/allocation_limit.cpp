@@ -37,6 +37,27 @@ void* allocateNoThrow(std::size_t n) noexcept {
     return nullptr;
   }
 }
+
+/// Over-aligned types (MRPT's observations hold Eigen members): aligned_alloc wants a multiple of the alignment.
+void* allocateAligned(std::size_t n, std::align_val_t al) {
+  const auto a = std::max(std::size_t(al), sizeof(void*));
+  if (n > tlCap) refuse();
+  const std::size_t rounded = (std::max<std::size_t>(n, 1) + a - 1) / a * a;
+  for (;;) {
+    if (void* p = std::aligned_alloc(a, rounded)) return p;
+    const std::new_handler handler = std::get_new_handler();
+    if (!handler) throw std::bad_alloc();
+    handler();
+  }
+}
+
+void* allocateAlignedNoThrow(std::size_t n, std::align_val_t al) noexcept {
+  try {
+    return allocateAligned(n, al);
+  } catch (...) {
+    return nullptr;
+  }
+}
 }  // namespace
 
 namespace amr {
@@ -59,8 +80,8 @@ std::size_t AllocationLimit::forInput(const std::filesystem::path& file) {
 
 }  // namespace amr
 
-// The replaced allocation functions ([new.delete.single], [new.delete.array]); aligned forms keep the
-// library's (they pair with their own deletes).
+// The replaced allocation functions ([new.delete.single], [new.delete.array]), all of them, so that every
+// new pairs with a delete of the same family (malloc / aligned_alloc, both released by free).
 void* operator new(std::size_t n) { return allocate(n); }
 void* operator new[](std::size_t n) { return allocate(n); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return allocateNoThrow(n); }
@@ -71,6 +92,20 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void* operator new(std::size_t n, std::align_val_t a) { return allocateAligned(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) { return allocateAligned(n, a); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return allocateAlignedNoThrow(n, a);
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return allocateAlignedNoThrow(n, a);
+}
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
 // MRPT's aligned allocator (mrpt/core/aligned_allocator.h), same contract as MRPT's definition (size
 // rounded up to a multiple of the alignment, memory released by mrpt::aligned_free = free), plus the cap.

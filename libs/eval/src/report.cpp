@@ -44,16 +44,31 @@ void flattenJson(const std::string& prefix, const nlohmann::json& v, std::vector
 
 namespace {
 
+/// A run's JSON file: an object, or BadInput naming the file.
 nlohmann::json readJsonFile(const fs::path& p) {
   std::ifstream in(p);
+  nlohmann::json j;
   try {
-    return nlohmann::json::parse(in);
+    j = nlohmann::json::parse(in);
   } catch (const std::exception& e) {
     throwBadInput(p.string(), std::string("not valid JSON: ") + e.what());
   }
+  if (!j.is_object()) throwBadInput(p.string(), "not a JSON object");
+  return j;
 }
 
+RunRecord loadRunFields(const fs::path& dir);
+
+/// A field of the wrong type (a number where a string or object belongs) is bad input, not a crash.
 RunRecord loadRun(const fs::path& dir) {
+  try {
+    return loadRunFields(dir);
+  } catch (const nlohmann::json::exception& e) {
+    throwBadInput(dir.string(), std::string("run.json / job.json has a field of the wrong type: ") + e.what());
+  }
+}
+
+RunRecord loadRunFields(const fs::path& dir) {
   const auto rj = readJsonFile(dir / "run.json");
   RunRecord r;
   r.dir = dir;
@@ -103,7 +118,7 @@ std::vector<RunRecord> collectRuns(const std::vector<fs::path>& roots) {
         // A report's own run log is not a run to report on.
         std::ifstream in(it->path());
         const auto j = nlohmann::json::parse(in, nullptr, false);
-        if (!j.is_discarded() && j.value("tool", "") == "amr-eval" && j.contains("config") &&
+        if (j.is_object() && j.value("tool", "") == "amr-eval" && j.contains("config") && j["config"].is_object() &&
             j["config"].value("mode", "") == "report")
           continue;
         found.push_back(it->path().parent_path());

@@ -9,7 +9,7 @@
 // ratio), times a small factor for types that are larger in memory than on disk, plus a floor for the
 // default buffers objects make when they are constructed.
 //
-// It works by replacing the global operator new/delete (all non-aligned forms, over malloc/free) and
+// It works by replacing the global operator new/delete (every form, over malloc / aligned_alloc and free) and
 // mrpt::aligned_malloc/aligned_calloc (what MRPT's aligned vectors allocate through) in every program
 // that links this file: outside a scope they behave as the defaults.
 #include <cstddef>
