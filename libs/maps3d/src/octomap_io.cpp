@@ -72,6 +72,7 @@ void checkOctomapNodes(const fs::path& file, bool binary) {
     LegacyHeaderAccess legacy(0.1);
     if (!legacy.readBinaryLegacyHeader(s, size, res)) throwBadInput(file.string(), "not a binary OctoMap (.bt)");
   }
+  if (!(std::isfinite(res) && res > 0)) throwBadInput(file.string(), "the OctoMap's resolution is not a positive number");
   if (size > 0 && !walkNode(s, 0, binary))
     throwBadInput(file.string(), "damaged OctoMap: the node data ends early or goes deeper than " +
                                      std::to_string(kTreeDepth) + " levels");
@@ -125,7 +126,10 @@ OccupancyGrid loadOctomap(const fs::path& file, const ProjectionOptions& opt) {
   double x0, y0, z0, x1, y1, z1;
   tree->getMetricMin(x0, y0, z0);
   tree->getMetricMax(x1, y1, z1);
-  const int w = int(std::ceil((x1 - x0) / res - 1e-6)), h = int(std::ceil((y1 - y0) / res - 1e-6));
+  const double wd = std::ceil((x1 - x0) / res - 1e-6), hd = std::ceil((y1 - y0) / res - 1e-6);
+  if (!(std::isfinite(x0) && std::isfinite(y0) && wd < 1e6 && hd < 1e6))  // NaN fails too
+    throwBadInput(file.string(), "the OctoMap's extent is not a finite grid of at most 10^6 x 10^6 cells");
+  const int w = int(wd), h = int(hd);
   OccupancyGrid grid(std::max(1, w), std::max(1, h), res, {x0, y0, 0.0}, OccupancyGrid::kUnknown);
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
     const double z = it.getZ(), half = it.getSize() / 2;
