@@ -27,7 +27,7 @@ ImportedLog importVictoriaPark(const std::filesystem::path& file, const Victoria
     if (f.empty() || f[0][0] == '#') continue;
     if (f[0] == "ODOMETRY") {
       if (f.size() != 12) src.fail("ODOMETRY has " + std::to_string(f.size()) + " fields, expected 12");
-      const long i = long(parseField(src, f[1], "i")), j = long(parseField(src, f[2], "j"));
+      const long i = parseIndexField(src, f[1], "i"), j = parseIndexField(src, f[2], "j");
       if (current < 0) newStep(i);
       if (i != current) src.fail("ODOMETRY from pose " + std::to_string(i) + ", expected the latest pose " +
                                  std::to_string(current));
@@ -42,7 +42,7 @@ ImportedLog importVictoriaPark(const std::filesystem::path& file, const Victoria
       step.odometry = inc;
     } else if (f[0] == "LANDMARK") {
       if (f.size() != 8) src.fail("LANDMARK has " + std::to_string(f.size()) + " fields, expected 8");
-      const long i = long(parseField(src, f[1], "i"));
+      const long i = parseIndexField(src, f[1], "i");
       if (current < 0) newStep(i);
       if (i != current) src.fail("LANDMARK seen from pose " + std::to_string(i) + ", expected the latest pose " +
                                  std::to_string(current));
@@ -57,7 +57,7 @@ ImportedLog importVictoriaPark(const std::filesystem::path& file, const Victoria
         step.landmarks.push_back(sc);
       }
       auto& sc = step.landmarks.back();
-      sc.items.push_back({int(parseField(src, f[2], "l")), std::hypot(x, y), std::atan2(y, x)});
+      sc.items.push_back({parseIndexField(src, f[2], "l"), std::hypot(x, y), std::atan2(y, x)});
       sc.maxRange = std::max(sc.maxRange, std::hypot(x, y));
     } else {
       src.fail("unknown record '" + f[0] + "' (expected ODOMETRY or LANDMARK)");

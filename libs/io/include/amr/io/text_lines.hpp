@@ -30,6 +30,8 @@ class TextLines {
 std::vector<std::string> splitFields(const std::string& line);
 /// Parses a double; on failure throws BadInput naming the file, line and field.
 double parseField(const TextLines& src, const std::string& s, const char* what);
+/// An integer field (a pose or landmark index) within +-2^31; src.fail() otherwise.
+int parseIndexField(const TextLines& src, const std::string& s, const char* what);
 
 /// `base` if it exists, else `base`.gz; throws BadInput naming both when neither exists.
 std::filesystem::path existingPlainOrGz(const std::filesystem::path& base);
