@@ -129,6 +129,9 @@ OccupancyGrid loadOctomap(const fs::path& file, const ProjectionOptions& opt) {
   const double wd = std::ceil((x1 - x0) / res - 1e-6), hd = std::ceil((y1 - y0) / res - 1e-6);
   if (!(std::isfinite(x0) && std::isfinite(y0) && wd < 1e6 && hd < 1e6))  // NaN fails too
     throwBadInput(file.string(), "the OctoMap's extent is not a finite grid of at most 10^6 x 10^6 cells");
+  if (wd * hd > 1e8)
+    throwBadInput(file.string(), "the 2-D projection would have " + std::to_string(long(wd)) + " x " +
+                                     std::to_string(long(hd)) + " cells (over 10^8): give a coarser --resolution");
   const int w = int(wd), h = int(hd);
   OccupancyGrid grid(std::max(1, w), std::max(1, h), res, {x0, y0, 0.0}, OccupancyGrid::kUnknown);
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
