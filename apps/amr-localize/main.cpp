@@ -292,11 +292,7 @@ int main(int argc, char** argv) {
     m["recoveries_scan"] = sum.scanRecoveries;
     m["recovery_searches"] = sum.recoveryTries;
     m["recoveries_landmarks"] = sum.landmarkRecoveries;
-    m["covariance_checks"] = sum.covarianceChecks;
-    m["covariance_repairs"] = sum.covarianceRepairs;
-    if (sum.covarianceRepairs > 0)
-      run.warn("the covariance was indefinite after " + std::to_string(sum.covarianceRepairs) +
-               " updates and was repaired (eigenvalues clipped)");
+    sum.covariance.report(run);
     if (useOdoCov) {
       m["odometry_covariance_steps"] = sum.odometryCovarianceSteps;
       if (sum.odometryCovarianceSteps == 0) run.warn("--odo-cov: the rawlog carries no odometry covariance; --odo-alpha/--odo-floor were used");

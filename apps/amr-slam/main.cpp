@@ -297,9 +297,7 @@ int main(int argc, char** argv) {
       progress.update(k + 1);
     }
     progress.finish();
-    if (slam.covarianceGuard().repairs > 0)
-      run.warn("the covariance was indefinite after " + std::to_string(slam.covarianceGuard().repairs) +
-               " updates and was repaired (eigenvalues clipped)");
+    slam.covarianceGuard().report(run);
     if (nonFinite > 0) run.warn("the filter state was not finite/symmetric at " + std::to_string(nonFinite) + " steps");
     if (nodeLimitSteps > 0)
       run.warn("JCBB hit its node limit (--jcbb-max-nodes " + std::to_string(cfg.da.jcbbMaxNodes) + ") at " +
@@ -325,8 +323,6 @@ int main(int argc, char** argv) {
     m["steps_without_odometry"] = noOdo;
     m["jcbb_node_limit_steps"] = nodeLimitSteps;
     m["unhealthy_steps"] = nonFinite;
-    m["covariance_checks"] = slam.covarianceGuard().checks;
-    m["covariance_repairs"] = slam.covarianceGuard().repairs;
     m["step_ms_mean"] = msSum / double(steps.size());
     m["step_ms_max"] = msMax;
     m["final_pose"] = {traj.back().pose.x, traj.back().pose.y, traj.back().pose.yaw};

@@ -1,5 +1,7 @@
 #include "amr/core/covariance_guard.hpp"
 
+#include "amr/core/run_log.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cassert>
@@ -60,6 +62,14 @@ bool CovarianceGuard::check(Eigen::Ref<Eigen::MatrixXd> P, [[maybe_unused]] cons
   P = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
   symmetrize(P);
   return true;
+}
+
+void CovarianceGuard::report(RunLog& run) const {
+  run.metrics()["covariance_checks"] = checks;
+  run.metrics()["covariance_repairs"] = repairs;
+  if (repairs > 0)
+    run.warn("the covariance was indefinite after " + std::to_string(repairs) +
+             " updates and was repaired (eigenvalues clipped)");
 }
 
 }  // namespace amr

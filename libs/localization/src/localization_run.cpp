@@ -179,8 +179,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     sum.odometryCovarianceSteps += r.odometryCovariance;
     if (onStep) onStep(k, r);
   }
-  sum.covarianceChecks = size_t(ekf.covarianceGuard().checks);
-  sum.covarianceRepairs = size_t(ekf.covarianceGuard().repairs);
+  sum.covariance = ekf.covarianceGuard();
   return sum;
 }
 

@@ -9,6 +9,8 @@
 
 namespace amr {
 
+class RunLog;
+
 struct CovarianceGuard {
   long checks = 0;
   long repairs = 0;     ///< asymmetric or indefinite matrices repaired
@@ -18,6 +20,8 @@ struct CovarianceGuard {
   /// Checks (and in release repairs) P in place. Returns false when P is not finite: the state must not
   /// take such an update. `where` names the update in the debug assertion message.
   bool check(Eigen::Ref<Eigen::MatrixXd> P, const char* where);
+  /// run.json metrics covariance_checks / covariance_repairs, and a warning when a repair happened.
+  void report(RunLog& run) const;
 };
 
 /// P = (P + P^T) / 2 in place, by 32 x 32 tiles (a column-major transpose walk is cache-hostile for large n).

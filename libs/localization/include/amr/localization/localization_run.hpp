@@ -75,7 +75,7 @@ struct LocalizationRunSummary {
   size_t steps = 0, scans = 0, scansUpdated = 0, beamsUsed = 0, beamsRejected = 0;
   size_t divergenceEpisodes = 0, odometryCovarianceSteps = 0;
   size_t scanRecoveries = 0, landmarkRecoveries = 0, recoveryTries = 0;
-  size_t covarianceChecks = 0, covarianceRepairs = 0;  ///< CovarianceGuard after each measurement update
+  CovarianceGuard covariance;  ///< the filter's checks after each measurement update
   double sumMs = 0, maxMs = 0;
   TrackingError error;
 };
