@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--lm-bearing-std-deg", cfg.landmarks.bearingStdDeg, "Landmark bearing sigma (deg) if none")
       ->capture_default_str();
+  app.add_option("--lm-range-std-rel", cfg.landmarks.rangeStdRel,
+                 "Landmark range sigma grows by this fraction of the range (added in quadrature to the declared sigma)")
+      ->capture_default_str();
+  bool lmIgnoreObsNoise = false;
+  app.add_flag("--lm-ignore-obs-noise", lmIgnoreObsNoise, "Use --lm-range-std/--lm-bearing-std-deg even where the rawlog has sigmas");
   app.add_option("--divergence-steps", cfg.divergenceSteps, "Warn when the NIS stays above its bound this long")
       ->capture_default_str();
   app.add_option("--other", otherFile, "Another trajectory (TUM) to draw in the PNG, e.g. pf-localization's");
@@ -128,6 +133,7 @@ int main(int argc, char** argv) {
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
+    cfg.landmarks.useObservationNoise = !lmIgnoreObsNoise;
     {
       const auto a = app::parseNumbers(alphaText, 4, "--odo-alpha");
       const auto f = app::parseNumbers(floorText, 2, "--odo-floor");

@@ -291,11 +291,22 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
     if (std::isfinite(o.range) && std::isfinite(o.bearing) && o.range > 0) obs.push_back(o);
   const double sr = (c.useObservationNoise && rangeStd > 0) ? rangeStd : c.rangeStd;
   const double sb = (c.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(c.bearingStdDeg);
-  Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
-  R(0, 0) = sr * sr;
-  R(1, 1) = sb * sb;
+  // Per observation noise (its range sigma depends on the range); the association tests use the mean range's.
+  const auto noiseAt = [&](double range) {
+    Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
+    R(0, 0) = sr * sr + std::pow(c.rangeStdRel * range, 2);
+    R(1, 1) = sb * sb;
+    return R;
+  };
+  std::vector<Eigen::Matrix2d> R;
+  double meanRange = 0;
+  for (const auto& o : obs) {
+    R.push_back(noiseAt(o.range));
+    meanRange += o.range / double(obs.size());
+  }
+  const Eigen::Matrix2d Rmean = noiseAt(meanRange);
 
-  AssociationProblem ap{x_, P_, sensorPose, R, lm_, obs, c.gateProb};
+  AssociationProblem ap{x_, P_, sensorPose, Rmean, lm_, obs, c.gateProb};
   std::vector<int> assoc(obs.size(), -1);
   if (c.association == Association::Known) {
     for (size_t j = 0; j < obs.size(); ++j) assoc[j] = lm_->indexOf(obs[j].id);
@@ -317,7 +328,13 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
   std::vector<size_t> js;
   for (size_t j = 0; j < obs.size(); ++j) {
     if (assoc[j] < 0) continue;
-    if (c.association == Association::Known && individualDistance(ap, j, size_t(assoc[j])) > gate) continue;
+    if (c.association == Association::Known) {
+      const Landmark& m = lm_->landmarks[size_t(assoc[j])];
+      Eigen::Matrix<double, 2, 3> H;
+      const Eigen::Vector2d nu = rangeBearingInnovation(obs[j], predictRangeBearing(x_, sensorPose, m.x, m.y, &H));
+      const Eigen::Matrix2d S = H * P_ * H.transpose() + R[j];
+      if (nu.dot(S.ldlt().solve(nu)) > gate) continue;
+    }
     js.push_back(j);
   }
   st.used = int(js.size());
@@ -328,7 +345,6 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
   const Eigen::Matrix3d Pinv = P_.inverse();
   Pose2 xi = xbar;
   Eigen::Matrix3d A = Pinv;
-  const Eigen::Matrix2d Rinv = R.inverse();
   for (int it = 0; it < std::max(1, c.iterations); ++it) {
     A = Pinv;
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -340,6 +356,7 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
       const Eigen::Vector2d zp = predictRangeBearing(xi, sensorPose, m.x, m.y, &H);
       Eigen::Vector2d nu = rangeBearingInnovation(obs[j], zp) - H * dPrior;
       nu(1) = wrapAngle(nu(1));
+      const Eigen::Matrix2d Rinv = R[j].inverse();
       A.noalias() += H.transpose() * Rinv * H;
       b.noalias() += H.transpose() * Rinv * nu;
       nuRnu += nu.dot(Rinv * nu);

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include "amr/core/consistency.hpp"
@@ -85,7 +86,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   LocalizationRunSummary sum;
   sum.steps = steps.size();
   bool wasDiverging = false;
-  int lmStarved = 0;  // consecutive landmark steps with every observation gated out
+  int lmStarved = 0;          // consecutive landmark steps with every observation gated out
+  std::set<int> starvedIds;   // the landmarks observed (and all rejected) in those steps
   for (size_t k = 0; k < steps.size(); ++k) {
     const io::RawlogStep& s = steps[k];
     StepRecord r;
@@ -148,15 +150,30 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         std::vector<RangeBearingObs> obs;
         for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
         UpdateStats u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
-        if (!obs.empty()) lmStarved = u.used == 0 ? lmStarved + 1 : 0;
-        // Every observation gated out for a while: the prior is too confident; inflate it and re-gate.
-        for (int tries = 0; opt.landmarkRegateSteps > 0 && lmStarved >= opt.landmarkRegateSteps && tries < 4; ++tries) {
-          ekf.reset(ekf.pose(), 4.0 * ekf.covariance());
-          u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
+        if (!obs.empty()) {
+          lmStarved = u.used == 0 ? lmStarved + 1 : 0;
+          if (u.used == 0)
+            for (const auto& ob : obs) starvedIds.insert(ob.id >= 0 ? ob.id : -1 - int(starvedIds.size()));
+          else
+            starvedIds.clear();
+        }
+        // Every observation gated out for a while, of at least two landmarks (one landmark rejected again and
+        // again is more likely a misread id than a lost filter): the prior may be too confident. Re-gate against
+        // the prior inflated 4, 16, 64, 256 times; when none admits an observation, keep the prior as it was
+        // (inflating a prior that is right only lets the next outlier in).
+        if (opt.landmarkRegateSteps > 0 && lmStarved >= opt.landmarkRegateSteps && starvedIds.size() >= 2) {
+          const Pose2 x0 = ekf.pose();
+          const Eigen::Matrix3d P0 = ekf.covariance();
+          for (double f = 4; f <= 256 && u.used == 0; f *= 4) {
+            ekf.reset(x0, f * P0);
+            u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
+          }
           if (u.used > 0) {
             lmStarved = 0;
             r.recovered = true;
             ++sum.landmarkRecoveries;
+          } else {
+            ekf.reset(x0, P0);
           }
         }
         accumulate(r.landmarks, u);

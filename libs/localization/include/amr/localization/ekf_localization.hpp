@@ -26,6 +26,10 @@ struct LandmarkModelConfig {
   Association association = Association::Known;
   double gateProb = 0.99;
   int iterations = 2;                   ///< iterated EKF iterations
+  /// Range sigma grows with the range: sigma_r^2 = rangeStd^2 + (rangeStdRel r)^2. Ranges from the apparent
+  /// size of a target (cameras, MRCLAM's barcodes) degrade with distance, and one 2-D point stands for a
+  /// landmark of some extent; 10 % keeps a far range from outweighing its bearing. 0: the declared sigma only.
+  double rangeStdRel = 0.1;
 };
 
 struct EkfConfig {
