@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
   mrclam->add_option("dir", input, "MRCLAM_DatasetN folder")->required();
   mrclam->add_option("--robot", mo.robot, "Robot 1..5")->capture_default_str();
   mrclam->add_option("--max-step-dt", mo.maxStepDt, "Longest time between steps (s)")->capture_default_str();
+  std::string mrclamIds = "known";
+  mrclam->add_option("--ids", mrclamIds, "known | unknown landmark ids in the observations (unknown: for data association)")
+      ->capture_default_str();
   common(mrclam);
   auto* vp = app.add_subcommand("victoria-park", "iSAM-style victoria_park text graph -> rawlog + OUT.odo.tum");
   vp->add_option("file", input, "victoria_park_isam.txt")->required();
@@ -141,9 +144,11 @@ int main(int argc, char** argv) {
       run.metrics()["endpoint_hit_ratio_0.1m"] = hit;
       std::cout << "scan endpoints on occupied cells (0.1 m map from the reference poses): " << hit * 100 << " %\n";
     } else if (mrclam->parsed()) {
+      if (mrclamIds != "known" && mrclamIds != "unknown") throw BadInput("--ids: '" + mrclamIds + "' is not known|unknown");
+      mo.knownIds = mrclamIds == "known";
       log = io::importMrclam(input, mo);
       if (app::stopAfterCheck("amr-import")) return 0;  // the import is the validation
-      run.config() = {{"mode", "mrclam"}, {"robot", mo.robot}, {"max_step_dt", mo.maxStepDt}};
+      run.config() = {{"mode", "mrclam"}, {"robot", mo.robot}, {"max_step_dt", mo.maxStepDt}, {"ids", mrclamIds}};
       writeRawlog(log, outPath, fmt);
       writeTum(io::rawlogSibling(outPath, ".gt.tum"), log.reference);
       io::writeLandmarksCsv(io::rawlogSibling(outPath, ".landmarks.csv"), log.landmarks);

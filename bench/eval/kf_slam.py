@@ -7,7 +7,7 @@ Writes OUT_DIR/metrics.json with amr-slam's metric names:
   ate_rmse_m, ate_rmse_unaligned_m   when --gt is a .tum file: step k's "Mean pose" against row k (one row per
                     rawlog step, as amr-import writes it), SE(2)-aligned (bench/slam/kfslam_ate.py) and not
   steps, landmarks, cpu_s (user CPU seconds of the kf-slam process: reading the rawlog and the filter), wall_s
-Usage: kf_slam.py RAWLOG OUT_DIR [--gt F] [--gt-landmarks F] [--range-std S] [--bearing-std-deg D]"""
+Usage: kf_slam.py RAWLOG OUT_DIR [--gt F] [--gt-landmarks F] [--range-std S] [--bearing-std-deg D] [--assoc M]"""
 import argparse
 import json
 import os
@@ -27,6 +27,7 @@ ap.add_argument("--gt", default="")
 ap.add_argument("--gt-landmarks", default="")
 ap.add_argument("--range-std", type=float, default=0.03)
 ap.add_argument("--bearing-std-deg", type=float, default=0.1)
+ap.add_argument("--assoc", default="", help="data association for observations without ids: assocNN | assocJCBB")
 a = ap.parse_args()
 gt_lm = "" if a.gt_landmarks.endswith(".csv") else a.gt_landmarks
 gt_tum = a.gt if a.gt.endswith(".tum") else ""
@@ -36,6 +37,8 @@ for k, v in [("SHOW_3D_LIVE", "false"), ("verbose", 0), ("ground_truth_file", gt
              ("logOutput_dir", os.path.join(a.out, "kflog")), ("SAVE_LOG_FREQUENCY", 1000000),
              ("std_sensor_range", a.range_std), ("std_sensor_yaw_deg", a.bearing_std_deg)]:
     ini = re.sub(r"\n%s[ \t]*=[^\n]*" % k, "\n%s=%s" % (k, v), ini)
+if a.assoc:
+    ini = ini.replace("\n[RangeBearingKFSLAM]\n", "\n[RangeBearingKFSLAM]\ndata_assoc_method=%s\n" % a.assoc)
 open(os.path.join(a.out, "kf.ini"), "w").write(ini)
 cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN).ru_utime
 t0 = time.monotonic()

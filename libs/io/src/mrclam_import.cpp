@@ -102,7 +102,7 @@ ImportedLog importMrclam(const std::filesystem::path& dir, const MrclamOptions& 
         ++out.dropped;  // another robot, or a barcode not in Barcodes.dat
         continue;
       }
-      sc.items.push_back({it->second, m[2], wrapAngle(m[3])});
+      sc.items.push_back({opt.knownIds ? it->second : -1, m[2], wrapAngle(m[3])});
       sc.maxRange = std::max(sc.maxRange, m[2]);
     }
     // Every step carries its (possibly empty) observation: MRPT's kf-slam requires one per sensory frame.

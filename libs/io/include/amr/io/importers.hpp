@@ -34,6 +34,7 @@ ImportedLog importCarmen(const std::filesystem::path& log, const CarmenOptions& 
 struct MrclamOptions {
   int robot = 1;
   double maxStepDt = 0.5;  ///< a step at least this often when no measurement arrives (s)
+  bool knownIds = true;    ///< false: observations without ids (-1), for data association
 };
 /// UTIAS MRCLAM: velocity commands integrated into increments, a step per measurement time,
 /// barcodes mapped to landmark subject numbers (robots' barcodes dropped).
