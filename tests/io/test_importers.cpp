@@ -173,6 +173,31 @@ TEST(MrclamImport, Dataset6Robot1ReplaysFromGroundTruth) {
   EXPECT_LE(median(db), 0.05);
 }
 
+// --ids unknown: the same measurements, every id -1 (MRPT's INVALID_LANDMARK_ID, so kf-slam associates them).
+TEST(MrclamImport, UnknownIdsKeepTheMeasurementsWithoutIds) {
+  if (!fs::exists(kMrclam6)) GTEST_SKIP() << "dataset not found at " << kMrclam6;
+  io::MrclamOptions known, unknown;
+  known.robot = unknown.robot = 2;
+  unknown.knownIds = false;
+  const auto a = io::importMrclam(kMrclam6, known), b = io::importMrclam(kMrclam6, unknown);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  size_t n = 0;
+  for (size_t k = 0; k < a.steps.size(); ++k)
+    for (size_t i = 0; i < a.steps[k].landmarks.size(); ++i) {
+      const auto &x = a.steps[k].landmarks[i].items, &y = b.steps[k].landmarks[i].items;
+      ASSERT_EQ(x.size(), y.size());
+      for (size_t j = 0; j < x.size(); ++j, ++n) {
+        EXPECT_GE(x[j].id, 6);
+        EXPECT_EQ(y[j].id, -1);
+        EXPECT_EQ(x[j].range, y[j].range);
+        EXPECT_EQ(x[j].bearing, y[j].bearing);
+      }
+    }
+  EXPECT_EQ(n, 3239u);  // robot 2's landmark measurements inside its odometry span
+  std::string err;
+  EXPECT_EQ(run("amr-import", "mrclam " + kMrclam6.string() + " --ids maybe -o " + (tmpDir() / "i.rawlog").string(), &err), 2);
+}
+
 TEST(MrclamImport, MissingFileExitTwo) {
   if (!fs::exists(kMrclam6)) GTEST_SKIP() << "dataset not found at " << kMrclam6;
   const auto d = tmpDir() / "partial";
