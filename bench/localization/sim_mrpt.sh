@@ -1,7 +1,9 @@
 #!/bin/sh
 # Simulated logs whose scans come from MRPT's own ray caster (amr-bench-mrpt-resimulate) on maps of maps/ at
 # 0.05 m cells, the same images read at 0.10 m cells, and MRPT's uwb (0.04 m) map; amr-localize with its
-# defaults from a start 0.2 m / 5 deg off; ATE RMSE and mean NEES (band printed).
+# defaults from a start 0.2 m / 5 deg off; ATE RMSE and mean NEES (band printed); MRPT's pf-localization on the
+# same rawlog and map (bench/eval/pf_localization.py: 2000 particles as bench/localization/pf_carmen.sh, started
+# uniformly within +-0.3 m / +-10 deg of the truth), its ATE and per-step time.
 # Usage: bench/localization/sim_mrpt.sh BUILD_DIR OUT_DIR [extra amr-localize args]
 set -e
 B=${1:-build}/bin
@@ -19,7 +21,10 @@ for M in "$R/maps/office.yaml" "$R/maps/maze.yaml" "$R/maps/polygons.yaml" "$O/o
   "$B/amr-bench-mrpt-resimulate" "$O/$n.amr.rawlog" "$O/$n.amr.gt.tum" "$M" "$O/$n.rawlog" 0.01 3 > /dev/null
   "$B/amr-localize" --rawlog "$O/$n.rawlog" --map "$M" --gt "$O/$n.amr.gt.tum" -o "$O/loc_$n" --init-offset 0.2,-0.2,5 \
       --init-std 0.3,0.3,10 "$@" > /dev/null 2>&1 || true
+  python3 "$R/bench/eval/pf_localization.py" "$O/$n.rawlog" "$M" "$O/$n.amr.gt.tum" "$O/pf_$n" "$B" 2000 > /dev/null 2>&1 || true
   python3 -c "
 import json; m = json.load(open('$O/loc_$n/run.json'))['metrics']
-print('%-28s ATE %.4f m  NEES %.2f (band %.2f..%.2f)  %.3f ms/step  recoveries %d' % ('$n', m['ate_rmse_m'], m['nees_mean'], m['nees_band95'][0], m['nees_band95'][1], m['step_ms_mean'], m['recoveries_scan']))"
+try: p = json.load(open('$O/pf_$n/metrics.json'))
+except Exception: p = {'ate_rmse_m': float('nan'), 'step_ms_mean': float('nan')}
+print('%-28s ATE %.4f m  NEES %.2f (band %.2f..%.2f)  %.3f ms/step  recoveries %d | pf-localization ATE %.4f m  %.2f ms/step' % ('$n', m['ate_rmse_m'], m['nees_mean'], m['nees_band95'][0], m['nees_band95'][1], m['step_ms_mean'], m['recoveries_scan'], p['ate_rmse_m'], p['step_ms_mean']))"
 done
