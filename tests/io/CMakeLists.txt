@@ -6,3 +6,4 @@ amr_add_test(test_io_importers SOURCES test_importers.cpp DEPS amr::io amr::maps
              APPS amr-import amr-map)
 add_dependencies(test_io_importers amr-map amr-import)
 add_dependencies(test_io_simulator amr-simulate)
+amr_add_test(test_io_mat_file SOURCES test_mat_file.cpp DEPS amr::io amr::core ZLIB::ZLIB)
