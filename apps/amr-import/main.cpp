@@ -99,9 +99,14 @@ int main(int argc, char** argv) {
   mrclam->add_option("--robot", mo.robot, "Robot 1..5")->capture_default_str();
   mrclam->add_option("--max-step-dt", mo.maxStepDt, "Longest time between steps (s)")->capture_default_str();
   common(mrclam);
-  auto* vp = app.add_subcommand("victoria-park", "iSAM-style victoria_park text graph -> rawlog + OUT.odo.tum");
+  auto* vp = app.add_subcommand("victoria-park",
+                                "iSAM-style victoria_park text graph -> rawlog + OUT.odo.tum (+ OUT.gps.tum with --gps)");
   vp->add_option("file", input, "victoria_park_isam.txt")->required();
-  vp->add_option("--dt", vo.dt, "Time per step (the file has none)")->capture_default_str();
+  vp->add_option("--dt", vo.dt, "Time per step (the file has none) when --dr is not given")->capture_default_str();
+  vp->add_option("--dr", vo.deadReckoning, "aa3_dr.mat: time the steps by the distance driven (dataset clock, s)");
+  vp->add_option("--gps", vo.gps, "aa3_gpsx.mat: write the GPS fixes as OUT.gps.tum (x east, y north, yaw 0)");
+  vp->add_option("--wheelbase", vo.wheelbase, "Car model L for --dr (m)")->capture_default_str();
+  vp->add_option("--encoder-offset", vo.encoderOffset, "Car model H for --dr (m)")->capture_default_str();
   common(vp);
 
   return app::guardedMain(app, argc, argv, [&]() {
@@ -152,12 +157,19 @@ int main(int argc, char** argv) {
       run.addOutput("paths.png");
     } else {
       run.addInput(input);
+      for (const auto& f : {vo.deadReckoning, vo.gps})
+        if (!f.empty()) run.addInput(f.string());
       log = io::importVictoriaPark(input, vo);
       if (app::stopAfterCheck("amr-import")) return 0;  // the import is the validation
-      run.config() = {{"mode", "victoria-park"}, {"dt", vo.dt}};
+      run.config() = {{"mode", "victoria-park"},         {"dt", vo.dt},
+                      {"dr", vo.deadReckoning.string()}, {"gps", vo.gps.string()},
+                      {"wheelbase", vo.wheelbase},       {"encoder_offset", vo.encoderOffset}};
+      if (!vo.gps.empty() && vo.deadReckoning.empty())
+        run.warn("--gps without --dr: the steps have nominal times (--dt), not the GPS clock");
       writeRawlog(log, outPath, fmt);
       const auto dr = deadReckoning(log, {});
       writeTum(io::rawlogSibling(outPath, ".odo.tum"), dr);
+      if (!vo.gps.empty()) writeTum(io::rawlogSibling(outPath, ".gps.tum"), log.reference);
       drawPaths({{dr, "red"}}, {}, run.path("paths.png"));
       run.addOutput("paths.png");
     }
@@ -168,6 +180,7 @@ int main(int argc, char** argv) {
     run.metrics()["range_bearing_observations"] = obs;
     run.metrics()["dropped_measurements"] = log.dropped;
     run.metrics()["reference_poses"] = log.reference.size();
+    for (const auto& [k, v] : log.metrics) run.metrics()[k] = v;
     for (const auto& n : log.notes) run.warn(n);
     std::cout << "wrote " << out << ": " << log.steps.size() << " steps, " << scans << " scans, " << obs
               << " range-bearing observations";

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   std::string rawlog, outDir, association = "known", robot = "unicycle", gtFile, gtLmFile, initText;
   std::string alphaText = "0.01,0.0005,0.001,0.01";
   EkfSlamConfig cfg;
-  bool noOdoCov = false, noObsNoise = false;
+  bool noOdoCov = false, noObsNoise = false, gtPositionsOnly = false;
   double fovDeg = 0, truthGate = 0.5, maxDt = 0.02;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("-o,--output", outDir, "Output directory")->required();
@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
                  "Scoring ids-free logs: an observation comes from the true landmark within this distance (m)")
       ->capture_default_str();
   app.add_option("--gt-max-dt", maxDt, "Ground-truth TUM matching tolerance (s)")->capture_default_str();
+  app.add_flag("--gt-positions-only", gtPositionsOnly,
+               "The --gt path is positions in its own frame (GPS): not the start pose, no NEES, ATE after SE(2) "
+               "alignment only, drawn through that alignment");
 
   return app::guardedMain(app, argc, argv, [&]() -> int {
     RunLog run("amr-slam", argc, argv, outDir);
@@ -160,7 +163,8 @@ int main(int argc, char** argv) {
                     {"use_odo_cov", cfg.useOdometryCovariance},
                     {"odo_alpha", alphaText},
                     {"no_odo_std", cfg.noOdometryStdXY},
-                    {"no_odo_std_yaw_deg", cfg.noOdometryStdYawDeg}};
+                    {"no_odo_std_yaw_deg", cfg.noOdometryStdYawDeg},
+                    {"gt_positions_only", gtPositionsOnly}};
 
     bool gtByIndex = false;
     std::vector<StampedPose2> gt;
@@ -204,7 +208,7 @@ int main(int argc, char** argv) {
     if (!initText.empty()) {
       const auto v = app::parseNumbers(initText, 3, "--init");
       x0 = {v[0], v[1], wrapAngle(v[2])};
-    } else if (!gt.empty()) {
+    } else if (!gt.empty() && !gtPositionsOnly) {
       auto g = gtByIndex ? std::optional<Pose2>(gt.front().pose) : gtAt(gt, steps.front().t, 0.5);
       x0 = g ? *g : gt.front().pose;
     }
@@ -264,7 +268,10 @@ int main(int argc, char** argv) {
       traj.push_back({s.t, x});
       double gtErr = std::nan(""), ne = std::nan("");
       const auto g = truthAt(k + gtOffset);
-      if (g) {
+      if (g && gtPositionsOnly) {
+        gtMatched.push_back({s.t, *g});
+        estMatched.push_back({s.t, x});
+      } else if (g) {
         gtErr = std::hypot(x.x - g->x, x.y - g->y);
         const double key = gtByIndex ? double(k) : s.t;  // MRPT's logs may repeat one stamp
         gtMatched.push_back({key, *g});
@@ -336,9 +343,17 @@ int main(int argc, char** argv) {
       to.align = eval::Alignment::None;
       const auto un = eval::evaluateTrajectory(estMatched, gtMatched, to);
       m["ate_rmse_m"] = tm->ateRmse;
-      m["ate_rmse_unaligned_m"] = un.ateRmse;
       m["gt_matched_steps"] = tm->matched;
-      std::cout << "ATE RMSE " << tm->ateRmse << " m (SE(2)-aligned), " << un.ateRmse << " m unaligned";
+      std::cout << "ATE RMSE " << tm->ateRmse << " m (SE(2)-aligned)";
+      if (gtPositionsOnly) {
+        m["ate_mean_m"] = tm->ateMean;
+        m["ate_median_m"] = tm->ateMedian;
+        m["ate_max_m"] = tm->ateMax;
+        std::cout << ", median " << tm->ateMedian << " m, max " << tm->ateMax << " m (" << tm->matched << " positions)";
+      } else {
+        m["ate_rmse_unaligned_m"] = un.ateRmse;
+        std::cout << ", " << un.ateRmse << " m unaligned";
+      }
       if (neesN > 0) {
         const int dof = cfg.robot == RobotModel::Unicycle ? 3 : 2;
         const auto band = averageNeesBand(dof, neesN, 0.05);
@@ -384,8 +399,16 @@ int main(int argc, char** argv) {
       if (!std::isfinite(x) || !std::isfinite(y)) return;
       xmin = std::min(xmin, x), ymin = std::min(ymin, y), xmax = std::max(xmax, x), ymax = std::max(ymax, y);
     };
+    // A positions-only reference (GPS) in its own frame: every fix, mapped into the map frame by the inverse of
+    // the alignment, as dots (it has gaps and jumps).
+    std::vector<StampedPose2> gtDrawn = gtMatched;
+    if (gtPositionsOnly) {
+      gtDrawn.clear();
+      const Pose2 inv = tm ? tm->alignment.inverse() : Pose2{};
+      for (const auto& p : gt) gtDrawn.push_back({p.t, inv.compose(p.pose)});
+    }
     for (const auto& p : traj) grow(p.pose.x, p.pose.y);
-    for (const auto& p : gtMatched) grow(p.pose.x, p.pose.y);
+    for (const auto& p : gtDrawn) grow(p.pose.x, p.pose.y);
     for (const auto& l : lms) grow(l.m(0), l.m(1));
     for (const auto& l : gtLm) grow(l.x, l.y);
     if (xmin > xmax) xmin = ymin = -1, xmax = ymax = 1;
@@ -398,7 +421,11 @@ int main(int argc, char** argv) {
       for (const auto& p : v) out.push_back({p.pose.x, p.pose.y});
       return out;
     };
-    if (!gtMatched.empty()) canvas.polyline(pts(gtMatched), maps::MapCanvas::color("green"), 1);
+    if (gtPositionsOnly) {
+      for (const auto& p : gtDrawn) canvas.circle(p.pose.x, p.pose.y, 1.5, maps::MapCanvas::color("green"));
+    } else if (!gtMatched.empty()) {
+      canvas.polyline(pts(gtMatched), maps::MapCanvas::color("green"), 1);
+    }
     canvas.polyline(pts(traj), maps::MapCanvas::color("red"), 1);
     for (const auto& l : gtLm) canvas.circle(l.x, l.y, 3, maps::MapCanvas::color("blue"));
     for (const auto& l : lms) {
@@ -406,7 +433,12 @@ int main(int argc, char** argv) {
       canvas.circle(l.m(0), l.m(1), 2, maps::MapCanvas::color("red"));
     }
     std::vector<std::pair<std::string, cv::Scalar>> legend = {{"estimate (landmarks: 3 sigma)", maps::MapCanvas::color("red")}};
-    if (!gtMatched.empty() || !gtLm.empty()) legend.push_back({"ground truth", maps::MapCanvas::color("green")});
+    if (gtPositionsOnly && !gt.empty()) {
+      legend.push_back({tm ? "reference positions (SE(2)-aligned to the estimate)" : "reference positions (not aligned)",
+                        maps::MapCanvas::color("green")});
+    } else if (!gtMatched.empty() || !gtLm.empty()) {
+      legend.push_back({"ground truth", maps::MapCanvas::color("green")});
+    }
     canvas.legend(legend);
     canvas.save(run.path("slam.png"));
     run.addOutput("slam.png");

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "amr/core/error.hpp"
+#include "amr/io/arc_length_timing.hpp"
 #include "amr/io/mat_file.hpp"
 
 using namespace amr;
@@ -211,4 +212,19 @@ TEST(MatFile, VictoriaParkOriginals) {
   EXPECT_EQ(d.vector("time").back(), 1570540);
   EXPECT_NEAR(d.vector("steering").front(), -0.00347172, 1e-8);
   EXPECT_EQ(d.vector("speed").size(), 61945u);
+}
+
+TEST(ArcLengthTiming, DrivesStopsAndDrivesOn) {
+  // Timed odometry: 1 m/s for 3 s, standing 3 s, 1 m/s for 2 s (samples every 0.1 s).
+  std::vector<double> t, S;
+  for (int i = 0; i <= 80; ++i) {
+    t.push_back(0.1 * i);
+    S.push_back(t.back() < 3 ? t.back() : t.back() < 6 ? 3.0 : t.back() - 3.0);
+  }
+  // Untimed path: every 0.5 m, three still steps at 3 m.
+  const std::vector<double> s = {0, 0.5, 1, 1.5, 2, 2.5, 3, 3, 3, 3, 3.5, 4, 4.5, 5};
+  const auto tk = io::timesByArcLength(s, t, S);
+  const std::vector<double> expect = {0, 0.5, 1, 1.5, 2, 2.5, 3, 3.875, 4.75, 5.625, 6.5, 7, 7.5, 8};
+  ASSERT_EQ(tk.size(), expect.size());
+  for (size_t k = 0; k < tk.size(); ++k) EXPECT_NEAR(tk[k], expect[k], 1e-9) << "pose " << k;
 }

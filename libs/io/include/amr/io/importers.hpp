@@ -1,6 +1,8 @@
 #pragma once
 // Importers of public datasets into rawlog steps (see docs/io.md and each dataset's SOURCE.md).
 #include <filesystem>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "amr/io/rawlog_reader.hpp"
@@ -10,10 +12,13 @@ namespace amr::io {
 
 struct ImportedLog {
   std::vector<RawlogStep> steps;
-  std::vector<StampedPose2> reference;  ///< CARMEN corrected poses / MRCLAM Vicon at step times
+  /// CARMEN corrected poses / MRCLAM Vicon at step times; Victoria Park: the GPS fixes at their own times
+  /// (positions only: yaw 0, not measured)
+  std::vector<StampedPose2> reference;
   std::vector<Landmark> landmarks;      ///< surveyed landmarks (MRCLAM)
   size_t dropped = 0;                   ///< measurements dropped (other robots, unknown barcodes)
   std::vector<std::string> notes;
+  std::map<std::string, double> metrics;  ///< importer checks for run.json (e.g. the step timing's residual)
 };
 
 struct CarmenOptions {
@@ -40,9 +45,17 @@ struct MrclamOptions {
 ImportedLog importMrclam(const std::filesystem::path& dir, const MrclamOptions& opt = {});
 
 struct VictoriaParkOptions {
-  double dt = 0.1;  ///< the file has no time: step k gets t = (k + 1) dt
+  double dt = 0.1;  ///< the file has no time: step k gets t = (k + 1) dt, unless deadReckoning is given
+  /// aa3_dr.mat (time [ms], speed [m/s], steering [rad]): the steps get the times at which this dead
+  /// reckoning had travelled as far as the graph's odometry (arc_length_timing.hpp), in s of the dataset's clock.
+  std::filesystem::path deadReckoning;
+  /// aa3_gpsx.mat (timeGps [ms], Lo_m east, La_m north [m]) -> ImportedLog::reference (x east, y north, yaw 0).
+  std::filesystem::path gps;
+  double wheelbase = 2.83;      ///< L (info.txt), m
+  double encoderOffset = 0.76;  ///< H: the speed encoder's offset from the rear axle's centre (info.txt), m
 };
-/// iSAM-style victoria_park text graph: ODOMETRY i j ... / LANDMARK i l x y ...
+/// iSAM-style victoria_park text graph: ODOMETRY i j ... / LANDMARK i l x y ...; with the dataset's MATLAB
+/// originals the steps are timed and the GPS read.
 ImportedLog importVictoriaPark(const std::filesystem::path& file, const VictoriaParkOptions& opt = {});
 
 }  // namespace amr::io
