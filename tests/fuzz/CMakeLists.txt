@@ -3,7 +3,7 @@
 # for a bounded time); otherwise each is linked with a replay main. Either way ctest runs each over its kept
 # regression inputs (tests/fuzz/regressions/<target>/), so a crash once found stays fixed in every build.
 set(AMR_FUZZ_TARGETS rawlog map_image ros_yaml gridmap movingai_map movingai_scen polygons carmen mrclam
-    victoria_park tum landmarks_csv csv plan_json footsteps run_json ini pcd octomap)
+    victoria_park mat_file tum landmarks_csv csv plan_json footsteps run_json ini pcd octomap)
 add_library(amr_fuzz_parsers STATIC fuzz_targets.cpp)
 target_link_libraries(amr_fuzz_parsers PUBLIC amr::io amr::maps amr::maps3d amr::planning amr::humanoid amr::eval amr::core)
 foreach(t ${AMR_FUZZ_TARGETS})

@@ -9,6 +9,7 @@
 #include "amr/eval/report.hpp"
 #include "amr/humanoid/footstep_planner.hpp"
 #include "amr/io/importers.hpp"
+#include "amr/io/mat_file.hpp"
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/io/simulator.hpp"
 #include "amr/maps/map_io.hpp"
@@ -88,6 +89,8 @@ int amr::fuzz::parse(const char* target, const uint8_t* data, size_t size) {
       mrclamFolder(data, size);
     } else if (AMR_TARGET("victoria_park")) {
       io::importVictoriaPark(writeInput("in.txt", data, size));
+    } else if (AMR_TARGET("mat_file")) {
+      io::readMatFile(writeInput("in.mat", data, size));
     } else if (AMR_TARGET("tum")) {
       readTum(writeInput("in.tum", data, size));
     } else if (AMR_TARGET("landmarks_csv")) {
