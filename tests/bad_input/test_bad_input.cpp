@@ -82,6 +82,7 @@ void makeInputs(const fs::path& d) {
   write(d / "text.log", "this is not a carmen log\nFLASER 3 1.0 2.0\n");
   fs::create_directories(d / "mrclam_empty");
   write(d / "vp.txt", "ODOMETRY 0 1 abc 0 0\n");
+  write(d / "vp_ok.txt", "ODOMETRY 0 1 1 0 0 0.0001 0 0 4e-06 0 4e-06\n");
   write(d / "empty.tum", "");
   write(d / "text.tum", "# timestamp x y z qx qy qz qw\n0 a b c d e f g\n");
   write(d / "nan.tum", "0 nan 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n");
@@ -137,6 +138,8 @@ const std::vector<Case> kCases = {
   {"import_mrclam_empty",   "amr-import", "mrclam {D}/mrclam_empty -o {D}/imp5/a.rawlog --log-dir {D}/imp5_run", 2, "mrclam_empty", "imp5_run"},
   {"import_mrclam_robot",   "amr-import", "mrclam {D}/mrclam_empty --robot 9 -o {D}/imp6/a.rawlog --log-dir {D}/imp6_run", 2, "robot", "imp6_run"},
   {"import_vp_garbage",     "amr-import", "victoria-park {D}/vp.txt -o {D}/imp7/a.rawlog --log-dir {D}/imp7_run", 2, "vp\\.txt", "imp7_run"},
+  {"import_vp_gps_no_var",  "amr-import", "victoria-park {D}/vp_ok.txt --gps {S}/tests/fuzz/regressions/mat_file/little.mat -o {D}/imp8/a.rawlog --log-dir {D}/imp8_run", 2, "little\\.mat: no variable 'timeGps'", "imp8_run"},
+  {"import_vp_dr_not_mat",  "amr-import", "victoria-park {D}/vp_ok.txt --dr {D}/vp.txt -o {D}/imp9/a.rawlog --log-dir {D}/imp9_run", 2, "vp\\.txt: not a MATLAB 5 MAT-file|vp\\.txt: shorter than", "imp9_run"},
   // amr-localize
   {"loc_noise_rawlog",      "amr-localize", "--rawlog {D}/noise.rawlog --map {S}/maps/office.yaml --init 1,1,0 -o {D}/loc", 2, "noise\\.rawlog", "loc"},
   {"loc_huge_scan_rawlog",  "amr-localize", "--rawlog {S}/tests/fuzz/regressions/rawlog/scan_declares_4GiB.rawlog --map {S}/maps/office.yaml --init 1,1,0 -o {D}/loc8", 2, "declares a length larger than the file can hold", "loc8"},
