@@ -58,7 +58,7 @@ TEST(VictoriaParkGps, SlamPathAgainstGpsAndDeadReckoning) {
   // The same measure by amr-eval, and the dead-reckoning baseline (the graph's odometry alone): 92 m.
   double ate[2];
   int i = 0;
-  for (const fs::path est : {d / "slam/trajectory.tum", d / "vp.odo.tum"}) {
+  for (const fs::path& est : {d / "slam/trajectory.tum", d / "vp.odo.tum"}) {
     const auto out = d / ("eval" + std::to_string(i));
     r = test::runApp("amr-eval", "traj --est " + est.string() + " --gt " + (d / "vp.gps.tum").string() +
                                      " --max-dt 0.1 -o " + out.string());
