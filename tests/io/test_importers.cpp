@@ -233,6 +233,13 @@ TEST(VictoriaParkImport, GraphToSteps) {
   ASSERT_EQ(steps.size(), 6969u);
   EXPECT_NEAR((*steps[1].odometry->covariance)(2, 2), 4e-6, 1e-12);
   EXPECT_EQ(steps[4].landmarks.at(0).items.at(0).id, 5);
+  // Every step carries one (possibly empty) range-bearing observation, as MRPT's kf-slam requires.
+  size_t empty = 0;
+  for (const auto& s : steps) {
+    ASSERT_EQ(s.landmarks.size(), 1u);
+    empty += s.landmarks[0].items.empty();
+  }
+  EXPECT_GT(empty, 3000u);
 }
 
 TEST(FromRawlog, TruncatedRawlogNeedsAllowTruncated) {

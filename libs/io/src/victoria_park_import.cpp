@@ -101,8 +101,18 @@ ImportedLog importVictoriaPark(const std::filesystem::path& file, const Victoria
   std::string line;
   long current = -1;
   RawlogStep step;
+  // Every step carries its (possibly empty) observation: MRPT's kf-slam requires one per sensory frame.
+  const auto finish = [&]() {
+    if (step.landmarks.empty()) {
+      RangeBearingScan sc;
+      sc.t = step.t;
+      sc.fieldOfView = kPi;
+      step.landmarks.push_back(sc);
+    }
+    out.steps.push_back(std::move(step));
+  };
   auto newStep = [&](long id) {
-    if (current >= 0) out.steps.push_back(std::move(step));
+    if (current >= 0) finish();
     step = RawlogStep{};
     step.t = double(out.steps.size() + 1) * opt.dt;
     current = id;
@@ -148,7 +158,7 @@ ImportedLog importVictoriaPark(const std::filesystem::path& file, const Victoria
       src.fail("unknown record '" + f[0] + "' (expected ODOMETRY or LANDMARK)");
     }
   }
-  if (current >= 0) out.steps.push_back(std::move(step));
+  if (current >= 0) finish();
   if (out.steps.empty()) throwBadInput(file.string(), "no ODOMETRY/LANDMARK records");
   if (!opt.deadReckoning.empty()) timeSteps(out, opt);
   if (!opt.gps.empty()) readGps(out, opt);
