@@ -1,0 +1,46 @@
+#include "amr/io/mrpt_scan_simulation.hpp"
+
+#include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/poses/CPose3D.h>
+#include <mrpt/random/RandomGenerators.h>
+
+#include "amr/maps/mrpt_conversion.hpp"
+
+namespace amr::io {
+
+size_t resimulateScansWithMrpt(std::vector<RawlogStep>& steps, const std::vector<std::optional<Pose2>>& truth,
+                               const maps::OccupancyGrid& map, double rangeStd, uint32_t seed) {
+  mrpt::maps::COccupancyGridMap2D m;
+  maps::toMrpt(map, m);
+  mrpt::random::getRandomGenerator().randomize(seed);
+  size_t scans = 0;
+  for (size_t k = 0; k < steps.size() && k < truth.size(); ++k) {
+    if (!truth[k]) continue;
+    for (auto& s : steps[k].scans) {
+      const size_t n = s.ranges.size();
+      if (n < 2) continue;
+      mrpt::obs::CObservation2DRangeScan obs;
+      obs.aperture = float(s.angleIncrement * double(n - 1));
+      obs.rightToLeft = true;
+      obs.maxRange = float(s.maxRange);
+      // MRPT's beams are symmetric about the sensor axis: rotate the sensor to where ours start.
+      const double yaw = s.sensorPose.yaw + s.angleStart + 0.5 * obs.aperture;
+      obs.sensorPose = mrpt::poses::CPose3D(s.sensorPose.x, s.sensorPose.y, 0, yaw, 0, 0);
+      m.laserScanSimulator(obs, mrpt::poses::CPose2D(truth[k]->x, truth[k]->y, truth[k]->yaw), 0.5f, n,
+                           float(rangeStd), 1, 0.0);
+      s.sensorPose.yaw = yaw;
+      s.angleStart = -0.5 * obs.aperture;
+      for (size_t b = 0; b < n; ++b) {
+        s.ranges[b] = obs.getScanRange(b);
+        s.valid[b] = obs.getScanRangeValidity(b) && s.ranges[b] < s.maxRange;
+      }
+      s.rangeStd = rangeStd;
+      ++scans;
+    }
+  }
+  return scans;
+}
+
+}  // namespace amr::io

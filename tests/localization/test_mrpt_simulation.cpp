@@ -1,0 +1,72 @@
+// amr-localize with its defaults on scans made by MRPT's ray caster (COccupancyGridMap2D::laserScanSimulator,
+// through amr::io::resimulateScansWithMrpt), not by ours: the bundled office and maze images read at 0.05 m and
+// at 0.10 m cells, 200 steps of amr-simulate's tour, start 0.28 m / 5 deg off. bench/localization/sim_mrpt.sh
+// measured (400 steps): office 0.020 / 0.037 m, maze 0.007 / 0.013 m; pf-localization 0.062-0.096 m there.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "amr/core/tum.hpp"
+#include "amr/io/mrpt_scan_simulation.hpp"
+#include "amr/io/occupancy_mapping.hpp"
+#include "amr/io/rawlog_writer.hpp"
+#include "amr/io/simulator.hpp"
+#include "amr/maps/map_io.hpp"
+#include "amr_test_util.hpp"
+
+namespace fs = std::filesystem;
+using namespace amr;
+
+struct MrptSim {
+  const char* image;
+  double resolution, ateBound;
+};
+void PrintTo(const MrptSim& m, std::ostream* os) { *os << m.image << "@" << m.resolution; }
+
+class MrptSimulation : public ::testing::TestWithParam<MrptSim> {};
+
+TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
+  const MrptSim& P = GetParam();
+  const fs::path bin = AMR_BIN_DIR;
+  ASSERT_TRUE(fs::exists(bin / "amr-localize")) << "amr-localize not built in " << bin;
+  const fs::path dir = test::tempDir(std::string("mrpt_sim_") + std::to_string(int(P.resolution * 100)) + P.image);
+  maps::MapLoadOptions lo;
+  lo.resolution = P.resolution;
+  const maps::OccupancyGrid map = maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / P.image, lo);
+  maps::saveMap(map, dir / "map.yaml");
+  io::LaserSimOptions so;
+  so.steps = 200;
+  so.seed = 3;
+  io::SimulatedLog sim = io::simulateLaser(map, so);
+  std::vector<std::optional<Pose2>> truth;
+  for (const auto& t : sim.truth) truth.emplace_back(t.pose);
+  ASSERT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, 0.01, 3), sim.steps.size());
+  {
+    io::RawlogWriter w(dir / "sim.rawlog");
+    for (const auto& s : sim.steps) w.write(s);
+    w.commit();
+  }
+  writeTum(dir / "gt.tum", sim.truth);
+  const std::string cmd = (bin / "amr-localize").string() + " --rawlog " + (dir / "sim.rawlog").string() + " --map " +
+                          (dir / "map.yaml").string() + " --gt " + (dir / "gt.tum").string() + " -o " +
+                          (dir / "out").string() + " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream f(dir / "out" / "run.json");
+  const auto m = nlohmann::json::parse(f)["metrics"];
+  const double ate = m["ate_rmse_m"];
+  std::cout << P.image << " at " << P.resolution << " m: ATE " << ate << " m, mean NEES " << double(m["nees_mean"])
+            << "\n";
+  EXPECT_LT(ate, P.ateBound);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
+                         ::testing::Values(MrptSim{"office.png", 0.05, 0.04}, MrptSim{"office.png", 0.10, 0.06},
+                                           MrptSim{"maze.png", 0.05, 0.03}, MrptSim{"maze.png", 0.10, 0.04}),
+                         [](const ::testing::TestParamInfo<MrptSim>& i) {
+                           return std::string(i.param.image).substr(0, std::string(i.param.image).find('.')) +
+                                  (i.param.resolution < 0.07 ? "_5cm" : "_10cm");
+                         });
