@@ -43,10 +43,60 @@ CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, in
   return e;
 }
 
+namespace {
+constexpr size_t kTop = 4;  // coarse candidates refined
+
+// The best `kTop` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
+void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR) {
+  for (size_t i = 0; i < top.size(); ++i) {
+    const CorrelativeMatch& t = top[i];
+    if (std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT && std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR) {
+      if (t.score >= c.score) return;
+      top.erase(top.begin() + ptrdiff_t(i));
+      break;
+    }
+  }
+  auto at = std::find_if(top.begin(), top.end(), [&](const CorrelativeMatch& t) { return t.score < c.score; });
+  top.insert(at, c);
+  if (top.size() > kTop) top.pop_back();
+}
+}  // namespace
+
+// The score table max-filtered over a (2h+1)^2 square (Olson 2009, multi-resolution): scored on it, a coarse
+// lattice point bounds every translation within h cells of it, so a coarse step of 2h+1 cells cannot step over
+// a narrow peak (on the plain table the 0.25 m coarse step of a 3.5 m window missed the true pose's peak,
+// 0.05 m wide at sigma 0.1 m, and kept a wrong one: CARMEN Orebro was lost).
+int CorrelativeMatcher::coarseStep(const CorrelativeSearchOptions& opt) const {
+  return std::max(1, int(std::ceil(opt.linearWindow / res_)) / 12);
+}
+
+void CorrelativeMatcher::prepare(const CorrelativeSearchOptions& opt) const { pooled(coarseStep(opt) / 2); }
+
+const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
+  auto it = pooled_.find(h);
+  if (it != pooled_.end()) return it->second;
+  std::vector<float> rows(score_.size()), out(score_.size());
+  for (int r = 0; r < h_; ++r)
+    for (int q = 0; q < w_; ++q) {
+      float m = 0;
+      for (int d = std::max(0, q - h); d <= std::min(w_ - 1, q + h); ++d) m = std::max(m, score_[size_t(r) * size_t(w_) + size_t(d)]);
+      rows[size_t(r) * size_t(w_) + size_t(q)] = m;
+    }
+  for (int r = 0; r < h_; ++r)
+    for (int q = 0; q < w_; ++q) {
+      float m = 0;
+      for (int d = std::max(0, r - h); d <= std::min(h_ - 1, r + h); ++d) m = std::max(m, rows[size_t(d) * size_t(w_) + size_t(q)]);
+      out[size_t(r) * size_t(w_) + size_t(q)] = m;
+    }
+  return pooled_.emplace(h, std::move(out)).first->second;
+}
+
 // Lattice around `centre`: offsets -halfCells..halfCells in steps of cellStep cells, headings +-halfAngle.
 CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep,
                                           double halfAngle, double angleStep, const std::vector<uint8_t>* onlyFree,
-                                          const Pose2* prior, double sigmaT, double sigmaR) const {
+                                          const Pose2* prior, double sigmaT, double sigmaR,
+                                          const std::vector<float>* table, std::vector<CorrelativeMatch>* top) const {
+  const std::vector<float>& score_ = table ? *table : this->score_;
   CorrelativeMatch best;
   best.score = -1;
   best.beams = int(e.x.size());
@@ -103,6 +153,11 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
         }
         double sc = sum * inv;
         if (prior) sc *= wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * wR;
+        if (top && sc > (top->size() < kTop ? -1.0 : top->back().score)) {
+          const double gx = di * res_, gy = dj * res_;
+          keepTop(*top, {{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)}, sc, best.beams},
+                  2.5 * cellStep * res_, 2.5 * angleStep);
+        }
         if (sc > best.score) {
           const double gx = di * res_, gy = dj * res_;
           best.score = sc;
@@ -123,21 +178,28 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
   const Endpoints e = endpoints(scan, opt.maxBeams);
   // Coarse: about 20 steps each way in translation and 40 in heading (never finer than a cell / 0.5 deg).
   const int half = std::max(1, int(std::ceil(opt.linearWindow / res_)));
-  const int step = std::max(1, half / 12);
+  const int step = coarseStep(opt);
   const double aStep = std::max(0.0087, opt.angularWindow / 30);
   const double sT = 3 * opt.linearWindow, sR = 3 * opt.angularWindow;
   // The coarse lattice scores every coarseStride-th endpoint.
   Endpoints ec;
   const size_t cs = size_t(std::max(1, opt.coarseStride));
   for (size_t b = 0; b < e.x.size(); b += cs) ec.x.push_back(e.x[b]), ec.y.push_back(e.y[b]);
-  CorrelativeMatch m = grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR);
-  if (m.score < 0) return m;
-  if (cs > 1) m.score = grid(e, m.pose, 0, 1, 0, 1, nullptr, &centre, sT, sR).score;
-  // Fine: one cell and a quarter of the coarse heading step around the best.
-  for (int pass = 0; pass < 2; ++pass) {
-    const CorrelativeMatch f = grid(e, m.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);
-    if (f.score >= m.score) m = f;
+  // Coarse: on the max-filtered table (an upper bound of every pose within half a step); the best few
+  // separate candidates are refined and the best refined one kept.
+  std::vector<CorrelativeMatch> top;
+  const CorrelativeMatch c0 =
+      grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR, step > 1 ? &pooled(step / 2) : nullptr, &top);
+  if (c0.score < 0) return c0;
+  CorrelativeMatch m;
+  m.score = -1;
+  for (const CorrelativeMatch& c : top) {
+    // Fine: one cell and a quarter of the coarse heading step around the candidate.
+    CorrelativeMatch f = grid(e, c.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);
+    if (f.score > m.score) m = f;
   }
+  const CorrelativeMatch f = grid(e, m.pose, 1, 1, aStep / 4, std::max(0.0022, aStep / 16), nullptr, &centre, sT, sR);
+  if (f.score >= m.score) m = f;
   m.score = grid(e, m.pose, 0, 1, 0, 1, nullptr, nullptr, 1, 1).score;  // the match itself, without the prior
   return m;
 }

@@ -86,6 +86,10 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   sum.steps = steps.size();
   bool wasDiverging = false;
   int lmStarved = 0;  // consecutive landmark steps with every observation gated out
+  if (opt.matcher) {  // map preprocessing, outside the per-step times
+    opt.matcher->prepare(opt.recoveryWindow);
+    opt.matcher->prepare(opt.unknownMotionWindow);
+  }
   for (size_t k = 0; k < steps.size(); ++k) {
     const io::RawlogStep& s = steps[k];
     StepRecord r;

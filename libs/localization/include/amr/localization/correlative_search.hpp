@@ -3,6 +3,7 @@
 // window of Cartographer's RealTimeCorrelativeScanMatcher2D): every pose of a grid of headings and cell offsets
 // is scored by the mean, over the beams' endpoints, of exp(-f^2 / 2 s^2), f the endpoint's distance to the nearest
 // surface (the likelihood field). Used to re-localize when the EKF has lost track, and for a global initial pose.
+#include <map>
 #include <vector>
 
 #include "amr/core/pose2.hpp"
@@ -32,10 +33,14 @@ class CorrelativeMatcher {
 
   /// Score of one pose.
   double score(const Scan& scan, const Pose2& pose, int maxBeams = 90) const;
-  /// Best pose within the window around `centre`: coarse grid, then refined to one cell and ~0.5 deg; candidates
-  /// are weighted by a Gaussian prior on their displacement from the centre (sigma the window), so that
-  /// an ambiguous corridor keeps the nearest fit. The returned score is the match's own (no prior).
+  /// Best pose within the window around `centre`: a coarse lattice (about 12 steps each way, 30 in heading)
+  /// scored on the max-filtered table (each point bounds the translations of its step), its 4 best separate
+  /// points refined to one cell and ~0.75 deg, the best of those to ~0.2 deg; candidates are weighted by a
+  /// Gaussian prior on their displacement from the centre (sigma 3x the window), so that an ambiguous corridor
+  /// keeps the nearest fit. The returned score is the match's own (no prior).
   CorrelativeMatch search(const Scan& scan, const Pose2& centre, const CorrelativeSearchOptions& opt) const;
+  /// Builds the tables a search with `opt` uses (else built at the first such search).
+  void prepare(const CorrelativeSearchOptions& opt) const;
   /// Best pose over every free cell of the map (global initialisation), heading step `angularStep`.
   CorrelativeMatch global(const Scan& scan, double linearStep = 0.2, double angularStep = 0.0873,
                           int maxBeams = 60) const;
@@ -47,12 +52,16 @@ class CorrelativeMatcher {
   Endpoints endpoints(const Scan& scan, int maxBeams) const;
   CorrelativeMatch grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep, double halfAngle,
                         double angleStep, const std::vector<uint8_t>* onlyFree, const Pose2* prior, double sigmaT,
-                        double sigmaR) const;
+                        double sigmaR, const std::vector<float>* table = nullptr,
+                        std::vector<CorrelativeMatch>* top = nullptr) const;
+  const std::vector<float>& pooled(int h) const;
+  int coarseStep(const CorrelativeSearchOptions& opt) const;
   int w_ = 0, h_ = 0;
   double res_ = 0;
   Pose2 origin_;
   std::vector<float> score_;    // per cell
   std::vector<uint8_t> free_;   // per cell: free (candidate robot position)
+  mutable std::map<int, std::vector<float>> pooled_;  // score_ max-filtered over (2h+1)^2 cells, by h
 };
 
 }  // namespace amr::localization
