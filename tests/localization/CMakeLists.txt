@@ -6,3 +6,4 @@ amr_add_test(test_localization_app SOURCES test_app.cpp DEPS amr::localization a
              APPS amr-localize amr-simulate)
 amr_add_test(test_localization_real SOURCES test_real.cpp DEPS amr::localization amr::io amr::maps amr::core)
 amr_add_test(test_localization_time_matching SOURCES test_time_matching.cpp DEPS amr::io amr::eval amr::core)
+amr_add_test(test_localization_correlative SOURCES test_correlative.cpp DEPS amr::localization)

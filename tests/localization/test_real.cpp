@@ -1,7 +1,7 @@
 // Real data (skipped when ../shared/datasets is absent): CARMEN logs imported with libs/io, map built from the
 // reference poses, EKF from a start perturbed by 0.3 m / 10 degrees. Issue 4: ray casting with the flags of its
 // docs on Intel, ACES, FR079; issue 9: amr-localize's one default setting (likelihood field, recovery by the
-// correlative matcher) on Intel, ACES, FR079, Seattle and Belgioioso. ATE against the reference <= 0.10 m.
+// correlative matcher) on Intel, ACES, FR079, Seattle, Belgioioso and Orebro. ATE against the reference <= 0.10 m.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -70,7 +70,8 @@ TEST_P(RealCarmen, TracksWithinTenCentimetres) {
 
 // Ray casting, measured with the app (120 beams): Intel 0.053 m, ACES 0.073 m, FR079 0.064 m; ACES runs with 60
 // beams here (faster). Defaults (docs/localization.md): Intel 0.038, ACES 0.058, FR079 0.062, Seattle 0.023,
-// Belgioioso 0.036 m. FR079 runs once only (the longest log), with the defaults.
+// Belgioioso 0.036, Orebro 0.058 m (no odometry: a correlative search every step). FR079 runs once only (the
+// longest log), with the defaults.
 INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
                          ::testing::Values(RealLog{"intel-corrected.log.gz", 120, 0.10},
                                            RealLog{"aces-corrected.log.gz", 60, 0.10},
@@ -78,7 +79,8 @@ INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
                                            RealLog{"aces-corrected.log.gz", 120, 0.10, true},
                                            RealLog{"freiburg-079-corrected.log.gz", 120, 0.10, true},
                                            RealLog{"seattle-corrected.log.gz", 120, 0.10, true},
-                                           RealLog{"belgioioso-corrected.log.gz", 120, 0.10, true}),
+                                           RealLog{"belgioioso-corrected.log.gz", 120, 0.10, true},
+                                           RealLog{"orebro-corrected.log.gz", 120, 0.10, true}),
                          [](const ::testing::TestParamInfo<RealLog>& i) {
                            return std::string(i.param.file).substr(0, std::string(i.param.file).find('-')) +
                                   (i.param.defaults ? "_defaults" : "_raycast");
