@@ -92,11 +92,12 @@ const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
 }
 
 // Lattice around `centre`: offsets -halfCells..halfCells in steps of cellStep cells, headings +-halfAngle.
+// Scored on `table` (default: the plain score table); `top`, if given, collects the kTop best separate points.
 CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep,
                                           double halfAngle, double angleStep, const std::vector<uint8_t>* onlyFree,
                                           const Pose2* prior, double sigmaT, double sigmaR,
                                           const std::vector<float>* table, std::vector<CorrelativeMatch>* top) const {
-  const std::vector<float>& score_ = table ? *table : this->score_;
+  const std::vector<float>& cells = table ? *table : score_;
   CorrelativeMatch best;
   best.score = -1;
   best.beams = int(e.x.size());
@@ -143,12 +144,12 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
         }
         double sum = 0;
         if (minX + di >= 0 && minY + dj >= 0 && maxX + di < w_ && maxY + dj < h_) {
-          const float* sc0 = score_.data() + (ptrdiff_t(dj) * w_ + di);
+          const float* sc0 = cells.data() + (ptrdiff_t(dj) * w_ + di);
           for (size_t b = 0; b < lin.size(); ++b) sum += sc0[lin[b]];
         } else {
           for (size_t b = 0; b < ix.size(); ++b) {
             const int q = ix[b] + di, r = iy[b] + dj;
-            if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += score_[size_t(r) * size_t(w_) + size_t(q)];
+            if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += cells[size_t(r) * size_t(w_) + size_t(q)];
           }
         }
         double sc = sum * inv;
