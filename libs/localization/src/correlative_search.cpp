@@ -50,7 +50,8 @@ constexpr size_t kTop = 4;  // coarse candidates refined
 void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR) {
   for (size_t i = 0; i < top.size(); ++i) {
     const CorrelativeMatch& t = top[i];
-    if (std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT && std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR) {
+    if (std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT &&
+        std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR) {
       if (t.score >= c.score) return;
       top.erase(top.begin() + ptrdiff_t(i));
       break;
@@ -62,16 +63,16 @@ void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, doub
 }
 }  // namespace
 
-// The score table max-filtered over a (2h+1)^2 square (Olson 2009, multi-resolution): scored on it, a coarse
-// lattice point bounds every translation within h cells of it, so a coarse step of 2h+1 cells cannot step over
-// a narrow peak (on the plain table the 0.25 m coarse step of a 3.5 m window missed the true pose's peak,
-// 0.05 m wide at sigma 0.1 m, and kept a wrong one: CARMEN Orebro was lost).
 int CorrelativeMatcher::coarseStep(const CorrelativeSearchOptions& opt) const {
   return std::max(1, int(std::ceil(opt.linearWindow / res_)) / 12);
 }
 
 void CorrelativeMatcher::prepare(const CorrelativeSearchOptions& opt) const { pooled(coarseStep(opt) / 2); }
 
+// The score table max-filtered over a (2h+1)^2 square (Olson 2009, multi-resolution): scored on it, a coarse
+// lattice point bounds every translation within h cells of it, so a coarse step of up to 2h+1 cells cannot step
+// over a narrow peak (on the plain table the 0.25 m coarse step of a 3.5 m window missed the true pose's peak,
+// 0.05 m wide at sigma 0.1 m, and kept a wrong one: CARMEN Orebro was lost).
 const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
   auto it = pooled_.find(h);
   if (it != pooled_.end()) return it->second;
@@ -79,13 +80,15 @@ const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
   for (int r = 0; r < h_; ++r)
     for (int q = 0; q < w_; ++q) {
       float m = 0;
-      for (int d = std::max(0, q - h); d <= std::min(w_ - 1, q + h); ++d) m = std::max(m, score_[size_t(r) * size_t(w_) + size_t(d)]);
+      for (int d = std::max(0, q - h); d <= std::min(w_ - 1, q + h); ++d)
+        m = std::max(m, score_[size_t(r) * size_t(w_) + size_t(d)]);
       rows[size_t(r) * size_t(w_) + size_t(q)] = m;
     }
   for (int r = 0; r < h_; ++r)
     for (int q = 0; q < w_; ++q) {
       float m = 0;
-      for (int d = std::max(0, r - h); d <= std::min(h_ - 1, r + h); ++d) m = std::max(m, rows[size_t(d) * size_t(w_) + size_t(q)]);
+      for (int d = std::max(0, r - h); d <= std::min(h_ - 1, r + h); ++d)
+        m = std::max(m, rows[size_t(d) * size_t(w_) + size_t(q)]);
       out[size_t(r) * size_t(w_) + size_t(q)] = m;
     }
   return pooled_.emplace(h, std::move(out)).first->second;
@@ -177,7 +180,7 @@ double CorrelativeMatcher::score(const Scan& scan, const Pose2& pose, int maxBea
 CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centre,
                                             const CorrelativeSearchOptions& opt) const {
   const Endpoints e = endpoints(scan, opt.maxBeams);
-  // Coarse: about 20 steps each way in translation and 40 in heading (never finer than a cell / 0.5 deg).
+  // Coarse: about 12 steps each way in translation and 30 in heading (never finer than a cell / 0.5 deg).
   const int half = std::max(1, int(std::ceil(opt.linearWindow / res_)));
   const int step = coarseStep(opt);
   const double aStep = std::max(0.0087, opt.angularWindow / 30);
@@ -190,7 +193,8 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
   // separate candidates are refined and the best refined one kept.
   std::vector<CorrelativeMatch> top;
   const CorrelativeMatch c0 =
-      grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR, step > 1 ? &pooled(step / 2) : nullptr, &top);
+      grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR,
+           step > 1 ? &pooled(step / 2) : nullptr, &top);
   if (c0.score < 0) return c0;
   CorrelativeMatch m;
   m.score = -1;
