@@ -4,8 +4,8 @@
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/poses/CPose2D.h>
 #include <mrpt/poses/CPose3D.h>
-#include <mrpt/random/RandomGenerators.h>
 
+#include "amr/core/random.hpp"
 #include "amr/maps/mrpt_conversion.hpp"
 
 namespace amr::io {
@@ -14,7 +14,9 @@ size_t resimulateScansWithMrpt(std::vector<RawlogStep>& steps, const std::vector
                                const maps::OccupancyGrid& map, double rangeStd, uint32_t seed) {
   mrpt::maps::COccupancyGridMap2D m;
   maps::toMrpt(map, m);
-  mrpt::random::getRandomGenerator().randomize(seed);
+  // MRPT draws its range noise from its process-wide generator, whose state a seed does not fully reset (its
+  // cached second Gaussian survives): MRPT casts the rays noise-free and the noise is ours, seeded.
+  Random rng(seed);
   size_t scans = 0;
   for (size_t k = 0; k < steps.size() && k < truth.size(); ++k) {
     if (!truth[k]) continue;
@@ -28,13 +30,13 @@ size_t resimulateScansWithMrpt(std::vector<RawlogStep>& steps, const std::vector
       // MRPT's beams are symmetric about the sensor axis: rotate the sensor to where ours start.
       const double yaw = s.sensorPose.yaw + s.angleStart + 0.5 * obs.aperture;
       obs.sensorPose = mrpt::poses::CPose3D(s.sensorPose.x, s.sensorPose.y, 0, yaw, 0, 0);
-      m.laserScanSimulator(obs, mrpt::poses::CPose2D(truth[k]->x, truth[k]->y, truth[k]->yaw), 0.5f, n,
-                           float(rangeStd), 1, 0.0);
+      m.laserScanSimulator(obs, mrpt::poses::CPose2D(truth[k]->x, truth[k]->y, truth[k]->yaw), 0.5f, n, 0.0f, 1, 0.0);
       s.sensorPose.yaw = yaw;
       s.angleStart = -0.5 * obs.aperture;
       for (size_t b = 0; b < n; ++b) {
-        s.ranges[b] = obs.getScanRange(b);
-        s.valid[b] = obs.getScanRangeValidity(b) && s.ranges[b] < s.maxRange;
+        const double r = obs.getScanRange(b);
+        s.valid[b] = obs.getScanRangeValidity(b) && r < s.maxRange;
+        s.ranges[b] = s.valid[b] ? r + rangeStd * rng.normal() : r;
       }
       s.rangeStd = rangeStd;
       ++scans;

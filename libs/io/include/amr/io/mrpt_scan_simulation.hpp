@@ -1,7 +1,7 @@
 #pragma once
 // Scans made by another simulator than ours: MRPT's COccupancyGridMap2D::laserScanSimulator (0.5-cell ray
-// steps, Gaussian range noise from MRPT's seeded generator) at each step's true pose, replacing the step's
-// scans with the same beam layout. Tests and benchmarks use it to check the localization against a reference
+// steps) at each step's true pose, replacing the step's scans with the same beam layout, plus seeded Gaussian
+// range noise. Tests and benchmarks use it to check the localization against a reference
 // that is not the project's own ray caster.
 #include <cstdint>
 #include <optional>
