@@ -76,22 +76,21 @@ void CorrelativeMatcher::prepare(const CorrelativeSearchOptions& opt) const { po
 const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
   auto it = pooled_.find(h);
   if (it != pooled_.end()) return it->second;
-  std::vector<float> rows(score_.size()), out(score_.size());
-  for (int r = 0; r < h_; ++r)
-    for (int q = 0; q < w_; ++q) {
-      float m = 0;
-      for (int d = std::max(0, q - h); d <= std::min(w_ - 1, q + h); ++d)
-        m = std::max(m, score_[size_t(r) * size_t(w_) + size_t(d)]);
-      rows[size_t(r) * size_t(w_) + size_t(q)] = m;
-    }
-  for (int r = 0; r < h_; ++r)
-    for (int q = 0; q < w_; ++q) {
-      float m = 0;
-      for (int d = std::max(0, r - h); d <= std::min(h_ - 1, r + h); ++d)
-        m = std::max(m, rows[size_t(d) * size_t(w_) + size_t(q)]);
-      out[size_t(r) * size_t(w_) + size_t(q)] = m;
-    }
-  return pooled_.emplace(h, std::move(out)).first->second;
+  // Separable: the maximum within h cells along the columns (dq = 1), then along the rows (dr = 1).
+  const auto maxFilter = [&](const std::vector<float>& in, int dr, int dq) {
+    std::vector<float> out(in.size());
+    for (int r = 0; r < h_; ++r)
+      for (int q = 0; q < w_; ++q) {
+        float m = 0;
+        for (int k = -h; k <= h; ++k) {
+          const int rr = r + k * dr, qq = q + k * dq;
+          if (rr >= 0 && rr < h_ && qq >= 0 && qq < w_) m = std::max(m, in[size_t(rr) * size_t(w_) + size_t(qq)]);
+        }
+        out[size_t(r) * size_t(w_) + size_t(q)] = m;
+      }
+    return out;
+  };
+  return pooled_.emplace(h, maxFilter(maxFilter(score_, 0, 1), 1, 0)).first->second;
 }
 
 // Lattice around `centre`: offsets -halfCells..halfCells in steps of cellStep cells, headings +-halfAngle.
