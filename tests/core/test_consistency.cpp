@@ -51,6 +51,8 @@ TEST(Consistency, ChiSquareQuantilesAndBands) {
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 
 #include "amr/core/covariance_guard.hpp"
 
@@ -74,6 +76,32 @@ TEST(CovarianceGuard, KeepsAValidCovarianceAndRepairsAnIndefiniteOne) {
   Eigen::MatrixXd N = Eigen::MatrixXd::Identity(2, 2);
   N(0, 1) = std::nan("");
   EXPECT_FALSE(guard.check(N, "nan"));
+  EXPECT_EQ(guard.nonFinite, 1);
+#endif
+}
+
+TEST(CovarianceGuard, CheckLowerMirrorsTheLowerTriangleAndTestsIt) {
+  amr::CovarianceGuard guard;
+  // A 70 x 70 SPD matrix (partial 32 x 32 tiles at the edge), seeded; its upper triangle overwritten.
+  std::srand(7);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Random(70, 70);
+  const Eigen::MatrixXd S0 = B * B.transpose() + Eigen::MatrixXd::Identity(70, 70);
+  const Eigen::MatrixXd S = 0.5 * (S0 + S0.transpose());  // exactly symmetric
+  Eigen::MatrixXd P = S;
+  P.triangularView<Eigen::StrictlyUpper>().setConstant(-5.0);
+  ASSERT_TRUE(guard.checkLower(P, "spd"));
+  EXPECT_EQ(P, S);  // exactly: mirrored, not averaged
+  EXPECT_EQ(guard.repairs, 0);
+  EXPECT_EQ(guard.checks, 1);
+#ifdef NDEBUG
+  Eigen::MatrixXd Q = S;
+  Q(50, 3) = 2.0 * std::sqrt(S(50, 50) * S(3, 3));  // a 2x2 principal minor < 0: indefinite
+  ASSERT_TRUE(guard.checkLower(Q, "indefinite"));
+  EXPECT_EQ(guard.repairs, 1);
+  EXPECT_TRUE(amr::isSymmetricPsd(Q));
+  Eigen::MatrixXd N = S;
+  N(69, 40) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(guard.checkLower(N, "inf"));
   EXPECT_EQ(guard.nonFinite, 1);
 #endif
 }

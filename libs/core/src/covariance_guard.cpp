@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstdio>
 
 namespace amr {
@@ -22,10 +23,11 @@ namespace {
 /// Necessary conditions of PSD that cost O(n^2): non-negative diagonal, every 2x2 principal minor >= 0.
 bool passesCheapPsdTest(const Eigen::Ref<Eigen::MatrixXd>& P) {
   const Eigen::Index n = P.rows();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (P(i, i) < 0) return false;
-    for (Eigen::Index j = 0; j < i; ++j)
-      if (P(i, j) * P(i, j) > P(i, i) * P(j, j) * (1 + 1e-9) + 1e-300) return false;
+  if ((P.diagonal().array() < 0).any()) return false;
+  for (Eigen::Index j = 0; j < n; ++j) {  // down the columns of the lower triangle (P is column-major)
+    const double pjj = P(j, j) * (1 + 1e-9);
+    for (Eigen::Index i = j + 1; i < n; ++i)
+      if (P(i, j) * P(i, j) > P(i, i) * pjj + 1e-300) return false;
   }
   return true;
 }
@@ -37,7 +39,8 @@ void symmetrize(Eigen::Ref<Eigen::MatrixXd> P) {
   for (Eigen::Index j = 0; j < n; j += T)
     for (Eigen::Index i = j; i < n; i += T) {
       const Eigen::Index h = std::min(T, n - i), w = std::min(T, n - j);
-      const Eigen::MatrixXd B = 0.5 * (P.block(i, j, h, w) + P.block(j, i, w, h).transpose());
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, T, T> B =  // on the stack
+          0.5 * (P.block(i, j, h, w) + P.block(j, i, w, h).transpose());
       P.block(i, j, h, w) = B;
       P.block(j, i, w, h) = B.transpose();
     }
@@ -55,13 +58,51 @@ bool CovarianceGuard::check(Eigen::Ref<Eigen::MatrixXd> P, [[maybe_unused]] cons
   assert(isSymmetricPsd(P) && "covariance is not symmetric positive semidefinite");
 #endif
   symmetrize(P);  // exact symmetry (the updates leave rounding-level asymmetry)
-  if (passesCheapPsdTest(P)) return true;
+  if (!passesCheapPsdTest(P)) repair(P);
+  return true;
+}
+
+bool CovarianceGuard::checkLower(Eigen::Ref<Eigen::MatrixXd> P, [[maybe_unused]] const char* where) {
+  ++checks;
+  constexpr Eigen::Index T = 32;
+  const Eigen::Index n = P.rows();
+  const Eigen::VectorXd d = P.diagonal();
+  // One pass by tiles over the lower triangle: finite (a sum of x * 0 is 0 unless some x is NaN or inf), the
+  // largest P_ij^2 - P_ii P_jj (the 2x2 principal minors), and copied into the upper triangle.
+  double nonFiniteSum = (d.array() * 0).sum(), worstMinor = 0;
+  for (Eigen::Index j = 0; j < n; j += T)
+    for (Eigen::Index i = j; i < n; i += T) {
+      const Eigen::Index h = std::min(T, n - i), w = std::min(T, n - j);
+      for (Eigen::Index b = 0; b < w; ++b) {
+        const Eigen::Index a0 = i == j ? b + 1 : 0;  // strictly below the diagonal
+        if (a0 >= h) continue;
+        const auto v = P.col(j + b).segment(i + a0, h - a0).array();
+        nonFiniteSum += (v * 0).sum();
+        worstMinor = std::max(worstMinor, (v.square() - d.segment(i + a0, h - a0).array() * (d(j + b) * (1 + 1e-9))).maxCoeff());
+        if (i == j) P.row(j + b).segment(i + a0, h - a0) = v.matrix().transpose();
+      }
+      if (i != j) P.block(j, i, w, h) = P.block(i, j, h, w).transpose();
+    }
+  const bool finite = nonFiniteSum == 0, psd = (d.array() >= 0).all() && worstMinor <= 1e-300;
+  if (!finite) {
+    ++nonFinite;
+    assert(!"covariance is not finite" && where);
+    return false;
+  }
+#ifndef NDEBUG
+  if (!isSymmetricPsd(P)) std::fprintf(stderr, "covariance guard: %s left P indefinite\n", where);
+  assert(isSymmetricPsd(P) && "covariance is not symmetric positive semidefinite");
+#endif
+  if (!psd) repair(P);
+  return true;
+}
+
+void CovarianceGuard::repair(Eigen::Ref<Eigen::MatrixXd> P) {
   ++repairs;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P);
   const Eigen::VectorXd lambda = es.eigenvalues().cwiseMax(floor);
   P = es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
   symmetrize(P);
-  return true;
 }
 
 void CovarianceGuard::report(RunLog& run) const {

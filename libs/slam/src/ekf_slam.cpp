@@ -2,10 +2,14 @@
 // correspondences) and Table 10.2 (maximum likelihood correspondences with a new-landmark hypothesis); the
 // omnidirectional point robot keeps its heading out of the state (taken from odometry).
 // Costs per step: prediction O(n) (only the robot rows and columns change: P_rr = F P_rr F^T + Q,
-// P_rm = F P_rm); per observation O(n^2): A = P H^T from the robot's and the landmark's columns (H is sparse),
+// P_rm = F P_rm); per observation A = P H^T from the robot's and the landmark's columns (H is sparse),
 // S = H A + R, K = A S^-1 and the Joseph form P' = (I-KH) P (I-KH)^T + K R K^T, which for any gain K expands to
 //   P' = P - K A^T - A K^T + K S K^T = P - (K M^T + M K^T),  M = A - K S / 2,
-// one rank-4 update (no n x n Jacobian products); P is symmetrised and checked PSD after each step (amr::CovarianceGuard). Landmark initialisation by
+// a symmetric rank-4 update (no n x n Jacobian products). The updates of one reading stay sequential (each
+// linearised at the state the previous one left) but their covariance terms are deferred: with q pending pairs
+// P = P0 - Kp Mp^T - Mp Kp^T, so the next A = P0 H^T - Kp (H Mp)^T - Mp (H Kp)^T costs O(n q), and P is written
+// once per reading, its lower triangle by a rank-2q product (O(q n^2) in one pass over P instead of q passes),
+// then mirrored; it is checked PSD after each reading (amr::CovarianceGuard). Landmark initialisation by
 // the inverse observation model m = g(x, z): P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)).
 #include "amr/slam/ekf_slam.hpp"
 
@@ -33,6 +37,9 @@ AssociationOptions withNewLandmarks(AssociationOptions o) {
   o.newLandmarks = true;
   return o;
 }
+// P_ has kPad rows more than its capacity: a power-of-two column stride maps a row of P onto one cache set,
+// and the transposing walks (mirroring the lower triangle) would miss the cache at every element.
+constexpr int kPad = 8;
 bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 }  // namespace
 
@@ -42,7 +49,7 @@ void EkfSlam::reset(const Pose2& x, const Eigen::Matrix3d& P0) {
   rd_ = cfg_.robot == RobotModel::Unicycle ? 3 : 2;
   n_ = rd_;
   x_ = Eigen::VectorXd::Zero(64);
-  P_ = Eigen::MatrixXd::Zero(64, 64);
+  P_ = Eigen::MatrixXd::Zero(64 + kPad, 64);
   x_(0) = x.x;
   x_(1) = x.y;
   if (rd_ == 3) x_(2) = wrapAngle(x.yaw);
@@ -51,6 +58,7 @@ void EkfSlam::reset(const Pose2& x, const Eigen::Matrix3d& P0) {
   ids_.clear();
   indexOf_.clear();
   nextId_ = 0;
+  pending_ = 0;
 }
 
 void EkfSlam::reserve(int n) {
@@ -58,7 +66,7 @@ void EkfSlam::reserve(int n) {
   int cap = int(x_.size());
   while (cap < n) cap *= 2;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(cap);
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(cap, cap);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(cap + kPad, cap);
   x.head(n_) = x_.head(n_);
   P.topLeftCorner(n_, n_) = P_.topLeftCorner(n_, n_);
   x_.swap(x);
@@ -84,10 +92,13 @@ std::vector<EkfSlam::MapLandmark> EkfSlam::landmarks() const {
 }
 
 bool EkfSlam::healthy() const {
-  // Symmetry is exact after every update (the covariance guard symmetrises P) and the prediction writes the
-  // cross terms in mirrored pairs, so finiteness and the diagonal are what is left to check here.
-  if (!x_.head(n_).allFinite() || !P_.topLeftCorner(n_, n_).allFinite() || guard_.nonFinite > 0) return false;
-  return (P_.diagonal().head(n_).array() >= 0).all();
+  // O(n): symmetry is exact after every update (the covariance guard mirrors P) and the prediction writes the
+  // cross terms in mirrored pairs. The landmark blocks change only in the updates, whose non-finite results the
+  // guard counts; the prediction writes the robot's rows, a new landmark's rows are built from them. So the
+  // robot's rows, the diagonal and the guard's count are what is left to check here.
+  if (!x_.head(n_).allFinite() || !P_.topRows(rd_).leftCols(n_).allFinite() || guard_.nonFinite > 0) return false;
+  const auto d = P_.diagonal().head(n_).array();
+  return d.allFinite() && (d >= 0).all();
 }
 
 bool EkfSlam::predict(const Pose2* delta, const Eigen::Matrix3d* C) {
@@ -117,10 +128,10 @@ bool EkfSlam::predict(const Pose2* delta, const Eigen::Matrix3d* C) {
     x_(2) = xn.yaw;
     const Eigen::Matrix3d Prr = P_.topLeftCorner<3, 3>();
     P_.topLeftCorner<3, 3>() = F * Prr * F.transpose() + Jb * Cr * Jb.transpose();
-    if (m > 0) {
-      const Eigen::MatrixXd Prm = F * P_.block(0, 3, 3, m);
-      P_.block(0, 3, 3, m) = Prm;
-      P_.block(3, 0, m, 3) = Prm.transpose();
+    for (int j = 3; j < 3 + m; ++j) {  // P_rm = F P_rm, column by column (no temporary)
+      const Eigen::Vector3d v = F * P_.block<3, 1>(0, j);
+      P_.block<3, 1>(0, j) = v;
+      P_.block<1, 3>(j, 0) = v.transpose();
     }
   } else {  // point robot: translation by the increment rotated by the known heading
     const double c = std::cos(heading_), s = std::sin(heading_);
@@ -151,35 +162,63 @@ void EkfSlam::predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2
 }
 
 bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis) {
-  const int c = rd_ + 2 * idx, n = n_, rd = rd_;
+  const int c = rd_ + 2 * idx, n = n_, rd = rd_, q = 4 * pending_;
   Eigen::Matrix<double, 2, 3> Hr;
   Eigen::Matrix2d Hl;
   const Eigen::Vector2d zp = predictRangeBearing(robotPose(), sensor, x_(c), x_(c + 1), &Hr, &Hl);
   const Eigen::Vector2d nu = rangeBearingInnovation(z, zp);
+  if (U_.rows() < x_.size() || U_.cols() < q + 4) {  // grows rarely: capacity doubles
+    const Eigen::Index cols = std::max<Eigen::Index>(std::max<Eigen::Index>(U_.cols(), 32), 2 * (q + 4));
+    U_.conservativeResize(x_.size(), cols);
+    V_.conservativeResize(x_.size(), cols);
+    HV_.conservativeResize(2, cols);
+    dx_.resize(x_.size());
+  }
   auto Pn = P_.topLeftCorner(n, n);
-  // A = P H^T (n x 2) from the robot's and the landmark's columns.
-  Eigen::Matrix<double, Eigen::Dynamic, 2> A = Pn.leftCols(rd) * Hr.leftCols(rd).transpose();
+  auto K = U_.block(0, q, n, 2), M = U_.block(0, q + 2, n, 2);
+  // A = P H^T (n x 2) from the robot's and the landmark's columns of the stored P, minus the pending terms:
+  // P = P0 - U V^T, so P H^T = P0 H^T - U (H V)^T. A is built in M's place.
+  auto A = M;
+  A.noalias() = Pn.leftCols(rd) * Hr.leftCols(rd).transpose();
   A.noalias() += Pn.middleCols(c, 2) * Hl.transpose();
+  if (q > 0) {
+    auto HV = HV_.leftCols(q);
+    HV.noalias() = Hr.leftCols(rd) * V_.block(0, 0, rd, q);
+    HV.noalias() += Hl * V_.block(c, 0, 2, q);
+    // Matrix-vector products (a 2-column GEMM would repack U).
+    for (int k = 0; k < 2; ++k) A.col(k).noalias() -= U_.block(0, 0, n, q) * HV.row(k).transpose();
+  }
   const Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2) + R;
   Eigen::LLT<Eigen::Matrix2d> llt(S);
   if (llt.info() != Eigen::Success) return false;
   const Eigen::Matrix2d Sinv = llt.solve(Eigen::Matrix2d::Identity());
   const double d2 = nu.dot(Sinv * nu);
   if (!std::isfinite(d2)) return false;
-  const Eigen::Matrix<double, Eigen::Dynamic, 2> K = A * Sinv;
-  const Eigen::VectorXd dx = K * nu;
+  K.noalias() = A * Sinv;
+  auto dx = dx_.head(n);
+  dx.noalias() = K * nu;
   if (!dx.allFinite()) return false;
-  // Joseph form as one rank-4 update: P -= K M^T + M K^T, M = A - K S / 2.
-  Eigen::Matrix<double, Eigen::Dynamic, 4> U(n, 4), V(n, 4);
-  U.leftCols<2>() = K;
-  U.rightCols<2>() = A - 0.5 * K * S;
-  V.leftCols<2>() = U.rightCols<2>();
-  V.rightCols<2>() = K;
-  Pn.noalias() -= U * V.transpose();
+  // Joseph form for the gain K: P -= K M^T + M K^T with M = A - K S / 2, pending until flushUpdates():
+  // U gets [K M], V [M K].
+  M.noalias() -= K * (0.5 * S);
+  V_.block(0, q, n, 2) = M;
+  V_.block(0, q + 2, n, 2) = K;
+  ++pending_;
   x_.head(n) += dx;
   if (rd == 3) x_(2) = wrapAngle(x_(2));
   if (nis) *nis = d2;
   return true;
+}
+
+void EkfSlam::flushUpdates() {
+  if (pending_ == 0) return;
+  const int n = n_, q = 4 * pending_;
+  pending_ = 0;
+  // The lower triangle of the symmetric rank-q update (one pass over P), mirrored into the upper one while the
+  // covariance guard checks it.
+  auto Pn = P_.topLeftCorner(n, n);
+  Pn.triangularView<Eigen::Lower>() -= U_.topLeftCorner(n, q) * V_.topLeftCorner(n, q).transpose();
+  guard_.checkLower(Pn, "EKF-SLAM update");
 }
 
 void EkfSlam::addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R) {
@@ -187,14 +226,14 @@ void EkfSlam::addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor,
   Eigen::Matrix2d Gz;
   const Eigen::Vector2d m = inverseRangeBearing(robotPose(), sensor, z.range, z.bearing, &Gx, &Gz);
   if (!m.allFinite()) return;
+  flushUpdates();  // the new rows are built from the updated P
   const int n = n_, rd = rd_;
   reserve(n + 2);
   const Eigen::Matrix<double, 2, Eigen::Dynamic> Gr = Gx.leftCols(rd);
-  const Eigen::MatrixXd Pmx = Gr * P_.topRows(rd).leftCols(n);  // 2 x n
   const Eigen::Matrix2d Pmm = Gr * P_.topLeftCorner(rd, rd) * Gr.transpose() + Gz * R * Gz.transpose();
   x_.segment<2>(n) = m;
-  P_.block(n, 0, 2, n) = Pmx;
-  P_.block(0, n, n, 2) = Pmx.transpose();
+  P_.block(n, 0, 2, n).noalias() = Gr * P_.topRows(rd).leftCols(n);  // P_mx, 2 x n
+  P_.block(0, n, n, 2) = P_.block(n, 0, 2, n).transpose();
   P_.block<2, 2>(n, n) = 0.5 * (Pmm + Pmm.transpose());
   n_ = n + 2;
   indexOf_[id] = int(ids_.size());
@@ -339,8 +378,8 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
       ++st.unassociated;
     }
   }
+  flushUpdates();
   if (st.dof > 0) st.nis = nisSum;
-  if (st.associated > 0) guard_.check(P_.topLeftCorner(n_, n_), "EKF-SLAM update");
   return st;
 }
 

@@ -20,8 +20,14 @@ struct CovarianceGuard {
   /// Checks (and in release repairs) P in place. Returns false when P is not finite: the state must not
   /// take such an update. `where` names the update in the debug assertion message.
   bool check(Eigen::Ref<Eigen::MatrixXd> P, const char* where);
+  /// As check() for an update that wrote only the lower triangle of P: the upper one is mirrored from it (exact
+  /// symmetry without averaging) in the same pass over P that tests it.
+  bool checkLower(Eigen::Ref<Eigen::MatrixXd> P, const char* where);
   /// run.json metrics covariance_checks / covariance_repairs, and a warning when a repair happened.
   void report(RunLog& run) const;
+
+ private:
+  void repair(Eigen::Ref<Eigen::MatrixXd> P);  ///< eigenvalues clipped to floor, counted
 };
 
 /// P = (P + P^T) / 2 in place, by 32 x 32 tiles (a column-major transpose walk is cache-hostile for large n).

@@ -113,6 +113,8 @@ class EkfSlam {
   bool fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis);
   void addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R);
   void reserve(int n);
+  void flushUpdates();  // applies the pending covariance terms of fuse() to P and checks it
+
 
   EkfSlamConfig cfg_;
   localization::DataAssociator da_;
@@ -122,6 +124,12 @@ class EkfSlam {
   Eigen::MatrixXd P_;   // covariance (capacity >= n_)
   double heading_ = 0;  // point robot: the known heading
   CovarianceGuard guard_;
+  // Pending Joseph terms of the current reading: P = P_ - U_ V_^T over the first 4 pending_ columns
+  // (U_ = [K1 M1 K2 M2 ...], V_ = [M1 K1 M2 K2 ...]); scratch for H V_ and the state increment (grown, never
+  // shrunk).
+  Eigen::MatrixXd U_, V_, HV_;
+  Eigen::VectorXd dx_;
+  int pending_ = 0;
   std::vector<int> ids_;                 // landmark index -> id
   std::unordered_map<int, int> indexOf_; // id -> landmark index
   int nextId_ = 0;                       // ids given to landmarks of unknown id
