@@ -123,6 +123,8 @@ int main(int argc, char** argv) {
   app.add_option("--no-odo-std", cfg.noOdometryStdXY, "Steps without odometry: sigma (m) of a zero motion")
       ->capture_default_str();
   app.add_option("--no-odo-std-yaw-deg", cfg.noOdometryStdYawDeg, "... and of its heading (deg)")->capture_default_str();
+  app.add_flag("--joseph", cfg.josephUpdate,
+               "Covariance update in the Joseph form for any gain (rank 4, twice the cost) instead of P - L L^T");
   app.add_option("--truth-gate", truthGate,
                  "Scoring ids-free logs: an observation comes from the true landmark within this distance (m)")
       ->capture_default_str();
@@ -160,7 +162,8 @@ int main(int argc, char** argv) {
                     {"use_odo_cov", cfg.useOdometryCovariance},
                     {"odo_alpha", alphaText},
                     {"no_odo_std", cfg.noOdometryStdXY},
-                    {"no_odo_std_yaw_deg", cfg.noOdometryStdYawDeg}};
+                    {"no_odo_std_yaw_deg", cfg.noOdometryStdYawDeg},
+                    {"joseph", cfg.josephUpdate}};
 
     bool gtByIndex = false;
     std::vector<StampedPose2> gt;

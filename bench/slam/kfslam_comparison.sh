@@ -1,13 +1,20 @@
 #!/bin/sh
 # Per-step time and accuracy of amr-slam against MRPT's kf-slam (CRangeBearingKFSLAM2D, EKF-SLAM_test_2d.ini
 # without display or per-step logs) on the same rawlog: kf-slam_demo (70 landmarks) and a large log made by
-# MRPT's simul-landmarks (400 landmarks in a 40 m square, 2400 steps). The two apps alternate, best of N runs
-# of each (user CPU seconds of the whole process, so both pay their rawlog reading), on a shared machine.
-# usage: bench/slam/kfslam_comparison.sh [N] [WORKDIR]   (from the repository root, after building amr-slam)
+# MRPT's simul-landmarks (400 landmarks in a 40 m square, 2400 steps).
+#  - filter only: amr-slam's step_ms (predict + update of each step) against bench_slam_kfslam's step_ms
+#    (CRangeBearingKFSLAM2D::processActionObservation of each step), both with std::chrono::steady_clock around
+#    the filter calls only; N runs of each, alternating, summarised by step_times.py;
+#  - whole process: user + system CPU seconds of amr-slam and of MRPT's kf-slam app, best of the same runs.
+# Accuracy of both on the same files: landmark mean error and RMSE (by id, no alignment) and ATE.
+# usage: bench/slam/kfslam_comparison.sh [N] [N_LARGE] [WORKDIR]   (from the repository root, after building
+#        amr-slam and bench_slam_kfslam)
 set -eu
-N=${1:-3}
-W=${2:-/tmp/amr_bench_slam}
+N=${1:-5}
+NL=${2:-2}
+W=${3:-/tmp/amr_bench_slam}
 BIN=$(pwd)/build/bin
+HERE=$(cd "$(dirname "$0")" && pwd)
 DS=/usr/share/mrpt/datasets
 mkdir -p "$W"
 ini() {  # ini GT OUT.ini STD_RANGE
@@ -25,22 +32,30 @@ if [ ! -f "$W/OUT/large.rawlog" ]; then
 fi
 ini "$DS/kf-slam_demo_ground_truth.txt" "$W/kf_demo.ini" 0.03
 ini "$W/OUT/large.rawlog_ground_truth.txt" "$W/kf_large.ini" 0.01
-best() { sort -g | head -1; }
-run() {  # run NAME RAWLOG GT_PATH GT_LM KF_INI
-  : > "$W/$1.amr"; : > "$W/$1.kf"
-  i=0
-  while [ $i -lt "$N" ]; do
-    /usr/bin/time -f "%U" -o "$W/t" "$BIN/amr-slam" --rawlog "$2" -o "$W/amr_$1" --gt "$3" --gt-landmarks "$4" > "$W/amr_$1.out" 2>&1
-    cat "$W/t" >> "$W/$1.amr"
-    /usr/bin/time -f "%U" -o "$W/t" kf-slam "$5" "$2" > "$W/kf_$1.out" 2>&1 || true
-    cat "$W/t" >> "$W/$1.kf"
+cpu() { sed -n 1p "$W/t" | awk '{print $1 + $2}'; }
+run() {  # run NAME RAWLOG GT_PATH GT_LM KF_INI RUNS
+  rm -f "$W/$1".amr_* "$W/$1".kf_*
+  : > "$W/$1.amr_cpu"; : > "$W/$1.kf_cpu"
+  i=1
+  while [ $i -le "$6" ]; do
+    /usr/bin/time -f "%U %S" -o "$W/t" "$BIN/amr-slam" --rawlog "$2" -o "$W/amr_$1" --gt "$3" --gt-landmarks "$4" > "$W/amr_$1.out" 2>&1
+    cpu >> "$W/$1.amr_cpu"
+    cp "$W/amr_$1/steps.csv" "$W/$1.amr_run$i.csv"
+    "$BIN/bench_slam_kfslam" "$2" "$5" "$W/kfb_$1" "$4" "$3" > "$W/kfb_$1.out" 2>&1
+    cp "$W/kfb_$1/steps.csv" "$W/$1.kf_run$i.csv"
+    /usr/bin/time -f "%U %S" -o "$W/t" kf-slam "$5" "$2" > "$W/kf_$1.out" 2>&1 || true
+    cpu >> "$W/$1.kf_cpu"
     i=$((i + 1))
   done
-  steps=$(grep -o '"steps": *[0-9]*' "$W/amr_$1/run.json" | grep -o '[0-9]*$')
-  a=$(best < "$W/$1.amr"); k=$(best < "$W/$1.kf")
-  echo "$1: $steps steps; amr-slam $a s ($(echo "1000*$a/$steps" | bc -l | cut -c1-6) ms/step), kf-slam $k s ($(echo "1000*$k/$steps" | bc -l | cut -c1-6) ms/step), ratio $(echo "$k/$a" | bc -l | cut -c1-5)"
+  echo "$1: filter time per step"
+  python3 "$HERE/step_times.py" amr-slam "$W/$1.amr_run*.csv" kf-slam "$W/$1.kf_run*.csv"
+  a=$(sort -g "$W/$1.amr_cpu" | head -1); k=$(sort -g "$W/$1.kf_cpu" | head -1)
+  echo "  whole process (user + sys CPU, best of $6): amr-slam $a s, kf-slam $k s, ratio $(echo "$k/$a" | bc -l | cut -c1-5)"
   grep -E "landmark RMSE|ATE" "$W/amr_$1.out" | sed 's/^/  amr-slam: /'
-  grep -E "Mean Error" "$W/kf_$1.out" | sed 's/.*\] /  kf-slam: landmark /'
+  grep -E "landmark mean|ATE" "$W/kfb_$1.out" | sed 's/^/  kf-slam (bench_slam_kfslam): /'
+  grep -E "Mean Error" "$W/kf_$1.out" | sed 's/.*\] /  kf-slam app: landmark /'
 }
-run demo "$DS/kf-slam_demo.rawlog" "$DS/kf-slam_demo_ground_truth_robot_path.txt" "$DS/kf-slam_demo_ground_truth.txt" "$W/kf_demo.ini"
-run large "$W/OUT/large.rawlog" "$W/OUT/large.rawlog_ground_truth_robot_path.txt" "$W/OUT/large.rawlog_ground_truth.txt" "$W/kf_large.ini"
+run demo "$DS/kf-slam_demo.rawlog" "$DS/kf-slam_demo_ground_truth_robot_path.txt" "$DS/kf-slam_demo_ground_truth.txt" "$W/kf_demo.ini" "$N"
+if [ "$NL" -gt 0 ]; then
+  run large "$W/OUT/large.rawlog" "$W/OUT/large.rawlog_ground_truth_robot_path.txt" "$W/OUT/large.rawlog_ground_truth.txt" "$W/kf_large.ini" "$NL"
+fi

@@ -166,49 +166,76 @@ TEST(LandmarkModel, InverseModelAndJacobiansMatchNumeric) {
   }
 }
 
-TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
-  // Two landmarks in the map; one more observation of the first: the O(n^2) update equals the dense
-  // textbook EKF update (I-KH) P (I-KH)^T + K R K^T with the full 7-column H.
-  EkfSlamConfig cfg;
-  EkfSlam slam(cfg);
-  slam.reset({0, 0, 0.1}, Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal());
-  const Pose2 sensor{0.2, 0, 0};
-  slam.update({{5, 3.0, 0.4}, {9, 4.0, -0.5}}, sensor, 0.05, 0.02);
-  const Pose2 d{0.5, 0.05, 0.1};
-  const Eigen::Matrix3d C = Eigen::Vector3d(1e-3, 2e-3, 5e-4).asDiagonal();
-  slam.predict(&d, &C);
-  const Eigen::MatrixXd P0 = slam.covariance();
-  const Pose2 x0 = slam.pose();
-  const auto lm = slam.landmarks();
-  ASSERT_EQ(lm.size(), 2u);
-  const RangeBearingObs z{5, 2.6, 0.35};
+namespace {
+// One dense textbook EKF update (I-KH) P (I-KH)^T + K R K^T with the full H, linearised at x (robot pose then
+// landmarks at rows 3 + 2 l).
+void denseUpdate(Eigen::VectorXd& x, Eigen::MatrixXd& P, const RangeBearingObs& z, int l, const Pose2& sensor,
+                 const Eigen::Matrix2d& R) {
+  const int n = int(x.size());
   Eigen::Matrix<double, 2, 3> Hr;
   Eigen::Matrix2d Hl;
-  const Eigen::Vector2d zp = localization::predictRangeBearing(x0, sensor, lm[0].m(0), lm[0].m(1), &Hr, &Hl);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, 7);
+  const Eigen::Vector2d zp =
+      localization::predictRangeBearing({x(0), x(1), x(2)}, sensor, x(3 + 2 * l), x(4 + 2 * l), &Hr, &Hl);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, n);
   H.leftCols(3) = Hr;
-  H.block(0, 3, 2, 2) = Hl;
-  const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.02 * 0.02).asDiagonal();
-  const Eigen::MatrixXd S = H * P0 * H.transpose() + R;
-  const Eigen::MatrixXd K = P0 * H.transpose() * S.inverse();
-  const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(7, 7) - K * H;
-  const Eigen::MatrixXd Pd = IKH * P0 * IKH.transpose() + K * R * K.transpose();
-  const Eigen::VectorXd dx = K * localization::rangeBearingInnovation(z, zp);
-  slam.update({z}, sensor, 0.05, 0.02);
-  EXPECT_LT((slam.covariance() - Pd).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_NEAR(slam.pose().x, x0.x + dx(0), 1e-12);
-  EXPECT_NEAR(slam.pose().yaw, x0.yaw + dx(2), 1e-12);
-  EXPECT_NEAR(slam.landmarks()[1].m(1), lm[1].m(1) + dx(6), 1e-12);
-  // Initialisation: the new landmark's covariance is Gx P_rr Gx^T + Gz R Gz^T.
-  EkfSlam s2(cfg);
-  const Eigen::Matrix3d P3 = Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal();
-  s2.reset({1, 2, 0.3}, P3);
-  s2.update({{1, 2.0, 0.5}}, sensor, 0.05, 0.02);
-  Eigen::Matrix<double, 2, 3> Gx;
-  Eigen::Matrix2d Gz;
-  localization::inverseRangeBearing({1, 2, 0.3}, sensor, 2.0, 0.5, &Gx, &Gz);
-  EXPECT_LT((s2.landmarks()[0].P - (Gx * P3 * Gx.transpose() + Gz * R * Gz.transpose())).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_LT((s2.covariance().block(3, 0, 2, 3) - Gx * P3).cwiseAbs().maxCoeff(), 1e-15);
+  H.block(0, 3 + 2 * l, 2, 2) = Hl;
+  const Eigen::MatrixXd S = H * P * H.transpose() + R;
+  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
+  const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(n, n) - K * H;
+  P = (IKH * P * IKH.transpose() + K * R * K.transpose()).eval();
+  x += K * localization::rangeBearingInnovation(z, zp);
+}
+}  // namespace
+
+TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
+  // Two landmarks in the map; then readings with re-observations: the O(n^2) update (rank-2 and rank-4 Joseph
+  // forms, the terms of one reading deferred) equals the dense textbook EKF update with the full 7-column H,
+  // applied observation by observation, each linearised at the state the previous one left.
+  for (const bool joseph : {false, true}) {
+    EkfSlamConfig cfg;
+    cfg.josephUpdate = joseph;
+    EkfSlam slam(cfg);
+    slam.reset({0, 0, 0.1}, Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal());
+    const Pose2 sensor{0.2, 0, 0};
+    slam.update({{5, 3.0, 0.4}, {9, 4.0, -0.5}}, sensor, 0.05, 0.02);
+    const Pose2 d{0.5, 0.05, 0.1};
+    const Eigen::Matrix3d C = Eigen::Vector3d(1e-3, 2e-3, 5e-4).asDiagonal();
+    slam.predict(&d, &C);
+    Eigen::MatrixXd P = slam.covariance();
+    const auto lm = slam.landmarks();
+    ASSERT_EQ(lm.size(), 2u);
+    Eigen::VectorXd x(7);
+    x << slam.pose().x, slam.pose().y, slam.pose().yaw, lm[0].m, lm[1].m;
+    const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.02 * 0.02).asDiagonal();
+    const RangeBearingObs z{5, 2.6, 0.35};
+    denseUpdate(x, P, z, 0, sensor, R);
+    slam.update({z}, sensor, 0.05, 0.02);
+    EXPECT_LT((slam.covariance() - P).cwiseAbs().maxCoeff(), 1e-12) << joseph;
+    EXPECT_NEAR(slam.pose().x, x(0), 1e-12);
+    EXPECT_NEAR(slam.pose().yaw, x(2), 1e-12);
+    EXPECT_NEAR(slam.landmarks()[1].m(1), x(6), 1e-12);
+    // Three observations in one reading (the first landmark twice).
+    const std::vector<RangeBearingObs> zs = {{9, 3.5, -0.55}, {5, 2.62, 0.33}, {5, 2.59, 0.36}};
+    for (const auto& o : zs) denseUpdate(x, P, o, o.id == 5 ? 0 : 1, sensor, R);
+    slam.update(zs, sensor, 0.05, 0.02);
+    EXPECT_LT((slam.covariance() - P).cwiseAbs().maxCoeff(), 1e-12) << joseph;
+    EXPECT_EQ(slam.covariance(), slam.covariance().transpose());
+    EXPECT_NEAR(slam.pose().x, x(0), 1e-12);
+    EXPECT_NEAR(slam.pose().y, x(1), 1e-12);
+    EXPECT_NEAR(slam.pose().yaw, x(2), 1e-12);
+    EXPECT_NEAR(slam.landmarks()[0].m(0), x(3), 1e-12);
+    EXPECT_NEAR(slam.landmarks()[1].m(1), x(6), 1e-12);
+    // Initialisation: the new landmark's covariance is Gx P_rr Gx^T + Gz R Gz^T.
+    EkfSlam s2(cfg);
+    const Eigen::Matrix3d P3 = Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal();
+    s2.reset({1, 2, 0.3}, P3);
+    s2.update({{1, 2.0, 0.5}}, sensor, 0.05, 0.02);
+    Eigen::Matrix<double, 2, 3> Gx;
+    Eigen::Matrix2d Gz;
+    localization::inverseRangeBearing({1, 2, 0.3}, sensor, 2.0, 0.5, &Gx, &Gz);
+    EXPECT_LT((s2.landmarks()[0].P - (Gx * P3 * Gx.transpose() + Gz * R * Gz.transpose())).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((s2.covariance().block(3, 0, 2, 3) - Gx * P3).cwiseAbs().maxCoeff(), 1e-15);
+  }
 }
 
 TEST(EkfSlam, KnownIdsMapsTheSimulatedWorld) {
@@ -217,7 +244,7 @@ TEST(EkfSlam, KnownIdsMapsTheSimulatedWorld) {
             << r.mapSize << " min eig " << r.minEig << "\n";
   EXPECT_TRUE(r.healthy);
   EXPECT_GT(r.minEig, 0);
-  EXPECT_GT(r.guardChecks, 100);  // P checked after every update, never indefinite (Joseph form keeps it PSD)
+  EXPECT_GT(r.guardChecks, 100);  // P checked after every reading with updates, never indefinite
   EXPECT_EQ(r.guardRepairs, 0);
   EXPECT_LT(r.lmRmse, 0.15);
   EXPECT_LT(r.ateRmse, 0.15);

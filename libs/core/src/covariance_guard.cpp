@@ -48,15 +48,7 @@ void symmetrize(Eigen::Ref<Eigen::MatrixXd> P) {
 
 bool CovarianceGuard::check(Eigen::Ref<Eigen::MatrixXd> P, [[maybe_unused]] const char* where) {
   ++checks;
-  if (!P.allFinite()) {
-    ++nonFinite;
-    assert(!"covariance is not finite" && where);
-    return false;
-  }
-#ifndef NDEBUG
-  if (!isSymmetricPsd(P)) std::fprintf(stderr, "covariance guard: %s left P asymmetric or indefinite\n", where);
-  assert(isSymmetricPsd(P) && "covariance is not symmetric positive semidefinite");
-#endif
+  if (!admit(P, P.allFinite(), where)) return false;
   symmetrize(P);  // exact symmetry (the updates leave rounding-level asymmetry)
   if (!passesCheapPsdTest(P)) repair(P);
   return true;
@@ -84,16 +76,21 @@ bool CovarianceGuard::checkLower(Eigen::Ref<Eigen::MatrixXd> P, [[maybe_unused]]
       if (i != j) P.block(j, i, w, h) = P.block(i, j, h, w).transpose();
     }
   const bool finite = nonFiniteSum == 0, psd = (d.array() >= 0).all() && worstMinor <= 1e-300;
+  if (!admit(P, finite, where)) return false;
+  if (!psd) repair(P);
+  return true;
+}
+
+bool CovarianceGuard::admit([[maybe_unused]] const Eigen::Ref<Eigen::MatrixXd>& P, bool finite, [[maybe_unused]] const char* where) {
   if (!finite) {
     ++nonFinite;
     assert(!"covariance is not finite" && where);
     return false;
   }
 #ifndef NDEBUG
-  if (!isSymmetricPsd(P)) std::fprintf(stderr, "covariance guard: %s left P indefinite\n", where);
+  if (!isSymmetricPsd(P)) std::fprintf(stderr, "covariance guard: %s left P asymmetric or indefinite\n", where);
   assert(isSymmetricPsd(P) && "covariance is not symmetric positive semidefinite");
 #endif
-  if (!psd) repair(P);
   return true;
 }
 

@@ -3,14 +3,17 @@
 // omnidirectional point robot keeps its heading out of the state (taken from odometry).
 // Costs per step: prediction O(n) (only the robot rows and columns change: P_rr = F P_rr F^T + Q,
 // P_rm = F P_rm); per observation A = P H^T from the robot's and the landmark's columns (H is sparse),
-// S = H A + R, K = A S^-1 and the Joseph form P' = (I-KH) P (I-KH)^T + K R K^T, which for any gain K expands to
+// S = H A + R, K = A S^-1. The Joseph form P' = (I-KH) P (I-KH)^T + K R K^T expands for any gain K to
 //   P' = P - K A^T - A K^T + K S K^T = P - (K M^T + M K^T),  M = A - K S / 2,
-// a symmetric rank-4 update (no n x n Jacobian products). The updates of one reading stay sequential (each
-// linearised at the state the previous one left) but their covariance terms are deferred: with q pending pairs
-// P = P0 - Kp Mp^T - Mp Kp^T, so the next A = P0 H^T - Kp (H Mp)^T - Mp (H Kp)^T costs O(n q), and P is written
-// once per reading, its lower triangle by a rank-2q product (O(q n^2) in one pass over P instead of q passes),
-// then mirrored; it is checked PSD after each reading (amr::CovarianceGuard). Landmark initialisation by
-// the inverse observation model m = g(x, z): P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)).
+// a symmetric rank-4 update (EkfSlamConfig::josephUpdate); at the optimal gain K = A S^-1 it is
+//   P' = P - A S^-1 A^T = P - L L^T,  L = A C^-T,  C C^T = S (Cholesky),
+// a symmetric rank-2 update at half the cost (the default). No n x n Jacobian products either way. The updates of
+// one reading stay sequential (each linearised at the state the previous one left) but their covariance terms
+// are deferred: with pending terms P = P0 - U V^T (V = U for the rank-2 form), the next A = P0 H^T - U (H V)^T
+// costs O(n q), and P is written once per reading, its lower triangle by one rank-q product (O(q n^2) in one pass
+// over P instead of one pass per observation), mirrored and checked PSD by amr::CovarianceGuard::checkLower
+// (eigenvalues clipped if it is not). Landmark initialisation by the inverse observation model m = g(x, z):
+// P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)).
 #include "amr/slam/ekf_slam.hpp"
 
 #include <Eigen/Dense>
@@ -162,29 +165,31 @@ void EkfSlam::predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2
 }
 
 bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis) {
-  const int c = rd_ + 2 * idx, n = n_, rd = rd_, q = 4 * pending_;
+  const bool joseph = cfg_.josephUpdate;
+  const int w = joseph ? 4 : 2;  // columns of U per update
+  const int c = rd_ + 2 * idx, n = n_, rd = rd_, q = w * pending_;
   Eigen::Matrix<double, 2, 3> Hr;
   Eigen::Matrix2d Hl;
   const Eigen::Vector2d zp = predictRangeBearing(robotPose(), sensor, x_(c), x_(c + 1), &Hr, &Hl);
   const Eigen::Vector2d nu = rangeBearingInnovation(z, zp);
-  if (U_.rows() < x_.size() || U_.cols() < q + 4) {  // grows rarely: capacity doubles
-    const Eigen::Index cols = std::max<Eigen::Index>(std::max<Eigen::Index>(U_.cols(), 32), 2 * (q + 4));
+  if (U_.rows() < x_.size() || U_.cols() < q + w) {  // grows rarely: capacity doubles
+    const Eigen::Index cols = std::max<Eigen::Index>(std::max<Eigen::Index>(U_.cols(), 32), 2 * (q + w));
     U_.conservativeResize(x_.size(), cols);
-    V_.conservativeResize(x_.size(), cols);
+    if (joseph) V_.conservativeResize(x_.size(), cols);
     HV_.conservativeResize(2, cols);
     dx_.resize(x_.size());
   }
+  const Eigen::MatrixXd& V = joseph ? V_ : U_;
   auto Pn = P_.topLeftCorner(n, n);
-  auto K = U_.block(0, q, n, 2), M = U_.block(0, q + 2, n, 2);
   // A = P H^T (n x 2) from the robot's and the landmark's columns of the stored P, minus the pending terms:
-  // P = P0 - U V^T, so P H^T = P0 H^T - U (H V)^T. A is built in M's place.
-  auto A = M;
+  // P = P0 - U V^T, so P H^T = P0 H^T - U (H V)^T. A is built in the place of M (Joseph) or L.
+  auto A = U_.block(0, q + w - 2, n, 2);
   A.noalias() = Pn.leftCols(rd) * Hr.leftCols(rd).transpose();
   A.noalias() += Pn.middleCols(c, 2) * Hl.transpose();
   if (q > 0) {
     auto HV = HV_.leftCols(q);
-    HV.noalias() = Hr.leftCols(rd) * V_.block(0, 0, rd, q);
-    HV.noalias() += Hl * V_.block(c, 0, 2, q);
+    HV.noalias() = Hr.leftCols(rd) * V.block(0, 0, rd, q);
+    HV.noalias() += Hl * V.block(c, 0, 2, q);
     // Matrix-vector products (a 2-column GEMM would repack U).
     for (int k = 0; k < 2; ++k) A.col(k).noalias() -= U_.block(0, 0, n, q) * HV.row(k).transpose();
   }
@@ -194,15 +199,19 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
   const Eigen::Matrix2d Sinv = llt.solve(Eigen::Matrix2d::Identity());
   const double d2 = nu.dot(Sinv * nu);
   if (!std::isfinite(d2)) return false;
-  K.noalias() = A * Sinv;
   auto dx = dx_.head(n);
-  dx.noalias() = K * nu;
+  dx.noalias() = A * (Sinv * nu);  // K nu
   if (!dx.allFinite()) return false;
-  // Joseph form for the gain K: P -= K M^T + M K^T with M = A - K S / 2, pending until flushUpdates():
-  // U gets [K M], V [M K].
-  M.noalias() -= K * (0.5 * S);
-  V_.block(0, q, n, 2) = M;
-  V_.block(0, q + 2, n, 2) = K;
+  if (joseph) {  // U gets [K M], V [M K]: P -= K M^T + M K^T, M = A - K S / 2
+    auto K = U_.block(0, q, n, 2);
+    K.noalias() = A * Sinv;
+    A.noalias() -= K * (0.5 * S);
+    V_.block(0, q, n, 2) = A;
+    V_.block(0, q + 2, n, 2) = K;
+  } else {  // U gets L = A C^-T: P -= L L^T
+    const Eigen::Matrix2d CinvT = llt.matrixL().solve(Eigen::Matrix2d::Identity()).transpose();
+    A = (A * CinvT).eval();
+  }
   ++pending_;
   x_.head(n) += dx;
   if (rd == 3) x_(2) = wrapAngle(x_(2));
@@ -212,12 +221,13 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
 
 void EkfSlam::flushUpdates() {
   if (pending_ == 0) return;
-  const int n = n_, q = 4 * pending_;
+  const int n = n_, q = (cfg_.josephUpdate ? 4 : 2) * pending_;
   pending_ = 0;
+  const Eigen::MatrixXd& V = cfg_.josephUpdate ? V_ : U_;
   // The lower triangle of the symmetric rank-q update (one pass over P), mirrored into the upper one while the
   // covariance guard checks it.
   auto Pn = P_.topLeftCorner(n, n);
-  Pn.triangularView<Eigen::Lower>() -= U_.topLeftCorner(n, q) * V_.topLeftCorner(n, q).transpose();
+  Pn.triangularView<Eigen::Lower>() -= U_.topLeftCorner(n, q) * V.topLeftCorner(n, q).transpose();
   guard_.checkLower(Pn, "EKF-SLAM update");
 }
 

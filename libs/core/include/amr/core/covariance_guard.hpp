@@ -27,6 +27,8 @@ struct CovarianceGuard {
   void report(RunLog& run) const;
 
  private:
+  /// false (counted) when P is not finite; in debug builds asserts P symmetric PSD.
+  bool admit(const Eigen::Ref<Eigen::MatrixXd>& P, bool finite, const char* where);
   void repair(Eigen::Ref<Eigen::MatrixXd> P);  ///< eigenvalues clipped to floor, counted
 };
 

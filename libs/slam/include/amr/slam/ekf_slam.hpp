@@ -49,6 +49,10 @@ struct EkfSlamConfig {
   /// Sensor range and field of view when the observation carries none (0: unlimited / all around).
   double maxRange = 0, fieldOfView = 0;
   double minRange = 1e-3;  ///< observations closer than this are rejected (the bearing is undefined)
+  /// Covariance update: false, P -= L L^T (rank 2 per observation, the Joseph form at the optimal gain); true,
+  /// the Joseph form for any gain, P -= K M^T + M K^T (rank 4, twice the cost). Equal to rounding (1e-13 m on
+  /// MRPT's logs); either way P is mirrored and checked PSD after each reading (CovarianceGuard::checkLower).
+  bool josephUpdate = false;
 };
 
 struct SlamStepStats {
@@ -124,9 +128,9 @@ class EkfSlam {
   Eigen::MatrixXd P_;   // covariance (capacity >= n_)
   double heading_ = 0;  // point robot: the known heading
   CovarianceGuard guard_;
-  // Pending Joseph terms of the current reading: P = P_ - U_ V_^T over the first 4 pending_ columns
-  // (U_ = [K1 M1 K2 M2 ...], V_ = [M1 K1 M2 K2 ...]); scratch for H V_ and the state increment (grown, never
-  // shrunk).
+  // Pending covariance terms of the current reading: P = P_ - U_ V^T over the first 2 (4) pending_ columns,
+  // U_ = [L1 L2 ...] and V = U_ (rank-2 form) or U_ = [K1 M1 K2 M2 ...], V = V_ = [M1 K1 M2 K2 ...] (Joseph);
+  // scratch for H V and the state increment (grown, never shrunk).
   Eigen::MatrixXd U_, V_, HV_;
   Eigen::VectorXd dx_;
   int pending_ = 0;
