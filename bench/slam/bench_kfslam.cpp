@@ -73,7 +73,10 @@ int main(int argc, char** argv) {
     eval::LandmarkOptions lo;
     lo.align = eval::Alignment::None;
     const auto lm = eval::evaluateLandmarks(est, truth, lo);
-    std::printf("landmark mean error %.6f m, RMSE %.6f m (matched %zu)\n", lm.mean, lm.rmse, lm.matched);
+    lo.align = eval::Alignment::SE2;
+    const auto la = eval::evaluateLandmarks(est, truth, lo);
+    std::printf("landmark mean error %.6f m, RMSE %.6f m (%.6f m aligned), matched %zu\n", lm.mean, lm.rmse, la.rmse,
+                lm.matched);
     const size_t offset = size_t(gtPath.rows()) == path.size() + 1 ? 1 : 0;
     std::vector<StampedPose2> gt;
     for (size_t k = 0; k < path.size() && k + offset < size_t(gtPath.rows()); ++k)
