@@ -49,6 +49,10 @@ struct EkfSlamConfig {
   /// Sensor range and field of view when the observation carries none (0: unlimited / all around).
   double maxRange = 0, fieldOfView = 0;
   double minRange = 1e-3;  ///< observations closer than this are rejected (the bearing is undefined)
+  /// Covariance update: false, P -= L L^T (rank 2 per observation, the Joseph form at the optimal gain); true,
+  /// the Joseph form for any gain, P -= K M^T + M K^T (rank 4, twice the cost). Equal to rounding (1e-13 m on
+  /// MRPT's logs); either way P is mirrored and checked PSD after each reading (CovarianceGuard::checkLower).
+  bool josephUpdate = false;
 };
 
 struct SlamStepStats {
@@ -113,6 +117,8 @@ class EkfSlam {
   bool fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis);
   void addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R);
   void reserve(int n);
+  void flushUpdates();  // applies the pending covariance terms of fuse() to P and checks it
+
 
   EkfSlamConfig cfg_;
   localization::DataAssociator da_;
@@ -122,6 +128,12 @@ class EkfSlam {
   Eigen::MatrixXd P_;   // covariance (capacity >= n_)
   double heading_ = 0;  // point robot: the known heading
   CovarianceGuard guard_;
+  // Pending covariance terms of the current reading: P = P_ - U_ V^T over the first 2 (4) pending_ columns,
+  // U_ = [L1 L2 ...] and V = U_ (rank-2 form) or U_ = [K1 M1 K2 M2 ...], V = V_ = [M1 K1 M2 K2 ...] (Joseph);
+  // scratch for H V and the state increment (grown, never shrunk).
+  Eigen::MatrixXd U_, V_, HV_;
+  Eigen::VectorXd dx_;
+  int pending_ = 0;
   std::vector<int> ids_;                 // landmark index -> id
   std::unordered_map<int, int> indexOf_; // id -> landmark index
   int nextId_ = 0;                       // ids given to landmarks of unknown id
