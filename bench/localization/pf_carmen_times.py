@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Per-step times, amr-localize vs pf-localization, on the outputs of pf_carmen.sh (same rawlogs, maps, pf inis).
 Rounds alternate the programs on each log so that both see the same machine load; the best round per program
-(lowest mean) is kept. pf: its exec_times.txt, else the gaps between its "Step N" log lines; amr: steps.csv step_ms.
+(lowest mean) is kept, and the mean of each step's fastest time over the rounds (a step slowed by another process
+taking the core in one round, ~4 ms, counts at its time in another). pf: its exec_times.txt, else the gaps between
+its "Step N" log lines; amr: steps.csv step_ms.
 Usage: bench/localization/pf_carmen_times.py BUILD_DIR OUT_DIR ROUNDS log... [--amr NAME=BINARY ...]
 """
 import csv, glob, os, re, statistics, subprocess, sys
@@ -41,7 +43,7 @@ def amr_times(L, binary, tag):
     return [float(r['step_ms']) for r in csv.DictReader(open(out + '/steps.csv'))]
 
 
-best = {}
+best, fastest = {}, {}
 for r in range(rounds):
     for L in logs:
         runs = [('pf', pf_times(L))] + [(n, amr_times(L, b, n)) for n, b in amrs]
@@ -50,10 +52,13 @@ for r in range(rounds):
             s = (statistics.mean(t), statistics.median(t))
             if k not in best or s[0] < best[k][0]:
                 best[k] = s
+            f = fastest.get(k)
+            fastest[k] = t if f is None else [min(a, b) for a, b in zip(f, t)]
 for L in logs:
-    pf = best[(L, 'pf')]
-    line = '%-13s pf %.2f / %.2f ms' % (L, pf[0], pf[1])
+    pf, pff = best[(L, 'pf')], statistics.mean(fastest[(L, 'pf')])
+    line = '%-13s pf %.2f / %.2f / %.2f ms' % (L, pf[0], pff, pf[1])
     for n, _ in amrs:
-        a = best[(L, n)]
-        line += ' | %s %.3f / %.3f ms, ratio %.0fx / %.0fx' % (n, a[0], a[1], pf[0] / a[0], pf[1] / a[1])
-    print(line + '   (mean / median per step, best of %d rounds)' % rounds)
+        a, af = best[(L, n)], statistics.mean(fastest[(L, n)])
+        line += ' | %s %.3f / %.3f / %.3f ms, ratio %.0fx / %.0fx / %.0fx' % (n, a[0], af, a[1], pf[0] / a[0], pff / af,
+                                                                            pf[1] / a[1])
+    print(line + '   (best round mean / mean of per-step minima / median, %d rounds)' % rounds)
