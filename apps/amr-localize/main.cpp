@@ -109,6 +109,9 @@ int main(int argc, char** argv) {
   app.add_option("--lm-range-std-rel", cfg.landmarks.rangeStdRel,
                  "Landmark range sigma grows by this fraction of the range (added in quadrature to the declared sigma)")
       ->capture_default_str();
+  bool noAdaptiveMotion = false;
+  app.add_flag("--no-adaptive-motion", noAdaptiveMotion,
+               "Keep the motion noise as given instead of scaling it by the landmark innovations (known ids)");
   bool lmIgnoreObsNoise = false;
   app.add_flag("--lm-ignore-obs-noise", lmIgnoreObsNoise, "Use --lm-range-std/--lm-bearing-std-deg even where the rawlog has sigmas");
   app.add_option("--divergence-steps", cfg.divergenceSteps, "Warn when the NIS stays above its bound this long")
@@ -152,6 +155,7 @@ int main(int argc, char** argv) {
     jc["field_max"] = fieldMax;
     jc["field_unknown_cells"] = fieldUnknown;
     jc["recovery"] = !noRecovery;
+    jc["adaptive_motion"] = !noAdaptiveMotion;
     jc["learn_field_bias"] = cfg.scan.learnFieldBias;
     jc["association"] = association;
     jc["range_std"] = cfg.scan.rangeStd;
@@ -261,6 +265,7 @@ int main(int argc, char** argv) {
     ro.useOdometryCovariance = useOdoCov;
     if (matcher && !noRecovery) ro.matcher = &*matcher;
     if (noRecovery) ro.landmarkRegateSteps = 0;
+    ro.adaptiveMotionNoise = !noAdaptiveMotion;
     const auto sum = runLocalization(ekf, steps, gtAtSteps, ro, [&](size_t k, const StepRecord& r) {
       traj.push_back({r.t, r.x});
       covs.push_back(r.P);
@@ -298,6 +303,7 @@ int main(int argc, char** argv) {
     m["recoveries_scan"] = sum.scanRecoveries;
     m["recovery_searches"] = sum.recoveryTries;
     m["recoveries_landmarks"] = sum.landmarkRecoveries;
+    m["motion_noise_scale"] = sum.motionNoiseScale;
     sum.covariance.report(run);
     if (useOdoCov) {
       m["odometry_covariance_steps"] = sum.odometryCovarianceSteps;

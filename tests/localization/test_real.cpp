@@ -88,9 +88,10 @@ INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
 
 // MRCLAM Dataset 6 (issue 9), landmarks with known ids, amr-localize's defaults, from the first Vicon pose:
 // ATE against Vicon, and the longest stretch in which every observation was gated out although the truth was
-// within 3 sigma of the estimate (NEES < chi2_3(0.997) = 14.16). Measured: 0.182 / 0.216 / 0.248 / 0.274 /
-// 0.202 m; the stretches 0 s. Robot 4 (an 80-s stretch without landmarks, dead reckoning on velocity commands
-// that over-state its turns) is the one above the issue's 0.25 m.
+// within 3 sigma of the estimate (NEES < chi2_3(0.997) = 14.16). Measured: 0.171 / 0.190 / 0.211 / 0.251 /
+// 0.185 m (mean NEES 2.6-3.6, the motion noise scaled by the landmark innovations); the stretches 0-1.2 s.
+// Robot 4 (an 80-s stretch without landmarks, dead reckoning on velocity commands that over-state its turns) is
+// the one at the issue's 0.25 m.
 class RealMrclam : public ::testing::TestWithParam<int> {};
 
 TEST_P(RealMrclam, KnownIdsTrackVicon) {

@@ -23,6 +23,13 @@ namespace amr::localization {
 EkfLocalizer::EkfLocalizer(EkfConfig cfg, const RayCaster* caster, const LandmarkMap* landmarks)
     : cfg_(cfg), rc_(caster), lm_(landmarks) {}
 
+MotionNoise EkfLocalizer::scaledMotion() const {
+  MotionNoise n = cfg_.motion;
+  n.a1 *= motionScale_, n.a2 *= motionScale_, n.a3 *= motionScale_, n.a4 *= motionScale_;
+  n.floorXY *= motionScale_, n.floorYaw *= motionScale_;
+  return n;
+}
+
 void EkfLocalizer::reset(const Pose2& x, const Eigen::Matrix3d& P) {
   x_ = x;
   x_.yaw = wrapAngle(x_.yaw);
@@ -46,7 +53,7 @@ void EkfLocalizer::predictOdometry(const Pose2& d, const Eigen::Matrix3d* C) {
     return;
   }
   if (cfg_.integration == Integration::Exact) {  // exact: SE(2) composition (keeps a lateral component)
-    P_ = composeCovariance(x_, P_, d, cfg_.motion);
+    P_ = composeCovariance(x_, P_, d, scaledMotion());
     x_ = composePredict(x_, d);
     return;
   }
@@ -55,7 +62,7 @@ void EkfLocalizer::predictOdometry(const Pose2& d, const Eigen::Matrix3d* C) {
 
 void EkfLocalizer::predict(const UnicycleControl& u) {
   if (!std::isfinite(u.ds) || !std::isfinite(u.dtheta)) return;
-  P_ = unicycleCovariance(x_, P_, u, cfg_.integration, cfg_.motion);
+  P_ = unicycleCovariance(x_, P_, u, cfg_.integration, scaledMotion());
   x_ = unicyclePredict(x_, u, cfg_.integration);
 }
 

@@ -4,6 +4,7 @@
 // NEES e^T P^-1 e (Bar-Shalom, Li, Kirubarajan 2001, ch. 5.4).
 #include "amr/localization/localization_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -88,6 +89,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   bool wasDiverging = false;
   int lmStarved = 0;          // consecutive landmark steps with every observation gated out
   std::set<int> starvedIds;   // the landmarks observed (and all rejected) in those steps
+  const bool adapt = opt.adaptiveMotionNoise && ekf.config().landmarks.association == Association::Known;
+  double nisRatio = 1;        // running mean of the landmark updates' NIS / dof
   if (opt.matcher) {  // map preprocessing, outside the per-step times
     opt.matcher->prepare(opt.recoveryWindow);
     opt.matcher->prepare(opt.unknownMotionWindow);
@@ -182,6 +185,14 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         }
         accumulate(r.landmarks, u);
       }
+    // Adaptive process noise (the adaptive fading factor of Xia et al., Automatica 30(8), 1994): the motion noise
+    // is scaled by the running mean of NIS / dof, so that the innovations match what the filter predicts. Only
+    // landmark updates with known ids feed it: their noise is the sensor's declared one, whereas the scan model's
+    // sigma is a deliberately wide robustness setting and an unknown association's NIS mixes in wrong pairings.
+    if (adapt && r.landmarks.applied && r.landmarks.dof > 0 && std::isfinite(r.landmarks.nis)) {
+      nisRatio += (r.landmarks.nis / r.landmarks.dof - nisRatio) / opt.adaptiveMotionMemory;
+      ekf.setMotionNoiseScale(std::clamp(nisRatio, 1 / opt.adaptiveMotionRange, opt.adaptiveMotionRange));
+    }
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     r.t = s.t;
     r.x = ekf.pose();
@@ -201,6 +212,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     if (onStep) onStep(k, r);
   }
   sum.covariance = ekf.covarianceGuard();
+  sum.motionNoiseScale = ekf.motionNoiseScale();
   return sum;
 }
 

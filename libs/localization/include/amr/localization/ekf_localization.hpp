@@ -83,6 +83,9 @@ class EkfLocalizer {
   int nisAboveCount() const { return aboveCount_; }
   /// The covariance checks after each measurement update (amr/core/covariance_guard.hpp).
   const CovarianceGuard& covarianceGuard() const { return guard_; }
+  /// Scales every term of the motion noise (the alphas and the floors; not an increment's own covariance).
+  void setMotionNoiseScale(double s) { motionScale_ = s; }
+  double motionNoiseScale() const { return motionScale_; }
 
  private:
   void watch(UpdateStats& s);
@@ -96,6 +99,8 @@ class EkfLocalizer {
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
   int aboveCount_ = 0;
   CovarianceGuard guard_;
+  double motionScale_ = 1;  // setMotionNoiseScale
+  MotionNoise scaledMotion() const;
 };
 
 }  // namespace amr::localization

@@ -58,6 +58,10 @@ struct LocalizationRunOptions {
   /// Landmarks: after this many consecutive steps whose observations were all gated out, the covariance is
   /// inflated (x4 per try, up to 4 tries) and the observations re-gated (0 = off).
   int landmarkRegateSteps = 3;
+  /// Adaptive motion noise from the landmark innovations (known ids): the scale follows the mean NIS / dof over
+  /// about `adaptiveMotionMemory` updates, within [1 / adaptiveMotionRange, adaptiveMotionRange].
+  bool adaptiveMotionNoise = true;
+  double adaptiveMotionMemory = 20, adaptiveMotionRange = 10;
 };
 
 /// What one step did.
@@ -76,6 +80,7 @@ struct LocalizationRunSummary {
   size_t divergenceEpisodes = 0, odometryCovarianceSteps = 0;
   size_t scanRecoveries = 0, landmarkRecoveries = 0, recoveryTries = 0;
   CovarianceGuard covariance;  ///< the filter's checks after each measurement update
+  double motionNoiseScale = 1;  ///< the adaptive motion-noise scale at the end
   double sumMs = 0, maxMs = 0;
   TrackingError error;
 };
