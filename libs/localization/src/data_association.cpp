@@ -290,9 +290,11 @@ std::vector<std::vector<Pairing>> mapCandidates(const AssociationProblem& p) {
 }
 }  // namespace
 
-double individualDistance(const AssociationProblem& p, size_t j, size_t l) {
+double individualDistance(const AssociationProblem& p, size_t j, size_t l, const Eigen::Matrix2d* R) {
   Pairing q = mapPairing(p, j, l);
-  DataAssociator::fillDistance(q, mapCovariance(p));
+  AssociationCovariance c = mapCovariance(p);
+  if (R) c.R = *R;
+  DataAssociator::fillDistance(q, c);
   return q.d2;
 }
 

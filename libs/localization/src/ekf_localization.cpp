@@ -335,13 +335,7 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
   std::vector<size_t> js;
   for (size_t j = 0; j < obs.size(); ++j) {
     if (assoc[j] < 0) continue;
-    if (c.association == Association::Known) {
-      const Landmark& m = lm_->landmarks[size_t(assoc[j])];
-      Eigen::Matrix<double, 2, 3> H;
-      const Eigen::Vector2d nu = rangeBearingInnovation(obs[j], predictRangeBearing(x_, sensorPose, m.x, m.y, &H));
-      const Eigen::Matrix2d S = H * P_ * H.transpose() + R[j];
-      if (nu.dot(S.ldlt().solve(nu)) > gate) continue;
-    }
+    if (c.association == Association::Known && individualDistance(ap, j, size_t(assoc[j]), &R[j]) > gate) continue;
     js.push_back(j);
   }
   st.used = int(js.size());
@@ -352,6 +346,8 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
   const Eigen::Matrix3d Pinv = P_.inverse();
   Pose2 xi = xbar;
   Eigen::Matrix3d A = Pinv;
+  std::vector<Eigen::Matrix2d> Rinv(obs.size());
+  for (size_t j : js) Rinv[j] = R[j].inverse();
   for (int it = 0; it < std::max(1, c.iterations); ++it) {
     A = Pinv;
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -363,10 +359,10 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
       const Eigen::Vector2d zp = predictRangeBearing(xi, sensorPose, m.x, m.y, &H);
       Eigen::Vector2d nu = rangeBearingInnovation(obs[j], zp) - H * dPrior;
       nu(1) = wrapAngle(nu(1));
-      const Eigen::Matrix2d Rinv = R[j].inverse();
-      A.noalias() += H.transpose() * Rinv * H;
-      b.noalias() += H.transpose() * Rinv * nu;
-      nuRnu += nu.dot(Rinv * nu);
+      const Eigen::Matrix2d& Ri = Rinv[j];
+      A.noalias() += H.transpose() * Ri * H;
+      b.noalias() += H.transpose() * Ri * nu;
+      nuRnu += nu.dot(Ri * nu);
     }
     const Eigen::Vector3d dx = A.ldlt().solve(b);
     if (!dx.allFinite()) break;

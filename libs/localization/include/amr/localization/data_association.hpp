@@ -103,8 +103,9 @@ struct AssociationProblem {
   double gateProb = 0.99;     ///< chi-square gate probability
 };
 
-/// Squared Mahalanobis distance of observation j against landmark index l.
-double individualDistance(const AssociationProblem& p, size_t j, size_t l);
+/// Squared Mahalanobis distance of observation j against landmark index l, with the observation noise `R`
+/// (default: the problem's).
+double individualDistance(const AssociationProblem& p, size_t j, size_t l, const Eigen::Matrix2d* R = nullptr);
 
 /// Nearest neighbour within the individual gate, each landmark used at most once (closest pairs first).
 /// Returns per observation the landmark index or -1.

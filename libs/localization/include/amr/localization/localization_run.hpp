@@ -55,8 +55,9 @@ struct LocalizationRunOptions {
   /// A step after the first whose odometry increment is missing or exactly zero (a log without odometry between
   /// those scans: CARMEN Orebro, parts of Seattle) is searched within this window before its scan update.
   CorrelativeSearchOptions unknownMotionWindow{3.5, 1.6, 90, 2};
-  /// Landmarks: after this many consecutive steps whose observations were all gated out, the covariance is
-  /// inflated (x4 per try, up to 4 tries) and the observations re-gated (0 = off).
+  /// Landmarks: after this many consecutive steps whose observations, of two landmarks or more, were all gated
+  /// out, the observations are re-gated against the prior inflated x4, x16, x64, x256; the prior is kept when
+  /// none admits one (0 = off).
   int landmarkRegateSteps = 3;
   /// Adaptive motion noise from the landmark innovations (known ids): the scale follows the mean NIS / dof over
   /// about `adaptiveMotionMemory` updates, within [1 / adaptiveMotionRange, adaptiveMotionRange].
