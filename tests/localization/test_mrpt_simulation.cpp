@@ -6,14 +6,12 @@
 // 0.23 m; docs/localization.md.)
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "amr/core/tum.hpp"
 #include "amr/io/mrpt_scan_simulation.hpp"
-#include "amr/io/occupancy_mapping.hpp"
 #include "amr/io/rawlog_writer.hpp"
 #include "amr/io/simulator.hpp"
 #include "amr/maps/map_io.hpp"
@@ -52,10 +50,11 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
     w.commit();
   }
   writeTum(dir / "gt.tum", sim.truth);
-  const std::string cmd = (bin / "amr-localize").string() + " --rawlog " + (dir / "sim.rawlog").string() + " --map " +
-                          (dir / "map.yaml").string() + " --gt " + (dir / "gt.tum").string() + " -o " +
-                          (dir / "out").string() + " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10 > /dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const test::AppResult r = test::runApp("amr-localize", "--rawlog " + (dir / "sim.rawlog").string() + " --map " +
+                                                            (dir / "map.yaml").string() + " --gt " +
+                                                            (dir / "gt.tum").string() + " -o " + (dir / "out").string() +
+                                                            " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10");
+  ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream f(dir / "out" / "run.json");
   const auto m = nlohmann::json::parse(f)["metrics"];
   const double ate = m["ate_rmse_m"];

@@ -14,8 +14,9 @@ size_t resimulateScansWithMrpt(std::vector<RawlogStep>& steps, const std::vector
                                const maps::OccupancyGrid& map, double rangeStd, uint32_t seed) {
   mrpt::maps::COccupancyGridMap2D m;
   maps::toMrpt(map, m);
-  // MRPT draws its range noise from its process-wide generator, whose state a seed does not fully reset (its
-  // cached second Gaussian survives): MRPT casts the rays noise-free and the noise is ours, seeded.
+  // MRPT draws its range noise from its process-wide generator, and re-seeding it did not make a run repeat
+  // (the same case gave other scans after another simulation in the same process): MRPT casts the rays
+  // noise-free and the noise is ours, seeded.
   Random rng(seed);
   size_t scans = 0;
   for (size_t k = 0; k < steps.size() && k < truth.size(); ++k) {

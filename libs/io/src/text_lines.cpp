@@ -59,13 +59,11 @@ std::filesystem::path existingPlainOrGz(const std::filesystem::path& base) {
   throwBadInput(base.string(), "missing (neither it nor " + gz.filename().string() + " exists)");
 }
 
-}  // namespace amr::io
-
-namespace amr::io {
 int parseIndexField(const TextLines& src, const std::string& s, const char* what) {
   const double v = parseField(src, s, what);
   if (!(std::abs(v) < 2147483647.0) || v != std::floor(v))
     src.fail(std::string(what) + ": '" + s + "' is not an integer index");
   return int(v);
 }
+
 }  // namespace amr::io
