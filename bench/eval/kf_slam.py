@@ -38,6 +38,8 @@ for k, v in [("SHOW_3D_LIVE", "false"), ("verbose", 0), ("ground_truth_file", gt
              ("std_sensor_range", a.range_std), ("std_sensor_yaw_deg", a.bearing_std_deg)]:
     ini = re.sub(r"\n%s[ \t]*=[^\n]*" % k, "\n%s=%s" % (k, v), ini)
 if a.assoc:
+    if "\n[RangeBearingKFSLAM]\n" not in ini:
+        sys.exit("kf_slam.py: EKF-SLAM_test_2d.ini has no [RangeBearingKFSLAM] section for data_assoc_method")
     ini = ini.replace("\n[RangeBearingKFSLAM]\n", "\n[RangeBearingKFSLAM]\ndata_assoc_method=%s\n" % a.assoc)
 open(os.path.join(a.out, "kf.ini"), "w").write(ini)
 cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN).ru_utime
