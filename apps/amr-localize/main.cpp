@@ -107,7 +107,8 @@ int main(int argc, char** argv) {
   app.add_option("--lm-bearing-std-deg", cfg.landmarks.bearingStdDeg, "Landmark bearing sigma (deg) if none")
       ->capture_default_str();
   app.add_option("--lm-range-std-rel", cfg.landmarks.rangeStdRel,
-                 "Landmark range sigma grows by this fraction of the range (added in quadrature to the declared sigma)")
+                 "Landmark range sigma grows by this fraction of the range (added in quadrature to the declared sigma; "
+                 "measurements with their own covariance keep it)")
       ->capture_default_str();
   bool noAdaptiveMotion = false;
   app.add_flag("--no-adaptive-motion", noAdaptiveMotion,

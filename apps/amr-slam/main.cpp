@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
       std::vector<std::pair<const io::RangeBearingScan*, std::vector<int>>> decided;
       for (const auto& o : s.landmarks) {
         std::vector<localization::RangeBearingObs> obs;
-        for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
+        for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing, it.covariance});
         const SlamStepStats st =
             slam.update(obs, o.sensorPose, o.rangeStd, o.bearingStd, o.maxRange, o.fieldOfView);
         tot.observations += st.observations;

@@ -105,7 +105,8 @@ io::RawlogStep makeStep(int k) {
   s.scans.push_back(sc);
   io::RangeBearingScan lb;
   lb.t = s.t;
-  lb.items = {{3, 2.5, 0.4}, {-1, 4.0, -1.2}};
+  lb.items = {{3, 2.5, 0.4, std::nullopt}, {-1, 4.0, -1.2, std::nullopt}};
+  if (k % 2) lb.items[0].covariance = (Eigen::Matrix2d() << 0.04, 0.001, 0.001, 1e-4).finished();
   lb.rangeStd = 0.1;
   lb.bearingStd = 0.01;
   s.landmarks.push_back(lb);
@@ -154,6 +155,18 @@ TEST_P(RoundTrip, WriteThenRead) {
     EXPECT_EQ(s.landmarks[0].items[0].id, 3);
     EXPECT_EQ(s.landmarks[0].items[1].id, -1);
     EXPECT_NEAR(s.landmarks[0].items[1].bearing, -1.2, 1e-6);
+    // One measurement with its own covariance: all carry one (the others the declared sigmas), none is declared.
+    const auto& l = s.landmarks[0];
+    if (k % 2) {
+      ASSERT_TRUE(l.items[0].covariance && l.items[1].covariance);
+      EXPECT_NEAR((*l.items[0].covariance - *ref.landmarks[0].items[0].covariance).norm(), 0, 1e-12);
+      EXPECT_NEAR((*l.items[1].covariance - Eigen::Vector2d(0.01, 1e-4).asDiagonal().toDenseMatrix()).norm(), 0, 1e-9);
+      EXPECT_EQ(l.rangeStd, 0);
+    } else {
+      EXPECT_FALSE(l.items[0].covariance || l.items[1].covariance);
+      EXPECT_NEAR(l.rangeStd, 0.1, 1e-6);
+      EXPECT_NEAR(l.bearingStd, 0.01, 1e-6);
+    }
   }
 }
 INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip,

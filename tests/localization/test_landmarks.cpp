@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include "amr/core/error.hpp"
@@ -92,6 +93,31 @@ TEST(LandmarkEkf, KnownNearestNeighbourAndJcbbTrack) {
   EXPECT_LT(nn, 0.05);
   EXPECT_LT(jc, 0.05);
   EXPECT_EQ(wrongJ, 0);
+}
+
+TEST(LandmarkEkf, EachMeasurementsOwnCovarianceWeighsIt) {
+  // The robot believes it is at (0, 0, 0) (sigma 0.3 m); landmark 1 at (5, 0) reads 0.5 m nearer than predicted.
+  LandmarkMap m;
+  m.landmarks = {{1, 5, 0}};
+  const auto xAfter = [&](std::optional<Eigen::Matrix2d> cov, UpdateStats* st = nullptr) {
+    EkfLocalizer ekf(EkfConfig{}, nullptr, &m);
+    ekf.reset({0, 0, 0}, Eigen::Vector3d(0.09, 0.09, 0.01).asDiagonal());
+    const UpdateStats u = ekf.updateLandmarks({{1, 4.5, 0.0, cov}}, {}, 0.05, 0.01);
+    if (st) *st = u;
+    return ekf.pose().x;
+  };
+  // Declared sigma 0.05 m plus the default 10 % of the range; an own covariance is taken as it is.
+  const double declared = xAfter(std::nullopt);
+  const double tight = xAfter(Eigen::Vector2d(1e-6, 1e-4).asDiagonal().toDenseMatrix());
+  const double loose = xAfter(Eigen::Vector2d(9.0, 1e-4).asDiagonal().toDenseMatrix());  // sigma 3 m
+  EXPECT_NEAR(declared, 0.5 * 0.09 / (0.09 + 0.0025 + 0.45 * 0.45), 1e-3);
+  EXPECT_NEAR(tight, 0.5, 1e-3);
+  EXPECT_NEAR(loose, 0.5 * 0.09 / (0.09 + 9.0), 1e-3);
+  // A covariance that is not positive definite is a counted rejection, not an update.
+  UpdateStats st;
+  EXPECT_EQ(xAfter(Eigen::Vector2d(-1.0, 1e-4).asDiagonal().toDenseMatrix(), &st), 0.0);
+  EXPECT_EQ(st.rejected, 1);
+  EXPECT_FALSE(st.applied);
 }
 
 TEST(DataAssociation, JcbbResolvesAmbiguityNnDoesNot) {

@@ -304,3 +304,23 @@ TEST(EkfSlam, BadObservationsAreCountedNotFused) {
   EXPECT_TRUE(slam.healthy());
   EXPECT_NEAR(slam.poseCovariance()(0, 0), 0.02, 1e-9);  // two steps of 0.1^2
 }
+
+TEST(EkfSlam, MeasurementsOwnCovarianceInitialisesAndIsChecked) {
+  // A landmark started from an observation with its own covariance gets Gx P Gx^T + Gz R_own Gz^T; a covariance
+  // that is not positive definite is a counted rejection.
+  EkfSlamConfig cfg;
+  cfg.association = Association::Known;
+  const Pose2 sensor{0.1, 0, 0};
+  const Eigen::Matrix2d own = (Eigen::Matrix2d() << 0.09, 0.001, 0.001, 4e-4).finished();
+  EkfSlam s(cfg);
+  const Eigen::Matrix3d P3 = Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal();
+  s.reset({1, 2, 0.3}, P3);
+  const SlamStepStats st = s.update({{1, 2.0, 0.5, own}, {2, 3.0, 0.1, -own}}, sensor, 0.05, 0.02);
+  EXPECT_EQ(st.newLandmarks, 1);
+  EXPECT_EQ(st.rejected, 1);
+  Eigen::Matrix<double, 2, 3> Gx;
+  Eigen::Matrix2d Gz;
+  localization::inverseRangeBearing({1, 2, 0.3}, sensor, 2.0, 0.5, &Gx, &Gz);
+  ASSERT_EQ(s.landmarkCount(), 1u);
+  EXPECT_LT((s.landmarks()[0].P - (Gx * P3 * Gx.transpose() + Gz * own * Gz.transpose())).cwiseAbs().maxCoeff(), 1e-15);
+}

@@ -102,7 +102,13 @@ RangeBearingScan convertBearing(const mrpt::obs::CObservationBearingRange& o) {
   s.bearingStd = o.sensor_std_yaw;
   s.maxRange = o.maxSensorDistance;
   s.fieldOfView = o.fieldOfView_yaw;
-  for (const auto& m : o.sensedData) s.items.push_back({m.landmarkID, m.range, m.yaw});
+  // With validCovariances MRPT stores one covariance (range, yaw, pitch) per measurement and no sensor sigmas.
+  if (o.validCovariances) s.rangeStd = s.bearingStd = 0;
+  for (const auto& m : o.sensedData) {
+    RangeBearing b{m.landmarkID, m.range, m.yaw, std::nullopt};
+    if (o.validCovariances) b.covariance = m.covariance.asEigen().block<2, 2>(0, 0);
+    s.items.push_back(b);
+  }
   return s;
 }
 

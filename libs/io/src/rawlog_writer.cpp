@@ -1,5 +1,6 @@
 #include "amr/io/rawlog_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <mrpt/io/CFileGZOutputStream.h>
 #include <mrpt/obs/CActionCollection.h>
@@ -64,7 +65,8 @@ mrpt::obs::CObservationBearingRange::Ptr makeBearing(const RangeBearingScan& s, 
   o->maxSensorDistance = float(s.maxRange);
   o->fieldOfView_yaw = float(s.fieldOfView);
   o->fieldOfView_pitch = 0;
-  o->validCovariances = false;
+  // One measurement with its own covariance: every measurement carries one (MRPT stores either form, not both).
+  o->validCovariances = std::any_of(s.items.begin(), s.items.end(), [](const auto& it) { return bool(it.covariance); });
   o->sensor_std_range = float(s.rangeStd);
   o->sensor_std_yaw = float(s.bearingStd);
   o->sensor_std_pitch = 0;
@@ -75,6 +77,12 @@ mrpt::obs::CObservationBearingRange::Ptr makeBearing(const RangeBearingScan& s, 
     m.pitch = 0;
     m.landmarkID = it.id;
     m.covariance.setZero();
+    if (o->validCovariances) {
+      const Eigen::Matrix2d c =
+          it.covariance ? *it.covariance : Eigen::Vector2d(s.rangeStd * s.rangeStd, s.bearingStd * s.bearingStd).asDiagonal().toDenseMatrix();
+      for (int r = 0; r < 2; ++r)
+        for (int k = 0; k < 2; ++k) m.covariance(r, k) = c(r, k);
+    }
     o->sensedData.push_back(m);
   }
   return o;

@@ -70,6 +70,10 @@ namespace {
 Pose2 boxPlus(const Pose2& a, const Eigen::Vector3d& d) { return {a.x + d(0), a.y + d(1), wrapAngle(a.yaw + d(2))}; }
 Eigen::Vector3d boxMinus(const Pose2& a, const Pose2& b) { return {a.x - b.x, a.y - b.y, wrapAngle(a.yaw - b.yaw)}; }
 bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+// A landmark observation the update can use: finite, positive range, and a usable covariance if it has one.
+bool usable(const RangeBearingObs& o) {
+  return std::isfinite(o.range) && std::isfinite(o.bearing) && o.range > 0 && hasUsableCovariance(o);
+}
 }  // namespace
 
 // Adopts the iterate and the covariance A^-1 of an information-form update (symmetrised and checked PSD by
@@ -295,10 +299,12 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
   const LandmarkModelConfig& c = cfg_.landmarks;
   std::vector<RangeBearingObs> obs;
   for (const auto& o : obsIn)
-    if (std::isfinite(o.range) && std::isfinite(o.bearing) && o.range > 0) obs.push_back(o);
+    if (usable(o)) obs.push_back(o);
   const double sr = (c.useObservationNoise && rangeStd > 0) ? rangeStd : c.rangeStd;
   const double sb = (c.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(c.bearingStdDeg);
-  // Per observation noise (its range sigma depends on the range); the association tests use the mean range's.
+  // Per observation noise: the measurement's own covariance where the rawlog has one, else the sigmas (the range's
+  // growing with the range when rangeStdRel > 0); the association tests use the mean range's, or the mean of the
+  // own covariances.
   const auto noiseAt = [&](double range) {
     Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
     R(0, 0) = sr * sr + std::pow(c.rangeStdRel * range, 2);
@@ -307,11 +313,15 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
   };
   std::vector<Eigen::Matrix2d> R;
   double meanRange = 0;
+  Eigen::Matrix2d ownSum = Eigen::Matrix2d::Zero();
+  bool own = false;
   for (const auto& o : obs) {
-    R.push_back(noiseAt(o.range));
+    own = own || (c.useObservationNoise && o.covariance);
+    R.push_back(c.useObservationNoise && o.covariance ? *o.covariance : noiseAt(o.range));
+    ownSum += R.back();
     meanRange += o.range / double(obs.size());
   }
-  const Eigen::Matrix2d Rmean = noiseAt(meanRange);
+  const Eigen::Matrix2d Rmean = own ? Eigen::Matrix2d(ownSum / double(obs.size())) : noiseAt(meanRange);
 
   AssociationProblem ap{x_, P_, sensorPose, Rmean, lm_, obs, c.gateProb};
   std::vector<int> assoc(obs.size(), -1);
@@ -327,8 +337,7 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
     // Map back (obs filtered only by validity, keep order).
     size_t j = 0;
     for (size_t i = 0; i < obsIn.size(); ++i)
-      if (std::isfinite(obsIn[i].range) && std::isfinite(obsIn[i].bearing) && obsIn[i].range > 0)
-        (*association)[i] = assoc[j++];
+      if (usable(obsIn[i])) (*association)[i] = assoc[j++];
   }
   // Known ids: still gate each pairing individually (a wrong id must not pull the estimate).
   const double gate = chi2Quantile(c.gateProb, 2);

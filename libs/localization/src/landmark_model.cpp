@@ -70,4 +70,10 @@ Eigen::Vector2d rangeBearingInnovation(const RangeBearingObs& z, const Eigen::Ve
   return {z.range - p(0), wrapAngle(z.bearing - p(1))};
 }
 
+bool hasUsableCovariance(const RangeBearingObs& z) {
+  if (!z.covariance) return true;
+  const Eigen::Matrix2d& c = *z.covariance;
+  return c.allFinite() && c(0, 0) > 0 && c(1, 1) > 0 && c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0) > 0;
+}
+
 }  // namespace amr::localization

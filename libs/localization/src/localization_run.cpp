@@ -155,7 +155,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     if (ekf.hasLandmarks())
       for (const auto& o : s.landmarks) {
         std::vector<RangeBearingObs> obs;
-        for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing});
+        for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing, it.covariance});
         UpdateStats u = ekf.updateLandmarks(obs, o.sensorPose, o.rangeStd, o.bearingStd);
         if (!obs.empty()) {
           lmStarved = u.used == 0 ? lmStarved + 1 : 0;

@@ -257,7 +257,11 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   st.landmarkIds.assign(obsIn.size(), -1);
   const double sr = (cfg_.useObservationNoise && rangeStd > 0) ? rangeStd : cfg_.rangeStd;
   const double sb = (cfg_.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(cfg_.bearingStdDeg);
-  Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
+  const Eigen::Matrix2d Rdeclared = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
+  // Each measurement's own covariance where it has one; association and visibility use the reading's mean.
+  const auto noiseOf = [&](const RangeBearingObs& o) -> Eigen::Matrix2d {
+    return cfg_.useObservationNoise && o.covariance ? *o.covariance : Rdeclared;
+  };
   const double rMax = maxRange > 0 ? maxRange : cfg_.maxRange;
   const double halfFov = 0.5 * (fov > 0 ? fov : cfg_.fieldOfView);
 
@@ -265,7 +269,8 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   std::vector<size_t> valid;
   for (size_t j = 0; j < obsIn.size(); ++j) {
     const auto& o = obsIn[j];
-    if (std::isfinite(o.range) && std::isfinite(o.bearing) && o.range >= cfg_.minRange && o.range < 1e6)
+    if (std::isfinite(o.range) && std::isfinite(o.bearing) && o.range >= cfg_.minRange && o.range < 1e6 &&
+        hasUsableCovariance(o))
       valid.push_back(j);
     else
       ++st.rejected;
@@ -273,6 +278,11 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   if (valid.empty() || !finitePose(sensor)) {
     if (!finitePose(sensor)) st.rejected = st.observations;
     return st;
+  }
+  Eigen::Matrix2d R = Rdeclared;
+  if (std::any_of(valid.begin(), valid.end(), [&](size_t j) { return obsIn[j].covariance.has_value(); })) {
+    R.setZero();
+    for (size_t j : valid) R += noiseOf(obsIn[j]) / double(valid.size());
   }
 
   // Association at the predicted state. assoc: landmark index, kUnassociated or kNewLandmark.
@@ -288,7 +298,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
       }
       if (gate > 0) {
         Predicted p;
-        predictLandmark(it->second, sensor, R, p);
+        predictLandmark(it->second, sensor, noiseOf(o), p);
         const Eigen::Vector2d nu = rangeBearingInnovation(o, p.z);
         if (!(nu.dot(p.Sinv * nu) <= gate)) continue;
       }
@@ -345,7 +355,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   for (size_t k = 0; k < valid.size(); ++k) {
     if (assoc[k] < 0) continue;
     double nis = 0;
-    if (fuse(assoc[k], obsIn[valid[k]], sensor, R, &nis)) {
+    if (fuse(assoc[k], obsIn[valid[k]], sensor, noiseOf(obsIn[valid[k]]), &nis)) {
       ++st.associated;
       nisSum += nis;
       st.dof += 2;
@@ -365,7 +375,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
     }
     if (cfg_.association == Association::Known && indexOf_.count(id)) {  // added earlier in this step
       double nis = 0;
-      if (fuse(indexOf_[id], o, sensor, R, &nis)) {
+      if (fuse(indexOf_[id], o, sensor, noiseOf(o), &nis)) {
         ++st.associated;
         nisSum += nis;
         st.dof += 2;
@@ -380,7 +390,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
       id = nextId_++;
     }
     const size_t before = ids_.size();
-    addLandmark(id, o, sensor, R);
+    addLandmark(id, o, sensor, noiseOf(o));
     if (ids_.size() > before) {
       ++st.newLandmarks;
       st.landmarkIds[valid[k]] = id;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "amr/core/pose2.hpp"
@@ -31,8 +32,13 @@ struct RangeScan {
 };
 
 struct RangeBearing {
-  int id = -1;  ///< landmark id, -1 when unknown
-  double range = 0, bearing = 0;
+  RangeBearing(int id_ = -1, double range_ = 0, double bearing_ = 0, std::optional<Eigen::Matrix2d> cov = std::nullopt)
+      : id(id_), range(range_), bearing(bearing_), covariance(std::move(cov)) {}
+  int id;  ///< landmark id, -1 when unknown
+  double range, bearing;
+  /// This measurement's own (range, bearing) covariance, where the sensor's noise depends on the measurement
+  /// (MRPT's validCovariances); absent: the observation's rangeStd / bearingStd apply.
+  std::optional<Eigen::Matrix2d> covariance;
 };
 
 /// Range-bearing observations (CObservationBearingRange).
@@ -40,7 +46,7 @@ struct RangeBearingScan {
   double t = 0;
   Pose2 sensorPose;
   std::vector<RangeBearing> items;
-  double rangeStd = 0, bearingStd = 0;  ///< as stored in the observation (0 if absent)
+  double rangeStd = 0, bearingStd = 0;  ///< as stored in the observation (0 if absent, or per measurement)
   double maxRange = 0, fieldOfView = 0;
 };
 

@@ -22,7 +22,8 @@ namespace amr::localization {
 struct LandmarkModelConfig {
   double rangeStd = 0.1;                ///< sigma of a range (m), used when the observation carries none
   double bearingStdDeg = 2.0;           ///< sigma of a bearing (deg)
-  bool useObservationNoise = true;      ///< prefer the noise stored in the observation when > 0
+  bool useObservationNoise = true;      ///< prefer the noise stored in the observation (its sigmas when > 0, or
+                                        ///< each measurement's own covariance)
   Association association = Association::Known;
   double gateProb = 0.99;
   int iterations = 2;                   ///< iterated EKF iterations

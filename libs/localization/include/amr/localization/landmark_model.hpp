@@ -5,6 +5,8 @@
 // (landmark initialisation) and the SE(2) composition Jacobians used by both filters.
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "amr/core/pose2.hpp"
@@ -26,8 +28,12 @@ LandmarkMap readLandmarks(const std::filesystem::path& file);
 
 /// One range-bearing observation in the sensor frame; id -1 when unknown.
 struct RangeBearingObs {
-  int id = -1;
-  double range = 0, bearing = 0;
+  RangeBearingObs(int id_ = -1, double range_ = 0, double bearing_ = 0,
+                  std::optional<Eigen::Matrix2d> cov = std::nullopt)
+      : id(id_), range(range_), bearing(bearing_), covariance(std::move(cov)) {}
+  int id;
+  double range, bearing;
+  std::optional<Eigen::Matrix2d> covariance;  ///< the measurement's own noise, where the sensor gives one
 };
 
 /// Predicted [range, bearing] of landmark (mx, my) from robot pose x with the sensor at `sensor` on
@@ -45,5 +51,8 @@ void composeJacobians(const Pose2& a, const Pose2& b, Eigen::Matrix3d* Ja, Eigen
 
 /// z - h with the bearing wrapped to (-pi, pi].
 Eigen::Vector2d rangeBearingInnovation(const RangeBearingObs& z, const Eigen::Vector2d& predicted);
+
+/// The observation has no covariance of its own, or a finite, positive definite one.
+bool hasUsableCovariance(const RangeBearingObs& z);
 
 }  // namespace amr::localization
