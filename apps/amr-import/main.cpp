@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
   mrclam->add_option("--max-step-dt", mo.maxStepDt, "Longest time between steps (s)")->capture_default_str();
   std::string mrclamIds = "known";
   mrclam->add_option("--ids", mrclamIds, "known | unknown landmark ids in the observations (unknown: for data association)")
+      ->check(CLI::IsMember({"known", "unknown"}))
       ->capture_default_str();
   common(mrclam);
   auto* vp = app.add_subcommand("victoria-park",
@@ -149,7 +150,6 @@ int main(int argc, char** argv) {
       run.metrics()["endpoint_hit_ratio_0.1m"] = hit;
       std::cout << "scan endpoints on occupied cells (0.1 m map from the reference poses): " << hit * 100 << " %\n";
     } else if (mrclam->parsed()) {
-      if (mrclamIds != "known" && mrclamIds != "unknown") throw BadInput("--ids: '" + mrclamIds + "' is not known|unknown");
       mo.knownIds = mrclamIds == "known";
       log = io::importMrclam(input, mo);
       if (app::stopAfterCheck("amr-import")) return 0;  // the import is the validation

@@ -93,7 +93,9 @@ int main(int argc, char** argv) {
   lmk->add_option("--fov-deg", lmFovDeg, "Field of view (deg)")->capture_default_str();
   lmk->add_option("--range-std", lmRangeStd, "Range noise (m)")->capture_default_str();
   lmk->add_option("--bearing-std-deg", bearingStdDeg, "Bearing noise (deg)")->capture_default_str();
-  lmk->add_option("--ids", ids, "known | unknown landmark ids in the observations")->capture_default_str();
+  lmk->add_option("--ids", ids, "known | unknown landmark ids in the observations")
+      ->check(CLI::IsMember({"known", "unknown"}))
+      ->capture_default_str();
   common(lmk);
 
   return app::guardedMain(app, argc, argv, [&]() {
@@ -142,7 +144,6 @@ int main(int argc, char** argv) {
       } else {
         throw BadInput("give --landmarks FILE or --random N");
       }
-      if (ids != "known" && ids != "unknown") throw BadInput("--ids: '" + ids + "' is not known|unknown");
       ko.maxRange = lmMaxRange;
       ko.fov = deg2rad(lmFovDeg);
       ko.rangeStd = lmRangeStd;
