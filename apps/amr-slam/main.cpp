@@ -123,6 +123,12 @@ int main(int argc, char** argv) {
   app.add_option("--no-odo-std", cfg.noOdometryStdXY, "Steps without odometry: sigma (m) of a zero motion")
       ->capture_default_str();
   app.add_option("--no-odo-std-yaw-deg", cfg.noOdometryStdYawDeg, "... and of its heading (deg)")->capture_default_str();
+  app.add_flag("--adaptive-motion", cfg.adaptiveMotionNoise,
+               "Known ids: scale the motion noise by the landmarks' running mean NIS/dof (Xia 1994 fading factor)");
+  app.add_option("--adaptive-motion-memory", cfg.adaptiveMotionMemory,
+                 "Readings over which the adaptive motion noise averages NIS/dof")->capture_default_str();
+  app.add_option("--adaptive-motion-min", cfg.adaptiveMotionMin, "Lower bound of the adaptive motion-noise scale")
+      ->capture_default_str();
   app.add_flag("--joseph", cfg.josephUpdate,
                "Covariance update in the Joseph form for any gain (rank 4, twice the cost) instead of P - L L^T");
   app.add_option("--truth-gate", truthGate,
@@ -140,6 +146,9 @@ int main(int argc, char** argv) {
     cfg.robot = parseRobotModel(robot);
     cfg.useOdometryCovariance = !noOdoCov;
     cfg.useObservationNoise = !noObsNoise;
+    if (!(cfg.adaptiveMotionMemory >= 1)) throw BadInput("--adaptive-motion-memory must be >= 1");
+    if (!(cfg.adaptiveMotionMin > 0 && cfg.adaptiveMotionMin <= cfg.adaptiveMotionMax))
+      throw BadInput("--adaptive-motion-min must be in (0, " + formatNumber(cfg.adaptiveMotionMax) + "]");
     cfg.fieldOfView = deg2rad(fovDeg);
     const auto alpha = app::parseNumbers(alphaText, 4, "--odo-alpha");
     cfg.motion.a1 = alpha[0], cfg.motion.a2 = alpha[1], cfg.motion.a3 = alpha[2], cfg.motion.a4 = alpha[3];
@@ -167,7 +176,10 @@ int main(int argc, char** argv) {
                     {"no_odo_std", cfg.noOdometryStdXY},
                     {"no_odo_std_yaw_deg", cfg.noOdometryStdYawDeg},
                     {"gt_positions_only", gtPositionsOnly},
-                    {"joseph", cfg.josephUpdate}};
+                    {"joseph", cfg.josephUpdate},
+                    {"adaptive_motion", cfg.adaptiveMotionNoise},
+                    {"adaptive_motion_memory", cfg.adaptiveMotionMemory},
+                    {"adaptive_motion_min", cfg.adaptiveMotionMin}};
 
     bool gtByIndex = false;
     std::vector<StampedPose2> gt;
@@ -333,6 +345,7 @@ int main(int argc, char** argv) {
     m["steps_without_odometry"] = noOdo;
     m["jcbb_node_limit_steps"] = nodeLimitSteps;
     m["unhealthy_steps"] = nonFinite;
+    m["motion_noise_scale"] = slam.motionNoiseScale();
     m["step_ms_mean"] = msSum / double(steps.size());
     m["step_ms_max"] = msMax;
     m["final_pose"] = {traj.back().pose.x, traj.back().pose.y, traj.back().pose.yaw};

@@ -12,6 +12,7 @@
 
 #include "amr/core/consistency.hpp"
 #include "amr/core/time_matching.hpp"
+#include "amr/localization/adaptive_motion_noise.hpp"
 #include "amr/localization/rawlog_scan.hpp"
 
 namespace amr::localization {
@@ -90,7 +91,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   int lmStarved = 0;          // consecutive landmark steps with every observation gated out
   std::set<int> starvedIds;   // the landmarks observed (and all rejected) in those steps
   const bool adapt = opt.adaptiveMotionNoise && ekf.config().landmarks.association == Association::Known;
-  double nisRatio = 1;        // running mean of the landmark updates' NIS / dof
+  AdaptiveMotionNoise adaptive(opt.adaptiveMotionMemory, 1 / opt.adaptiveMotionRange, opt.adaptiveMotionRange);
   if (opt.matcher) {  // map preprocessing, outside the per-step times
     opt.matcher->prepare(opt.recoveryWindow);
     opt.matcher->prepare(opt.unknownMotionWindow);
@@ -185,14 +186,11 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         }
         accumulate(r.landmarks, u);
       }
-    // Adaptive process noise (the adaptive fading factor of Xia et al., Automatica 30(8), 1994): the motion noise
-    // is scaled by the running mean of NIS / dof, so that the innovations match what the filter predicts. Only
-    // landmark updates with known ids feed it: their noise is the sensor's declared one, whereas the scan model's
-    // sigma is a deliberately wide robustness setting and an unknown association's NIS mixes in wrong pairings.
-    if (adapt && r.landmarks.applied && r.landmarks.dof > 0 && std::isfinite(r.landmarks.nis)) {
-      nisRatio += (r.landmarks.nis / r.landmarks.dof - nisRatio) / opt.adaptiveMotionMemory;
-      ekf.setMotionNoiseScale(std::clamp(nisRatio, 1 / opt.adaptiveMotionRange, opt.adaptiveMotionRange));
-    }
+    // Adaptive process noise (amr/localization/adaptive_motion_noise.hpp). Only landmark updates with known ids
+    // feed it: their noise is the sensor's declared one, whereas the scan model's sigma is a deliberately wide
+    // robustness setting and an unknown association's NIS mixes in wrong pairings.
+    if (adapt && r.landmarks.applied && r.landmarks.dof > 0 && std::isfinite(r.landmarks.nis))
+      ekf.setMotionNoiseScale(adaptive.update(r.landmarks.nis, r.landmarks.dof));
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     r.t = s.t;
     r.x = ekf.pose();

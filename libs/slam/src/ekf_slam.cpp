@@ -13,7 +13,8 @@
 // costs O(n q), and P is written once per reading, its lower triangle by one rank-q product (O(q n^2) in one pass
 // over P instead of one pass per observation), mirrored and checked PSD by amr::CovarianceGuard::checkLower
 // (eigenvalues clipped if it is not). Landmark initialisation by the inverse observation model m = g(x, z):
-// P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)).
+// P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)). With known ids the odometry noise is scaled by the
+// adaptive fading factor of Xia et al. 1994 (amr/localization/adaptive_motion_noise.hpp) from the landmark NIS.
 #include "amr/slam/ekf_slam.hpp"
 
 #include <Eigen/Dense>
@@ -46,7 +47,10 @@ constexpr int kPad = 8;
 bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 }  // namespace
 
-EkfSlam::EkfSlam(EkfSlamConfig cfg) : cfg_(cfg), da_(withNewLandmarks(cfg.da)) { reset(Pose2{}); }
+EkfSlam::EkfSlam(EkfSlamConfig cfg)
+    : cfg_(cfg), da_(withNewLandmarks(cfg.da)), adaptive_(cfg.adaptiveMotionMemory, cfg.adaptiveMotionMin, cfg.adaptiveMotionMax) {
+  reset(Pose2{});
+}
 
 void EkfSlam::reset(const Pose2& x, const Eigen::Matrix3d& P0) {
   rd_ = cfg_.robot == RobotModel::Unicycle ? 3 : 2;
@@ -62,6 +66,7 @@ void EkfSlam::reset(const Pose2& x, const Eigen::Matrix3d& P0) {
   indexOf_.clear();
   nextId_ = 0;
   pending_ = 0;
+  adaptive_.reset();
 }
 
 void EkfSlam::reserve(int n) {
@@ -121,6 +126,7 @@ bool EkfSlam::predict(const Pose2* delta, const Eigen::Matrix3d* C) {
     composeJacobians(x, d, nullptr, &Jb);
     Cr = Jb.transpose() * Qw * Jb;  // Jb is a rotation
   }
+  if (have) Cr *= adaptive_.scale();  // 1 unless the adaptive motion noise is on (known ids)
   const int m = n_ - rd_;
   if (rd_ == 3) {
     Eigen::Matrix3d F, Jb;
@@ -390,6 +396,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   }
   flushUpdates();
   if (st.dof > 0) st.nis = nisSum;
+  if (cfg_.adaptiveMotionNoise && cfg_.association == Association::Known) adaptive_.update(st.nis, st.dof);
   return st;
 }
 

@@ -11,6 +11,7 @@
 
 #include "amr/core/covariance_guard.hpp"
 #include "amr/core/pose2.hpp"
+#include "amr/localization/adaptive_motion_noise.hpp"
 #include "amr/localization/data_association.hpp"
 #include "amr/localization/landmark_model.hpp"
 #include "amr/localization/unicycle.hpp"
@@ -35,10 +36,11 @@ struct EkfSlamConfig {
   double rangeStd = 0.1, bearingStdDeg = 2.0;
   bool useObservationNoise = true;
   Association association = Association::Known;
-  /// Gate chi2_2(0.9999), new landmark beyond chi2_2(0.999999), JCBB limits (newLandmarks is forced on). The
+  /// Gate chi2_2(0.999999), new landmark beyond chi2_2(0.99999999), JCBB limits (newLandmarks is forced on). The
   /// gates are wider than localization's 0.99: EKF-SLAM grows over-confident over a long loop (its NEES runs
-  /// above the dimension), and a re-observation missed by a narrow gate becomes a duplicate landmark.
-  localization::AssociationOptions da{0.9999, true, 0.999999};
+  /// above the dimension: 17-1400 with 3 dof on MRCLAM with known ids), and a re-observation missed by a narrow
+  /// gate becomes a duplicate landmark.
+  localization::AssociationOptions da{0.999999, true, 0.99999999};
   /// Known ids: with knownGateProb > 0 each pairing has to pass chi2_2(knownGateProb). Off by default, as in
   /// MRPT's kf-slam: on MRCLAM a gate makes a robot whose estimate drifted in a stretch without landmarks reject
   /// every re-observation and never recover.
@@ -53,6 +55,15 @@ struct EkfSlamConfig {
   /// the Joseph form for any gain, P -= K M^T + M K^T (rank 4, twice the cost). Equal to rounding (1e-13 m on
   /// MRPT's logs); either way P is mirrored and checked PSD after each reading (CovarianceGuard::checkLower).
   bool josephUpdate = false;
+  /// Adaptive motion noise with known ids (amr/localization/adaptive_motion_noise.hpp): the motion noise is
+  /// scaled by the running mean NIS / dof of the readings' landmark updates over about `adaptiveMotionMemory`
+  /// readings, within [adaptiveMotionMin, adaptiveMotionMax]. Unknown associations do not feed it (their NIS
+  /// mixes in wrong pairings; fed anyway it made MRCLAM worse). Off by default: on MRCLAM it lowers the ATE of
+  /// robots 1, 3, 5, but on Victoria Park, whose declared sensor sigmas are wide (NIS / dof well below 1), it
+  /// shrinks the motion noise and the path gets worse (docs/slam.md); with adaptiveMotionMin = 1 (Xia's factor,
+  /// inflation only) it does not help MRCLAM.
+  bool adaptiveMotionNoise = false;
+  double adaptiveMotionMemory = 40, adaptiveMotionMin = 0.1, adaptiveMotionMax = 10;
 };
 
 struct SlamStepStats {
@@ -104,6 +115,8 @@ class EkfSlam {
   bool healthy() const;
   /// The covariance checks after each update (symmetrised; repaired when indefinite; amr/core/covariance_guard.hpp).
   const CovarianceGuard& covarianceGuard() const { return guard_; }
+  /// The motion-noise scale of the adaptive motion noise (1 when off or with unknown ids).
+  double motionNoiseScale() const { return adaptive_.scale(); }
 
  private:
   struct Predicted {  // h, Jacobians and S of one landmark from the current state
@@ -128,6 +141,7 @@ class EkfSlam {
   Eigen::MatrixXd P_;   // covariance (capacity >= n_)
   double heading_ = 0;  // point robot: the known heading
   CovarianceGuard guard_;
+  localization::AdaptiveMotionNoise adaptive_;
   // Pending covariance terms of the current reading: P = P_ - U_ V^T over the first 2 (4) pending_ columns,
   // U_ = [L1 L2 ...] and V = U_ (rank-2 form) or U_ = [K1 M1 K2 M2 ...], V = V_ = [M1 K1 M2 K2 ...] (Joseph);
   // scratch for H V and the state increment (grown, never shrunk).
