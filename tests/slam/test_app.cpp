@@ -110,3 +110,23 @@ TEST(SlamApp, MrclamRobotKeepsTrackAndKfSlamCanReadTheRawlog) {
   EXPECT_LT(m["landmark_rmse_aligned_m"].get<double>(), 0.15);
   EXPECT_EQ(m["association_recall"], 1.0);
 }
+
+TEST(SlamApp, MrclamUnknownIdsBelowKfSlam) {
+  const fs::path ds = test::sharedDatasets() / "mrclam-utias" / "MRCLAM_Dataset6";
+  if (!fs::exists(ds)) GTEST_SKIP() << "dataset MRCLAM_Dataset6 not found at " << ds;
+  const auto d = test::tempDir("slam_mrclam_unknown");
+  ASSERT_EQ(test::runApp("amr-import", "mrclam " + ds.string() + " --robot 2 --ids unknown -o " +
+                                           (d / "u2.rawlog").string()).code, 0);
+  // kf-slam on the same rawlog (bench/slam/mrclam_unknown_ids.sh): ATE 1.504 m with assocNN (149 landmarks),
+  // 1.807 m with assocJCBB (116 landmarks), SE(2)-aligned.
+  for (const auto& [a, kfAte] : {std::pair<std::string, double>{"nn", 1.504}, {"jcbb", 1.807}}) {
+    const auto r = test::runApp("amr-slam", "--rawlog " + (d / "u2.rawlog").string() + " --association " + a +
+                                                " -o " + (d / a).string() + " --gt " + (d / "u2.gt.tum").string() +
+                                                " --gt-landmarks " + (d / "u2.landmarks.csv").string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto m = metrics(d / a);
+    EXPECT_LT(m["ate_rmse_m"].get<double>(), kfAte) << a;
+    EXPECT_LT(m["landmarks"].get<int>(), 60) << a;
+    EXPECT_EQ(m["unhealthy_steps"], 0) << a;
+  }
+}

@@ -304,3 +304,46 @@ TEST(EkfSlam, BadObservationsAreCountedNotFused) {
   EXPECT_TRUE(slam.healthy());
   EXPECT_NEAR(slam.poseCovariance()(0, 0), 0.02, 1e-9);  // two steps of 0.1^2
 }
+
+TEST(AdaptiveMotionNoise, FollowsTheMeanNisPerDofWithinItsBounds) {
+  localization::AdaptiveMotionNoise a(10, 0.5, 4);
+  EXPECT_DOUBLE_EQ(a.scale(), 1);
+  // NIS / dof = 3 for long: the exponential mean 1 + 2 (1 - (1 - 1/10)^k) approaches 3.
+  for (int k = 0; k < 200; ++k) a.update(6, 2);
+  EXPECT_NEAR(a.scale(), 3, 1e-6);
+  a.update(std::nan(""), 2);  // ignored
+  a.update(5, 0);             // ignored
+  EXPECT_NEAR(a.scale(), 3, 1e-6);
+  for (int k = 0; k < 200; ++k) a.update(20, 1);
+  EXPECT_DOUBLE_EQ(a.scale(), 4);  // clamped above
+  for (int k = 0; k < 400; ++k) a.update(0, 2);
+  EXPECT_DOUBLE_EQ(a.scale(), 0.5);  // and below
+  a.reset();
+  EXPECT_DOUBLE_EQ(a.scale(), 1);
+}
+
+TEST(EkfSlam, AdaptiveMotionNoiseScalesTheMotionNoiseWithKnownIdsOnly) {
+  // Observations 3 sigma off every time: the mean NIS / dof grows above 1 and the motion noise with it.
+  EkfSlamConfig cfg;
+  cfg.adaptiveMotionNoise = true;
+  cfg.adaptiveMotionMemory = 5;
+  cfg.rangeStd = 0.1;
+  cfg.bearingStdDeg = 1;
+  cfg.useObservationNoise = false;
+  for (Association a : {Association::Known, Association::NearestNeighbour}) {
+    cfg.association = a;
+    EkfSlam slam(cfg);
+    slam.reset(Pose2{}, Eigen::Matrix3d::Identity() * 1e-6);
+    const Pose2 still{};
+    const Eigen::Matrix3d C = Eigen::Vector3d(1e-6, 1e-6, 1e-8).asDiagonal();
+    slam.update({{1, 2.0, 0.0}}, Pose2{});
+    for (int k = 0; k < 50; ++k) {
+      slam.predict(&still, &C);
+      slam.update({{1, 2.0 + (k % 2 ? 0.3 : -0.3), 0.0}}, Pose2{});
+    }
+    if (a == Association::Known)
+      EXPECT_GT(slam.motionNoiseScale(), 2);
+    else
+      EXPECT_EQ(slam.motionNoiseScale(), 1);
+  }
+}
