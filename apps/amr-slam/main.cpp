@@ -123,6 +123,9 @@ int main(int argc, char** argv) {
   app.add_option("--no-odo-std", cfg.noOdometryStdXY, "Steps without odometry: sigma (m) of a zero motion")
       ->capture_default_str();
   app.add_option("--no-odo-std-yaw-deg", cfg.noOdometryStdYawDeg, "... and of its heading (deg)")->capture_default_str();
+  app.add_option("--huber", cfg.huberThreshold,
+                 "Robust update: innovation components beyond this many sigmas are down-weighted (0 = off)")
+      ->capture_default_str();
   app.add_flag("--adaptive-motion", cfg.adaptiveMotionNoise,
                "Known ids: scale the motion noise by the landmarks' running mean NIS/dof (Xia 1994 fading factor)");
   app.add_option("--adaptive-motion-memory", cfg.adaptiveMotionMemory,
@@ -146,6 +149,7 @@ int main(int argc, char** argv) {
     cfg.robot = parseRobotModel(robot);
     cfg.useOdometryCovariance = !noOdoCov;
     cfg.useObservationNoise = !noObsNoise;
+    if (!(cfg.huberThreshold >= 0)) throw BadInput("--huber must be >= 0");
     if (!(cfg.adaptiveMotionMemory >= 1)) throw BadInput("--adaptive-motion-memory must be >= 1");
     if (!(cfg.adaptiveMotionMin > 0 && cfg.adaptiveMotionMin <= cfg.adaptiveMotionMax))
       throw BadInput("--adaptive-motion-min must be in (0, " + formatNumber(cfg.adaptiveMotionMax) + "]");
@@ -177,6 +181,7 @@ int main(int argc, char** argv) {
                     {"no_odo_std_yaw_deg", cfg.noOdometryStdYawDeg},
                     {"gt_positions_only", gtPositionsOnly},
                     {"joseph", cfg.josephUpdate},
+                    {"huber", cfg.huberThreshold},
                     {"adaptive_motion", cfg.adaptiveMotionNoise},
                     {"adaptive_motion_memory", cfg.adaptiveMotionMemory},
                     {"adaptive_motion_min", cfg.adaptiveMotionMin}};

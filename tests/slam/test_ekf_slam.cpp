@@ -194,6 +194,7 @@ TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
   for (const bool joseph : {false, true}) {
     EkfSlamConfig cfg;
     cfg.josephUpdate = joseph;
+    cfg.huberThreshold = 0;  // the plain EKF update (Huber weights only change R; EkfSlam.HuberUpdate...)
     EkfSlam slam(cfg);
     slam.reset({0, 0, 0.1}, Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal());
     const Pose2 sensor{0.2, 0, 0};
@@ -346,4 +347,39 @@ TEST(EkfSlam, AdaptiveMotionNoiseScalesTheMotionNoiseWithKnownIdsOnly) {
     else
       EXPECT_EQ(slam.motionNoiseScale(), 1);
   }
+}
+
+TEST(EkfSlam, HuberUpdateBoundsAnOutlierAndLeavesInliersAlone) {
+  // One landmark mapped, then a re-observation: within c predicted sigmas the update is the plain EKF's; an
+  // outlier 20 sigmas off in range moves the estimate far less than the plain update, and is still fused.
+  auto run = [](double c, double rangeError) {
+    EkfSlamConfig cfg;
+    cfg.huberThreshold = c;
+    cfg.useObservationNoise = false;
+    cfg.rangeStd = 0.1;
+    cfg.bearingStdDeg = 1;
+    EkfSlam slam(cfg);
+    slam.reset(Pose2{}, Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal());
+    slam.update({{3, 2.0, 0.3}}, Pose2{});
+    const Pose2 d{0.1, 0, 0};
+    const Eigen::Matrix3d C = Eigen::Vector3d(1e-4, 1e-4, 1e-6).asDiagonal();
+    slam.predict(&d, &C);
+    const Eigen::Vector2d m0 = slam.landmarks()[0].m;
+    const double rangeNow = (m0 - Eigen::Vector2d(0.1, 0)).norm();
+    const Eigen::Vector2d bearingDir = m0 - Eigen::Vector2d(0.1, 0);
+    const SlamStepStats st = slam.update({{3, rangeNow + rangeError, std::atan2(bearingDir.y(), bearingDir.x())}}, Pose2{});
+    EXPECT_EQ(st.associated, 1);
+    return std::pair<Eigen::Vector3d, Eigen::MatrixXd>{
+        Eigen::Vector3d(slam.pose().x, slam.pose().y, slam.pose().yaw), slam.covariance()};
+  };
+  const auto inPlain = run(0, 0.05), inHuber = run(1.345, 0.05);
+  EXPECT_LT((inPlain.first - inHuber.first).norm(), 1e-15);
+  EXPECT_LT((inPlain.second - inHuber.second).cwiseAbs().maxCoeff(), 1e-15);
+  const auto outPlain = run(0, 3.0), outHuber = run(1.345, 3.0);
+  const double movePlain = (outPlain.first - Eigen::Vector3d(0.1, 0, 0)).norm();
+  const double moveHuber = (outHuber.first - Eigen::Vector3d(0.1, 0, 0)).norm();
+  EXPECT_GT(movePlain, 0.01);
+  EXPECT_LT(moveHuber, 0.2 * movePlain);
+  EXPECT_GT(moveHuber, 0);
+  EXPECT_TRUE(outHuber.second.allFinite());
 }

@@ -15,6 +15,12 @@
 // (eigenvalues clipped if it is not). Landmark initialisation by the inverse observation model m = g(x, z):
 // P_mm = Gx P_rr Gx^T + Gz R Gz^T, P_mx = Gx P_rx (O(n)). With known ids the odometry noise is scaled by the
 // adaptive fading factor of Xia et al. 1994 (amr/localization/adaptive_motion_noise.hpp) from the landmark NIS.
+// Robust update: the Huber M-estimator (Huber, "Robust estimation of a location parameter", Ann. Math. Stat.
+// 1964) in the Kalman update as in Karlgaard & Schaub, "Huber-based divided difference filtering", J. Guidance
+// 2007: each innovation component normalised by its predicted sigma, r_i = |nu_i| / sqrt(S_ii); beyond the
+// threshold c its measurement variance is divided by the Huber weight c / r_i (one re-weighting, the state of
+// the update being the prediction). An outlier moves the state by O(c sigma) instead of its full size, and is
+// never rejected (a gate with known ids loses track after a long drift).
 #include "amr/slam/ekf_slam.hpp"
 
 #include <Eigen/Dense>
@@ -199,7 +205,14 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
     // Matrix-vector products (a 2-column GEMM would repack U).
     for (int k = 0; k < 2; ++k) A.col(k).noalias() -= U_.block(0, 0, n, q) * HV.row(k).transpose();
   }
-  const Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2) + R;
+  Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2) + R;
+  if (cfg_.huberThreshold > 0) {  // Huber weights w = c / |r| on the measurement noise: R_ii / w
+    const Eigen::Vector2d d = S.diagonal();
+    for (int i = 0; i < 2; ++i) {
+      const double r = std::abs(nu(i)) / std::sqrt(d(i));
+      if (r > cfg_.huberThreshold) S(i, i) += R(i, i) * (r / cfg_.huberThreshold - 1);
+    }
+  }
   Eigen::LLT<Eigen::Matrix2d> llt(S);
   if (llt.info() != Eigen::Success) return false;
   const Eigen::Matrix2d Sinv = llt.solve(Eigen::Matrix2d::Identity());

@@ -55,6 +55,10 @@ struct EkfSlamConfig {
   /// the Joseph form for any gain, P -= K M^T + M K^T (rank 4, twice the cost). Equal to rounding (1e-13 m on
   /// MRPT's logs); either way P is mirrored and checked PSD after each reading (CovarianceGuard::checkLower).
   bool josephUpdate = false;
+  /// Robust update (Huber weights): an innovation component beyond this many predicted sigmas has its measurement
+  /// variance scaled by |r| / c (0 = off). 1.345 is Huber's constant (95 % efficiency on Gaussian noise); it bounds
+  /// the pull of the bearing outliers and range biases of real data (MRCLAM) where known ids fuse every reading.
+  double huberThreshold = 1.345;
   /// Adaptive motion noise with known ids (amr/localization/adaptive_motion_noise.hpp): the motion noise is
   /// scaled by the running mean NIS / dof of the readings' landmark updates over about `adaptiveMotionMemory`
   /// readings, within [adaptiveMotionMin, adaptiveMotionMax]. Unknown associations do not feed it (their NIS
