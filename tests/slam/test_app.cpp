@@ -109,6 +109,16 @@ TEST(SlamApp, MrclamRobotKeepsTrackAndKfSlamCanReadTheRawlog) {
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.264);
   EXPECT_LT(m["landmark_rmse_aligned_m"].get<double>(), 0.15);
   EXPECT_EQ(m["association_recall"], 1.0);
+  // Robot 3 has bearing outliers: kf-slam 1.363 m ATE, landmark RMSE 1.178 m aligned; the Huber weights bound them
+  // (1.29 m without).
+  ASSERT_EQ(test::runApp("amr-import", "mrclam " + ds.string() + " --robot 3 -o " + (d / "r3.rawlog").string()).code, 0);
+  const auto r3 = test::runApp("amr-slam", "--rawlog " + (d / "r3.rawlog").string() + " -o " + (d / "out3").string() +
+                                               " --gt " + (d / "r3.gt.tum").string() + " --gt-landmarks " +
+                                               (d / "r3.landmarks.csv").string());
+  ASSERT_EQ(r3.code, 0) << r3.output;
+  const auto m3 = metrics(d / "out3");
+  EXPECT_LT(m3["ate_rmse_m"].get<double>(), 0.5);
+  EXPECT_LT(m3["landmark_rmse_aligned_m"].get<double>(), 0.4);
 }
 
 TEST(SlamApp, MrclamUnknownIdsBelowKfSlam) {
