@@ -36,11 +36,11 @@ struct EkfSlamConfig {
   double rangeStd = 0.1, bearingStdDeg = 2.0;
   bool useObservationNoise = true;
   Association association = Association::Known;
-  /// Gate chi2_2(0.999999), new landmark beyond chi2_2(0.99999999), JCBB limits (newLandmarks is forced on). The
-  /// gates are wider than localization's 0.99: EKF-SLAM grows over-confident over a long loop (its NEES runs
-  /// above the dimension: 17-1400 with 3 dof on MRCLAM with known ids), and a re-observation missed by a narrow
+  /// Gate chi2_2(1 - 1e-7) = 32.2, new landmark beyond chi2_2(1 - 1e-9) = 41.4, JCBB limits (newLandmarks is
+  /// forced on). The gates are wider than localization's 0.99: EKF-SLAM grows over-confident over a long loop and
+  /// on real data (mean NEES 19-85 with 3 dof on MRCLAM with known ids), and a re-observation missed by a narrow
   /// gate becomes a duplicate landmark.
-  localization::AssociationOptions da{0.999999, true, 0.99999999};
+  localization::AssociationOptions da{0.9999999, true, 0.999999999};
   /// Known ids: with knownGateProb > 0 each pairing has to pass chi2_2(knownGateProb). Off by default, as in
   /// MRPT's kf-slam: on MRCLAM a gate makes a robot whose estimate drifted in a stretch without landmarks reject
   /// every re-observation and never recover.
