@@ -92,31 +92,41 @@ TEST(SlamApp, BadInputIsCountedOrRefused) {
                                          " --association foo").code, 2);
 }
 
+namespace {
+/// Imports MRCLAM Dataset 6 robot `robot` into `d` ("" or "unknown" ids) and runs amr-slam on it with the ground
+/// truth and `options`, into d / out; returns run.json's metrics (empty on failure, with the failure recorded).
+nlohmann::json runMrclam(const fs::path& ds, const fs::path& d, int robot, const std::string& ids,
+                         const std::string& out, const std::string& options = "") {
+  const std::string p = (d / ((ids.empty() ? "r" : "u") + std::to_string(robot))).string();
+  if (!fs::exists(p + ".rawlog")) {
+    const auto imp = test::runApp("amr-import", "mrclam " + ds.string() + " --robot " + std::to_string(robot) +
+                                                    (ids.empty() ? "" : " --ids " + ids) + " -o " + p + ".rawlog");
+    EXPECT_EQ(imp.code, 0) << imp.output;
+  }
+  const auto r = test::runApp("amr-slam", "--rawlog " + p + ".rawlog -o " + (d / out).string() + " --gt " + p +
+                                              ".gt.tum --gt-landmarks " + p + ".landmarks.csv " + options);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return r.code == 0 ? metrics(d / out) : nlohmann::json::object();
+}
+}  // namespace
+
 TEST(SlamApp, MrclamRobotKeepsTrackAndKfSlamCanReadTheRawlog) {
   const fs::path ds = test::sharedDatasets() / "mrclam-utias" / "MRCLAM_Dataset6";
   if (!fs::exists(ds)) GTEST_SKIP() << "dataset MRCLAM_Dataset6 not found at " << ds;
   const auto d = test::tempDir("slam_mrclam");
-  ASSERT_EQ(test::runApp("amr-import", "mrclam " + ds.string() + " --robot 2 -o " + (d / "r2.rawlog").string()).code, 0);
+  const auto m = runMrclam(ds, d, 2, "", "out");
+  ASSERT_FALSE(m.empty());
   // MRPT's kf-slam needs a CObservationBearingRange in every sensory frame, empty or not.
   const auto steps = io::readRawlog(d / "r2.rawlog");
   for (const auto& s : steps) ASSERT_EQ(s.landmarks.size(), 1u);
-  const auto r = test::runApp("amr-slam", "--rawlog " + (d / "r2.rawlog").string() + " -o " + (d / "out").string() +
-                                              " --gt " + (d / "r2.gt.tum").string() + " --gt-landmarks " +
-                                              (d / "r2.landmarks.csv").string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto m = metrics(d / "out");
   // kf-slam on the same rawlog: ATE 0.264 m (SE(2)-aligned, docs/slam.md).
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.264);
   EXPECT_LT(m["landmark_rmse_aligned_m"].get<double>(), 0.15);
   EXPECT_EQ(m["association_recall"], 1.0);
   // Robot 3 has bearing outliers: kf-slam 1.363 m ATE, landmark RMSE 1.178 m aligned; the Huber weights bound them
   // (1.29 m without).
-  ASSERT_EQ(test::runApp("amr-import", "mrclam " + ds.string() + " --robot 3 -o " + (d / "r3.rawlog").string()).code, 0);
-  const auto r3 = test::runApp("amr-slam", "--rawlog " + (d / "r3.rawlog").string() + " -o " + (d / "out3").string() +
-                                               " --gt " + (d / "r3.gt.tum").string() + " --gt-landmarks " +
-                                               (d / "r3.landmarks.csv").string());
-  ASSERT_EQ(r3.code, 0) << r3.output;
-  const auto m3 = metrics(d / "out3");
+  const auto m3 = runMrclam(ds, d, 3, "", "out3");
+  ASSERT_FALSE(m3.empty());
   EXPECT_LT(m3["ate_rmse_m"].get<double>(), 0.5);
   EXPECT_LT(m3["landmark_rmse_aligned_m"].get<double>(), 0.4);
 }
@@ -125,16 +135,11 @@ TEST(SlamApp, MrclamUnknownIdsBelowKfSlam) {
   const fs::path ds = test::sharedDatasets() / "mrclam-utias" / "MRCLAM_Dataset6";
   if (!fs::exists(ds)) GTEST_SKIP() << "dataset MRCLAM_Dataset6 not found at " << ds;
   const auto d = test::tempDir("slam_mrclam_unknown");
-  ASSERT_EQ(test::runApp("amr-import", "mrclam " + ds.string() + " --robot 2 --ids unknown -o " +
-                                           (d / "u2.rawlog").string()).code, 0);
   // kf-slam on the same rawlog (bench/slam/mrclam_unknown_ids.sh): ATE 1.504 m with assocNN (149 landmarks),
   // 1.807 m with assocJCBB (116 landmarks), SE(2)-aligned.
   for (const auto& [a, kfAte] : {std::pair<std::string, double>{"nn", 1.504}, {"jcbb", 1.807}}) {
-    const auto r = test::runApp("amr-slam", "--rawlog " + (d / "u2.rawlog").string() + " --association " + a +
-                                                " -o " + (d / a).string() + " --gt " + (d / "u2.gt.tum").string() +
-                                                " --gt-landmarks " + (d / "u2.landmarks.csv").string());
-    ASSERT_EQ(r.code, 0) << r.output;
-    const auto m = metrics(d / a);
+    const auto m = runMrclam(ds, d, 2, "unknown", a, "--association " + a);
+    ASSERT_FALSE(m.empty()) << a;
     EXPECT_LT(m["ate_rmse_m"].get<double>(), kfAte) << a;
     EXPECT_LT(m["landmarks"].get<int>(), 60) << a;
     EXPECT_EQ(m["unhealthy_steps"], 0) << a;
