@@ -194,6 +194,7 @@ TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
   for (const bool joseph : {false, true}) {
     EkfSlamConfig cfg;
     cfg.josephUpdate = joseph;
+    cfg.huberThreshold = 0;  // the plain EKF update (Huber weights only change R; EkfSlam.HuberUpdate...)
     EkfSlam slam(cfg);
     slam.reset({0, 0, 0.1}, Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal());
     const Pose2 sensor{0.2, 0, 0};
@@ -323,4 +324,82 @@ TEST(EkfSlam, MeasurementsOwnCovarianceInitialisesAndIsChecked) {
   localization::inverseRangeBearing({1, 2, 0.3}, sensor, 2.0, 0.5, &Gx, &Gz);
   ASSERT_EQ(s.landmarkCount(), 1u);
   EXPECT_LT((s.landmarks()[0].P - (Gx * P3 * Gx.transpose() + Gz * own * Gz.transpose())).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(AdaptiveMotionNoise, FollowsTheMeanNisPerDofWithinItsBounds) {
+  localization::AdaptiveMotionNoise a(10, 0.5, 4);
+  EXPECT_DOUBLE_EQ(a.scale(), 1);
+  // NIS / dof = 3 for long: the exponential mean 1 + 2 (1 - (1 - 1/10)^k) approaches 3.
+  for (int k = 0; k < 200; ++k) a.update(6, 2);
+  EXPECT_NEAR(a.scale(), 3, 1e-6);
+  a.update(std::nan(""), 2);  // ignored
+  a.update(5, 0);             // ignored
+  EXPECT_NEAR(a.scale(), 3, 1e-6);
+  for (int k = 0; k < 200; ++k) a.update(20, 1);
+  EXPECT_DOUBLE_EQ(a.scale(), 4);  // clamped above
+  for (int k = 0; k < 400; ++k) a.update(0, 2);
+  EXPECT_DOUBLE_EQ(a.scale(), 0.5);  // and below
+  a.reset();
+  EXPECT_DOUBLE_EQ(a.scale(), 1);
+}
+
+TEST(EkfSlam, AdaptiveMotionNoiseScalesTheMotionNoiseWithKnownIdsOnly) {
+  // Observations 3 sigma off every time: the mean NIS / dof grows above 1 and the motion noise with it.
+  EkfSlamConfig cfg;
+  cfg.adaptiveMotionNoise = true;
+  cfg.adaptiveMotionMemory = 5;
+  cfg.rangeStd = 0.1;
+  cfg.bearingStdDeg = 1;
+  cfg.useObservationNoise = false;
+  for (Association a : {Association::Known, Association::NearestNeighbour}) {
+    cfg.association = a;
+    EkfSlam slam(cfg);
+    slam.reset(Pose2{}, Eigen::Matrix3d::Identity() * 1e-6);
+    const Pose2 still{};
+    const Eigen::Matrix3d C = Eigen::Vector3d(1e-6, 1e-6, 1e-8).asDiagonal();
+    slam.update({{1, 2.0, 0.0}}, Pose2{});
+    for (int k = 0; k < 50; ++k) {
+      slam.predict(&still, &C);
+      slam.update({{1, 2.0 + (k % 2 ? 0.3 : -0.3), 0.0}}, Pose2{});
+    }
+    if (a == Association::Known)
+      EXPECT_GT(slam.motionNoiseScale(), 2);
+    else
+      EXPECT_EQ(slam.motionNoiseScale(), 1);
+  }
+}
+
+TEST(EkfSlam, HuberUpdateBoundsAnOutlierAndLeavesInliersAlone) {
+  // One landmark mapped, then a re-observation: within c predicted sigmas the update is the plain EKF's; an
+  // outlier 20 sigmas off in range moves the estimate far less than the plain update, and is still fused.
+  auto run = [](double c, double rangeError) {
+    EkfSlamConfig cfg;
+    cfg.huberThreshold = c;
+    cfg.useObservationNoise = false;
+    cfg.rangeStd = 0.1;
+    cfg.bearingStdDeg = 1;
+    EkfSlam slam(cfg);
+    slam.reset(Pose2{}, Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal());
+    slam.update({{3, 2.0, 0.3}}, Pose2{});
+    const Pose2 d{0.1, 0, 0};
+    const Eigen::Matrix3d C = Eigen::Vector3d(1e-4, 1e-4, 1e-6).asDiagonal();
+    slam.predict(&d, &C);
+    const Eigen::Vector2d m0 = slam.landmarks()[0].m;
+    const double rangeNow = (m0 - Eigen::Vector2d(0.1, 0)).norm();
+    const Eigen::Vector2d bearingDir = m0 - Eigen::Vector2d(0.1, 0);
+    const SlamStepStats st = slam.update({{3, rangeNow + rangeError, std::atan2(bearingDir.y(), bearingDir.x())}}, Pose2{});
+    EXPECT_EQ(st.associated, 1);
+    return std::pair<Eigen::Vector3d, Eigen::MatrixXd>{
+        Eigen::Vector3d(slam.pose().x, slam.pose().y, slam.pose().yaw), slam.covariance()};
+  };
+  const auto inPlain = run(0, 0.05), inHuber = run(1.345, 0.05);
+  EXPECT_LT((inPlain.first - inHuber.first).norm(), 1e-15);
+  EXPECT_LT((inPlain.second - inHuber.second).cwiseAbs().maxCoeff(), 1e-15);
+  const auto outPlain = run(0, 3.0), outHuber = run(1.345, 3.0);
+  const double movePlain = (outPlain.first - Eigen::Vector3d(0.1, 0, 0)).norm();
+  const double moveHuber = (outHuber.first - Eigen::Vector3d(0.1, 0, 0)).norm();
+  EXPECT_GT(movePlain, 0.01);
+  EXPECT_LT(moveHuber, 0.2 * movePlain);
+  EXPECT_GT(moveHuber, 0);
+  EXPECT_TRUE(outHuber.second.allFinite());
 }
