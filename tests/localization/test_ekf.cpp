@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "amr/core/consistency.hpp"
@@ -309,4 +311,53 @@ TEST(LikelihoodFieldSurfaces, LargeUnknownRegionsAreSurfacesSpecksAreNot) {
   // Unknown never a surface: the block is open space as well.
   const LikelihoodField open(map, 1.0, -1);
   EXPECT_GT(open.value(3.0, 0.6), 0.9);
+}
+
+// The field's bicubic interpolation (float lanes) against Catmull-Rom convolution in double precision on the
+// same samples (read back at the cell centres, where the interpolant equals them), value and gradient, at random
+// points of a map with a rotated origin.
+TEST(LikelihoodFieldSurfaces, InterpolationEqualsCatmullRomInDouble) {
+  OccupancyGrid map = synth::roomMap();
+  const Pose2 o{-3.2, 1.7, 0.4};
+  map.setOrigin(o);
+  const LikelihoodField field(map, 1.0);
+  const double res = map.resolution(), c = std::cos(o.yaw), s = std::sin(o.yaw);
+  const auto world = [&](double gx, double gy) {  // grid coordinates (cells) to world
+    return std::pair<double, double>{o.x + res * (c * gx - s * gy), o.y + res * (s * gx + c * gy)};
+  };
+  const auto sample = [&](int q, int r) {
+    if (q < 0 || r < 0 || q >= map.width() || r >= map.height()) return field.maxDistance();
+    const auto [x, y] = world(q + 0.5, r + 0.5);
+    return field.value(x, y);
+  };
+  const auto kernel = [](double t, int i, bool d) {  // Keys' a = -1/2 weights of samples -1..2 and derivatives
+    const double t2 = t * t, t3 = t2 * t;
+    const double w[4] = {0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t),
+                         0.5 * (t3 - t2)};
+    const double dw[4] = {0.5 * (-3 * t2 + 4 * t - 1), 0.5 * (9 * t2 - 10 * t), 0.5 * (-9 * t2 + 8 * t + 1),
+                          0.5 * (3 * t2 - 2 * t)};
+    return d ? dw[i] : w[i];
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> Ux(1.5, map.width() - 2.5), Uy(1.5, map.height() - 2.5);
+  double maxErr = 0, maxGradErr = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const double gx = Ux(rng), gy = Uy(rng);
+    const double u = gx - 0.5, v = gy - 0.5;
+    const int iu = int(std::floor(u)), iv = int(std::floor(v));
+    double ref = 0, du = 0, dv = 0;
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) {
+        const double f = sample(iu - 1 + i, iv - 1 + j);
+        ref += kernel(u - iu, i, false) * kernel(v - iv, j, false) * f;
+        du += kernel(u - iu, i, true) * kernel(v - iv, j, false) * f;
+        dv += kernel(u - iu, i, false) * kernel(v - iv, j, true) * f;
+      }
+    const auto [x, y] = world(gx, gy);
+    double fx = 0, fy = 0;
+    maxErr = std::max(maxErr, std::abs(field.value(x, y, &fx, &fy) - ref));
+    maxGradErr = std::max({maxGradErr, std::abs(fx - (c * du - s * dv) / res), std::abs(fy - (s * du + c * dv) / res)});
+  }
+  EXPECT_LT(maxErr, 1e-6);      // m
+  EXPECT_LT(maxGradErr, 2e-5);  // per m (the derivative of a 0.05 m cell's float samples)
 }

@@ -141,11 +141,21 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   // stride-th beam only and keeps nothing.
   std::vector<BeamPrediction> cached(beams.size());
   Pose2 cachedAt{std::numeric_limits<double>::quiet_NaN(), 0, 0};
+  // H Pbar H^T of a beam's row H, from the six distinct entries of the symmetric Pbar.
+  const double p00 = Pbar(0, 0), p11 = Pbar(1, 1), p22 = Pbar(2, 2), p01 = 0.5 * (Pbar(0, 1) + Pbar(1, 0)),
+               p02 = 0.5 * (Pbar(0, 2) + Pbar(2, 0)), p12 = 0.5 * (Pbar(1, 2) + Pbar(2, 1));
+  const auto hph = [&](const Eigen::RowVector3d& H) {
+    const double a = H(0), b = H(1), g = H(2);
+    return a * (a * p00 + 2 * (b * p01 + g * p02)) + b * (b * p11 + 2 * g * p12) + g * g * p22;
+  };
+  const size_t msStride = size_t(std::max(1, c.searchBeamStride));
   int costBeams = 0, costInliers = 0;  // of the last cost evaluation: beams with a prediction, inside the gate
-  auto cost = [&](const Pose2& x, size_t stride = 1) {
+  // `strided`, when given with stride 1, receives the same cost over every msStride-th beam (what cost(x, msStride)
+  // returns), from the same predictions.
+  auto cost = [&](const Pose2& x, size_t stride = 1, double* strided = nullptr) {
     costBeams = costInliers = 0;
     const Eigen::Vector3d d = boxMinus(x, xbar);
-    double J = d.dot(Pinv * d);
+    double J = d.dot(Pinv * d), Js = J;
     if (stride == 1) cachedAt = x;
     for (size_t i = 0; i < beams.size(); i += stride) {
       if (meas[i] != BeamStatus::Used) continue;
@@ -153,28 +163,31 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
       if (stride == 1) cached[i] = bp;
       // Beams without a prediction do not count, except when x puts the sensor inside an obstacle or off the map:
       // those cost the gate, so that such a pose (where no beam can be predicted) is never the cheapest.
-      if (bp.status == BeamStatus::PredictedOutside) J += gate;
-      if (bp.status != BeamStatus::Used) continue;
-      const double e = zMeas[i] - bp.predicted;
-      const double q = e * e / (R0[i] + bp.H * Pbar * bp.H.transpose());
-      J += std::min(q, gate);
-      ++costBeams;
-      costInliers += q < gate;
+      double term = bp.status == BeamStatus::PredictedOutside ? gate : 0.0;
+      if (bp.status == BeamStatus::Used) {
+        const double e = zMeas[i] - bp.predicted;
+        const double q = e * e / (R0[i] + hph(bp.H));
+        term = std::min(q, gate);
+        ++costBeams;
+        costInliers += q < gate;
+      }
+      J += term;
+      if (strided && i % msStride == 0) Js += term;
     }
+    if (strided) *strided = Js;
     return J;
   };
 
   Pose2 xi = xbar;
-  double Ji = std::numeric_limits<double>::quiet_NaN();
-  const size_t msStride = size_t(std::max(1, c.searchBeamStride));
+  double Ji = std::numeric_limits<double>::quiet_NaN(), JbarStrided = Ji;
   const double convTol = c.convergence;
-  if (c.yawSearch > 0) Ji = cost(xi);
+  if (c.yawSearch > 0) Ji = cost(xi, 1, &JbarStrided);
   // Multi-start in heading (and position): keep the start with the lowest cost — only when the prior fits
   // poorly (fewer than searchInlierFraction of the predicted beams inside the gate).
   if (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 || costInliers < c.searchInlierFraction * costBeams)) {
     const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
     const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
-    double Jbest = msStride > 1 ? cost(xbar, msStride) : Ji;
+    double Jbest = JbarStrided;
     bool moved = false;
     for (int m = 1; m <= c.yawSearch; ++m)
       for (int sg : {-1, 1})
@@ -218,7 +231,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
       const double R = R0[i];
       // Innovation relative to the prior, linearised at x_i.
       const double nu = zMeas[i] - bp.predicted - bp.H.dot(dPrior);
-      const double S = bp.H * Pbar * bp.H.transpose() + R;
+      const double S = hph(bp.H) + R;
       if (!std::isfinite(nu) || nu * nu > gate * S) {
         ++counts[size_t(BeamStatus::Gated)];
         continue;

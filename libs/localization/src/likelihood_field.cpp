@@ -4,6 +4,7 @@
 #include "amr/localization/likelihood_field.hpp"
 
 #include <algorithm>
+#include <Eigen/Core>
 #include <cmath>
 
 #include "amr/maps/distance_transform.hpp"
@@ -13,23 +14,20 @@ namespace amr::localization {
 namespace {
 constexpr int kPad = 2;
 
-// Catmull-Rom weights of the four samples at -1, 0, 1, 2 for fraction t in [0, 1), and their derivatives.
-inline void cubicWeights(double t, double w[4], double dw[4]) {
-  const double t2 = t * t, t3 = t2 * t;
-  w[0] = 0.5 * (-t3 + 2 * t2 - t);
-  w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
-  w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
-  w[3] = 0.5 * (t3 - t2);
-  dw[0] = 0.5 * (-3 * t2 + 4 * t - 1);
-  dw[1] = 0.5 * (9 * t2 - 10 * t);
-  dw[2] = 0.5 * (-9 * t2 + 8 * t + 1);
-  dw[3] = 0.5 * (3 * t2 - 2 * t);
+// Catmull-Rom weights of the four samples at -1, 0, 1, 2 for fraction t in [0, 1), w(t) = C0 + t C1 + t^2 C2 +
+// t^3 C3, and their derivatives, as 4-lane float vectors (the samples are floats; one SIMD lane per sample).
+using Lanes = Eigen::Array4f;
+inline void cubicWeights(float t, Lanes& w, Lanes& dw) {
+  const Lanes c0(0.0f, 1.0f, 0.0f, 0.0f), c1(-0.5f, 0.0f, 0.5f, 0.0f), c2(1.0f, -2.5f, 2.0f, -0.5f),
+      c3(-0.5f, 1.5f, -1.5f, 0.5f);
+  w = c0 + t * (c1 + t * (c2 + t * c3));
+  dw = c1 + t * (2.0f * c2 + t * (3.0f * c3));
 }
 }  // namespace
 
 LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDistance, double unknownSurfaceCells)
-    : res_(map.resolution()), maxD_(maxDistance), origin_(map.origin()), cosYaw_(std::cos(origin_.yaw)),
-      sinYaw_(std::sin(origin_.yaw)) {
+    : res_(map.resolution()), maxD_(maxDistance), origin_(map.origin()), cosYaw_(std::cos(origin_.yaw) / res_),
+      sinYaw_(std::sin(origin_.yaw) / res_) {
   const int W = map.width(), H = map.height();
   const size_t n = size_t(W) * size_t(H);
   // Surfaces: the occupied cells, and the unknown regions that survive a morphological opening of radius
@@ -69,7 +67,7 @@ LikelihoodField::LikelihoodField(const maps::OccupancyGrid& map, double maxDista
 bool LikelihoodField::inside(double x, double y) const {
   const double dx = x - origin_.x, dy = y - origin_.y;
   const double c = cosYaw_, s = sinYaw_;
-  const double gx = (c * dx + s * dy) / res_, gy = (-s * dx + c * dy) / res_;
+  const double gx = c * dx + s * dy, gy = -s * dx + c * dy;
   return gx >= 0 && gy >= 0 && gx < w_ - 2 * kPad && gy < h_ - 2 * kPad;
 }
 
@@ -77,7 +75,7 @@ double LikelihoodField::value(double x, double y, double* gxOut, double* gyOut) 
   const double dx = x - origin_.x, dy = y - origin_.y;
   const double cy = cosYaw_, sy = sinYaw_;
   // Grid coordinates of the sample lattice (cell centres at integer + 0.5 of the unpadded grid).
-  const double u = (cy * dx + sy * dy) / res_ - 0.5 + kPad, v = (-sy * dx + cy * dy) / res_ - 0.5 + kPad;
+  const double u = cy * dx + sy * dy + (kPad - 0.5), v = -sy * dx + cy * dy + (kPad - 0.5);
   // The 4 x 4 samples around (u, v) lie inside the padded grid (false for NaN too); then u, v >= 1 and truncation
   // is the floor (std::floor is a library call without SSE4.1).
   if (!(u >= 1 && v >= 1 && u < w_ - 2 && v < h_ - 2)) {
@@ -86,26 +84,20 @@ double LikelihoodField::value(double x, double y, double* gxOut, double* gyOut) 
     return maxD_;
   }
   const int iu = int(u), iv = int(v);
-  const double fu = iu, fv = iv;
-  const int i0 = iu - 1, j0 = iv - 1;
-  double wu[4], dwu[4], wv[4], dwv[4];
-  cubicWeights(u - fu, wu, dwu);
-  cubicWeights(v - fv, wv, dwv);
-  double val = 0, du = 0, dv = 0;
-  for (int j = 0; j < 4; ++j) {
-    const float* row = &f_[size_t(j0 + j) * size_t(w_) + size_t(i0)];
-    double rv = 0, rd = 0;
-    for (int i = 0; i < 4; ++i) {
-      rv += wu[i] * row[i];
-      rd += dwu[i] * row[i];
-    }
-    val += wv[j] * rv;
-    du += wv[j] * rd;
-    dv += dwv[j] * rv;
-  }
+  Lanes wu, dwu, wv, dwv;
+  cubicWeights(float(u - iu), wu, dwu);
+  cubicWeights(float(v - iv), wv, dwv);
+  // Columns first: c = sum_j wv[j] row_j, cd = sum_j dwv[j] row_j (4 lanes each), then the dot products along u.
+  const float* p = &f_[size_t(iv - 1) * size_t(w_) + size_t(iu - 1)];
+  const size_t W = size_t(w_);
+  using Row = Eigen::Map<const Lanes>;  // unaligned
+  const Lanes r0 = Row(p), r1 = Row(p + W), r2 = Row(p + 2 * W), r3 = Row(p + 3 * W);
+  const Lanes col = wv[0] * r0 + wv[1] * r1 + wv[2] * r2 + wv[3] * r3;
+  const Lanes colD = dwv[0] * r0 + dwv[1] * r1 + dwv[2] * r2 + dwv[3] * r3;
+  const double val = (col * wu).sum(), du = (col * dwu).sum(), dv = (colD * wu).sum();
   // d/dworld = R(-yaw)^T d/dgrid / res
-  if (gxOut) *gxOut = (cy * du - sy * dv) / res_;
-  if (gyOut) *gyOut = (sy * du + cy * dv) / res_;
+  if (gxOut) *gxOut = cy * du - sy * dv;
+  if (gyOut) *gyOut = sy * du + cy * dv;
   return val;
 }
 

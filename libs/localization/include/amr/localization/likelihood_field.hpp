@@ -33,7 +33,7 @@ class LikelihoodField {
   int w_ = 0, h_ = 0;  // padded size
   double res_ = 0, maxD_ = 0;
   Pose2 origin_;
-  double cosYaw_ = 1, sinYaw_ = 0;  // of origin_.yaw (each lookup rotates into the grid frame)
+  double cosYaw_ = 1, sinYaw_ = 0;  // of origin_.yaw divided by res_ (each lookup rotates into grid cells)
   std::vector<float> f_;  // padded by kPad cells of maxDistance
 };
 
