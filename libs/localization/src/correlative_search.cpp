@@ -146,8 +146,15 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
         }
         double sum = 0;
         if (minX + di >= 0 && minY + dj >= 0 && maxX + di < w_ && maxY + dj < h_) {
+          // Four partial sums: one running sum is a chain of dependent additions (latency-bound).
           const float* sc0 = cells.data() + (ptrdiff_t(dj) * w_ + di);
-          for (size_t b = 0; b < lin.size(); ++b) sum += sc0[lin[b]];
+          const ptrdiff_t* L = lin.data();
+          const size_t n = lin.size();
+          double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+          size_t b = 0;
+          for (; b + 4 <= n; b += 4) s0 += sc0[L[b]], s1 += sc0[L[b + 1]], s2 += sc0[L[b + 2]], s3 += sc0[L[b + 3]];
+          for (; b < n; ++b) s0 += sc0[L[b]];
+          sum = (s0 + s1) + (s2 + s3);
         } else {
           for (size_t b = 0; b < ix.size(); ++b) {
             const int q = ix[b] + di, r = iy[b] + dj;
