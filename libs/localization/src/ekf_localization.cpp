@@ -114,12 +114,19 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
       zMeas[i] = scan.ranges[size_t(beams[i])];
       R0[i] = beamVariance(zMeas[i], c) + (c.roughness ? roughnessVariance(scan, beams[i], c) : 0.0);
     }
-  // Beam endpoints in the sensor frame (likelihood field).
+  // Beam endpoints in the sensor frame (likelihood field). The beams' directions by rotating the first one by the
+  // angle increment, beam after beam (the selected beams are in increasing order): one cos/sin pair per scan.
   std::vector<Eigen::Vector2d> local(field ? beams.size() : 0);
-  for (size_t i = 0; i < local.size(); ++i) {
+  double ca = std::cos(scan.sensorPose.yaw + scan.angleStart), sa = std::sin(scan.sensorPose.yaw + scan.angleStart);
+  const double ci = std::cos(scan.angleIncrement), si = std::sin(scan.angleIncrement);
+  for (size_t i = 0, k = 0; i < local.size(); ++i) {
+    for (; k < size_t(beams[i]); ++k) {
+      const double t = ca * ci - sa * si;
+      sa = sa * ci + ca * si;
+      ca = t;
+    }
     const double z = scan.ranges[size_t(beams[i])];
-    const double a = scan.sensorPose.yaw + scan.angleStart + beams[i] * scan.angleIncrement;
-    local[i] = {scan.sensorPose.x + z * std::cos(a), scan.sensorPose.y + z * std::sin(a)};
+    local[i] = {scan.sensorPose.x + z * ca, scan.sensorPose.y + z * sa};
   }
   double trigYaw = std::numeric_limits<double>::quiet_NaN(), cs = 1, sn = 0;  // cos/sin of the last pose's heading
   auto predict = [&](const Pose2& x, size_t i) {
@@ -153,7 +160,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   // `strided`, when given with stride 1, receives the same cost over every msStride-th beam (what cost(x, msStride)
   // returns), from the same predictions.
   auto cost = [&](const Pose2& x, size_t stride = 1, double* strided = nullptr) {
-    costBeams = costInliers = 0;
+    int nBeams = 0, nInliers = 0;  // in registers (the stores to `cached` may alias the captured counters)
     const Eigen::Vector3d d = boxMinus(x, xbar);
     double J = d.dot(Pinv * d), Js = J;
     if (stride == 1) cachedAt = x;
@@ -168,13 +175,14 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
         const double e = zMeas[i] - bp.predicted;
         const double q = e * e / (R0[i] + hph(bp.H));
         term = std::min(q, gate);
-        ++costBeams;
-        costInliers += q < gate;
+        ++nBeams;
+        nInliers += q < gate;
       }
       J += term;
       if (strided && i % msStride == 0) Js += term;
     }
     if (strided) *strided = Js;
+    costBeams = nBeams, costInliers = nInliers;
     return J;
   };
 
