@@ -145,14 +145,28 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
           if (rc < 0 || rr < 0 || rc >= w_ || rr >= h_ || !(*onlyFree)[size_t(rr) * size_t(w_) + size_t(rc)]) continue;
         }
         double sum = 0;
+        const double weight = prior ? wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * wR : 1.0;
         if (minX + di >= 0 && minY + dj >= 0 && maxX + di < w_ && maxY + dj < h_) {
-          // Four partial sums: one running sum is a chain of dependent additions (latency-bound).
+          // Four partial sums: one running sum is a chain of dependent additions (latency-bound). Branch and bound
+          // over the endpoints: every score is <= 1, so once the sum so far plus one per endpoint left cannot
+          // reach what the pose needs to count (beat the kTop-th candidate, or the best), the pose is dropped —
+          // the result is the same as summing all.
+          const double need = top ? (top->size() < kTop ? -1.0 : top->back().score) : best.score;
+          const double sumNeed = need > 0 ? need / (weight * inv) * (1 - 1e-12) : -1.0;
           const float* sc0 = cells.data() + (ptrdiff_t(dj) * w_ + di);
           const ptrdiff_t* L = lin.data();
           const size_t n = lin.size();
           double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
           size_t b = 0;
-          for (; b + 4 <= n; b += 4) s0 += sc0[L[b]], s1 += sc0[L[b + 1]], s2 += sc0[L[b + 2]], s3 += sc0[L[b + 3]];
+          bool dropped = false;
+          for (; b + 4 <= n; b += 4) {
+            s0 += sc0[L[b]], s1 += sc0[L[b + 1]], s2 += sc0[L[b + 2]], s3 += sc0[L[b + 3]];
+            if ((b & 12) == 12 && (s0 + s1) + (s2 + s3) + double(n - b - 4) < sumNeed) {
+              dropped = true;
+              break;
+            }
+          }
+          if (dropped) continue;
           for (; b < n; ++b) s0 += sc0[L[b]];
           sum = (s0 + s1) + (s2 + s3);
         } else {
@@ -161,8 +175,7 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
             if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += cells[size_t(r) * size_t(w_) + size_t(q)];
           }
         }
-        double sc = sum * inv;
-        if (prior) sc *= wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * wR;
+        const double sc = sum * inv * weight;
         if (top && sc > (top->size() < kTop ? -1.0 : top->back().score)) {
           const double gx = di * res_, gy = dj * res_;
           keepTop(*top, {{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)}, sc, best.beams},
