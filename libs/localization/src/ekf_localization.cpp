@@ -334,15 +334,16 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
   };
   std::vector<Eigen::Matrix2d> R;
   double meanRange = 0;
-  Eigen::Matrix2d ownSum = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d sumR = Eigen::Matrix2d::Zero();
   bool own = false;
   for (const auto& o : obs) {
-    own = own || (c.useObservationNoise && o.covariance);
-    R.push_back(c.useObservationNoise && o.covariance ? *o.covariance : noiseAt(o.range));
-    ownSum += R.back();
+    const bool hasOwn = c.useObservationNoise && o.covariance;
+    own = own || hasOwn;
+    R.push_back(hasOwn ? *o.covariance : noiseAt(o.range));
+    sumR += R.back();
     meanRange += o.range / double(obs.size());
   }
-  const Eigen::Matrix2d Rmean = own ? Eigen::Matrix2d(ownSum / double(obs.size())) : noiseAt(meanRange);
+  const Eigen::Matrix2d Rmean = own ? Eigen::Matrix2d(sumR / double(obs.size())) : noiseAt(meanRange);
 
   AssociationProblem ap{x_, P_, sensorPose, Rmean, lm_, obs, c.gateProb};
   std::vector<int> assoc(obs.size(), -1);

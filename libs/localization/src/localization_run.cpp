@@ -189,7 +189,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     // Adaptive process noise (amr/localization/adaptive_motion_noise.hpp). Only landmark updates with known ids
     // feed it: their noise is the sensor's declared one, whereas the scan model's sigma is a deliberately wide
     // robustness setting and an unknown association's NIS mixes in wrong pairings.
-    if (adapt && r.landmarks.applied && r.landmarks.dof > 0 && std::isfinite(r.landmarks.nis))
+    if (adapt && r.landmarks.applied)  // (an update without dof or with a NaN NIS leaves the scale as it is)
       ekf.setMotionNoiseScale(adaptive.update(r.landmarks.nis, r.landmarks.dof));
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     r.t = s.t;

@@ -277,10 +277,6 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   const double sr = (cfg_.useObservationNoise && rangeStd > 0) ? rangeStd : cfg_.rangeStd;
   const double sb = (cfg_.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(cfg_.bearingStdDeg);
   const Eigen::Matrix2d Rdeclared = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
-  // Each measurement's own covariance where it has one; association and visibility use the reading's mean.
-  const auto noiseOf = [&](const RangeBearingObs& o) -> Eigen::Matrix2d {
-    return cfg_.useObservationNoise && o.covariance ? *o.covariance : Rdeclared;
-  };
   const double rMax = maxRange > 0 ? maxRange : cfg_.maxRange;
   const double halfFov = 0.5 * (fov > 0 ? fov : cfg_.fieldOfView);
 
@@ -298,10 +294,16 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
     if (!finitePose(sensor)) st.rejected = st.observations;
     return st;
   }
+  // Each valid measurement's noise: its own covariance where it has one, else the declared one; association and
+  // visibility use the reading's mean (the declared one when no measurement has its own).
+  std::vector<Eigen::Matrix2d> Rk(valid.size(), Rdeclared);
   Eigen::Matrix2d R = Rdeclared;
-  if (std::any_of(valid.begin(), valid.end(), [&](size_t j) { return obsIn[j].covariance.has_value(); })) {
+  bool own = false;
+  for (size_t k = 0; k < valid.size(); ++k)
+    if (cfg_.useObservationNoise && obsIn[valid[k]].covariance) Rk[k] = *obsIn[valid[k]].covariance, own = true;
+  if (own) {
     R.setZero();
-    for (size_t j : valid) R += noiseOf(obsIn[j]) / double(valid.size());
+    for (const auto& Ri : Rk) R += Ri / double(valid.size());
   }
 
   // Association at the predicted state. assoc: landmark index, kUnassociated or kNewLandmark.
@@ -317,7 +319,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
       }
       if (gate > 0) {
         Predicted p;
-        predictLandmark(it->second, sensor, noiseOf(o), p);
+        predictLandmark(it->second, sensor, Rk[k], p);
         const Eigen::Vector2d nu = rangeBearingInnovation(o, p.z);
         if (!(nu.dot(p.Sinv * nu) <= gate)) continue;
       }
@@ -374,7 +376,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   for (size_t k = 0; k < valid.size(); ++k) {
     if (assoc[k] < 0) continue;
     double nis = 0;
-    if (fuse(assoc[k], obsIn[valid[k]], sensor, noiseOf(obsIn[valid[k]]), &nis)) {
+    if (fuse(assoc[k], obsIn[valid[k]], sensor, Rk[k], &nis)) {
       ++st.associated;
       nisSum += nis;
       st.dof += 2;
@@ -394,7 +396,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
     }
     if (cfg_.association == Association::Known && indexOf_.count(id)) {  // added earlier in this step
       double nis = 0;
-      if (fuse(indexOf_[id], o, sensor, noiseOf(o), &nis)) {
+      if (fuse(indexOf_[id], o, sensor, Rk[k], &nis)) {
         ++st.associated;
         nisSum += nis;
         st.dof += 2;
@@ -409,7 +411,7 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
       id = nextId_++;
     }
     const size_t before = ids_.size();
-    addLandmark(id, o, sensor, noiseOf(o));
+    addLandmark(id, o, sensor, Rk[k]);
     if (ids_.size() > before) {
       ++st.newLandmarks;
       st.landmarkIds[valid[k]] = id;
