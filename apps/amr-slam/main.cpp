@@ -104,9 +104,11 @@ int main(int argc, char** argv) {
   app.add_option("--bearing-std-deg", cfg.bearingStdDeg, "Bearing sigma (deg) when the rawlog has none")
       ->capture_default_str();
   app.add_flag("--ignore-obs-noise", noObsNoise, "Use --range-std/--bearing-std-deg even where the rawlog has sigmas");
-  app.add_option("--gate", cfg.da.gateProb, "Chi-square probability of the individual / joint gate")->capture_default_str();
+  app.add_option("--gate", cfg.da.gateProb, "Chi-square probability of the individual / joint gate")
+      ->default_str(formatNumber(cfg.da.gateProb));  // (CLI11's own default text rounds 0.9999999 to 1)
   app.add_option("--new-landmark-prob", cfg.da.newLandmarkProb,
-                 "An observation beyond chi2_2(this) of every visible landmark starts a new one")->capture_default_str();
+                 "An observation beyond chi2_2(this) of every visible landmark starts a new one")
+      ->default_str(formatNumber(cfg.da.newLandmarkProb));
   app.add_option("--known-gate", cfg.knownGateProb, "Known ids: chi-square gate of each pairing (0 = off)")
       ->capture_default_str();
   app.add_option("--jcbb-max-obs", cfg.da.jcbbMaxObs, "Observations searched by JCBB per step")->capture_default_str();
