@@ -303,6 +303,8 @@ int main(int argc, char** argv) {
     m["divergence_episodes"] = sum.divergenceEpisodes;
     m["recoveries_scan"] = sum.scanRecoveries;
     m["recovery_searches"] = sum.recoveryTries;
+    m["wide_prior_searches"] = sum.widePriorSearches;
+    m["wide_prior_starts"] = sum.widePriorStarts;
     m["recoveries_landmarks"] = sum.landmarkRecoveries;
     m["motion_noise_scale"] = sum.motionNoiseScale;
     sum.covariance.report(run);

@@ -1,9 +1,9 @@
 // amr-localize with its defaults on scans made by MRPT's ray caster (COccupancyGridMap2D::laserScanSimulator,
 // through amr::io::resimulateScansWithMrpt), not by ours: the bundled office and maze images read at 0.05 m and
 // at 0.10 m cells, 400 steps of amr-simulate's tour (as bench/localization/sim_mrpt.sh), start 0.28 m / 5 deg
-// off; pf-localization's ATE on the bench's runs is 0.062-0.096 m. (The 200-step tour of the 0.10-m maze starts
-// in a corridor that looks the same 0.4 m further along: the EKF holds that pose for 65 steps, NEES ~300, ATE
-// 0.23 m; docs/localization.md.)
+// off; pf-localization's ATE on the bench's runs is 0.064-0.100 m. On the 0.10-m maze the multi-start alone
+// converges 0.4 m along the corridor from this start (ATE 0.164 m): the correlative search over the wide prior
+// finds the true pose's basin.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -66,7 +66,8 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
 
 INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
                          ::testing::Values(MrptSim{"office.png", 0.05, 0.04}, MrptSim{"office.png", 0.10, 0.06},
-                                           MrptSim{"maze.png", 0.05, 0.03}, MrptSim{"polygons.png", 0.05, 0.03},
+                                           MrptSim{"maze.png", 0.05, 0.03}, MrptSim{"maze.png", 0.10, 0.03},
+                                           MrptSim{"polygons.png", 0.05, 0.03},
                                            MrptSim{"polygons.png", 0.10, 0.04}),
                          [](const ::testing::TestParamInfo<MrptSim>& i) {
                            return std::string(i.param.image).substr(0, std::string(i.param.image).find('.')) +

@@ -93,7 +93,7 @@ void EkfLocalizer::watch(UpdateStats& s) {
   aboveCount_ = s.nisAboveBound ? aboveCount_ + 1 : 0;
 }
 
-UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
+UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) {
   UpdateStats st;
   const ScanModelConfig& c = cfg_.scan;
   const bool field = c.model == ScanMeasurement::LikelihoodField && lf_;
@@ -193,10 +193,11 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
   Pose2 xi = xbar;
   double Ji = std::numeric_limits<double>::quiet_NaN(), JbarStrided = Ji;
   const double convTol = c.convergence;
-  if (c.yawSearch > 0) Ji = cost(xi, 1, &JbarStrided);
+  if (c.yawSearch > 0 || extraStart) Ji = cost(xi, 1, &JbarStrided);
   // Multi-start in heading (and position): keep the start with the lowest cost — only when the prior fits
-  // poorly (fewer than searchInlierFraction of the predicted beams inside the gate).
-  if (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 || costInliers < c.searchInlierFraction * costBeams)) {
+  // poorly (fewer than searchInlierFraction of the predicted beams inside the gate), or an extra start is given.
+  if (extraStart || (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 ||
+                                         costInliers < c.searchInlierFraction * costBeams))) {
     const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
     const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
     double Jbest = JbarStrided;
@@ -215,6 +216,15 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan) {
             moved = true;
           }
         }
+    if (extraStart) {
+      const double Js = cost(*extraStart, msStride);
+      if (Js < Jbest) {
+        Jbest = Js;
+        xi = *extraStart;
+        moved = true;
+        st.startedAtExtra = true;
+      }
+    }
     if (msStride == 1) Ji = Jbest;
     else if (moved) Ji = cost(xi);
   }

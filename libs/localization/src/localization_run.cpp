@@ -79,6 +79,23 @@ void accumulate(UpdateStats& sum, const UpdateStats& u) {
     sum.dof = u.dof;
   }
 }
+
+// The correlative search's best pose within 2 sigma of a wide prior (LocalizationRunOptions::widePriorStd), the
+// window rounded up to quarter metres and tenths of a radian so that few score tables are built.
+std::optional<Pose2> widePriorSearch(const CorrelativeMatcher& matcher, const Scan& scan, const EkfLocalizer& ekf,
+                                     const LocalizationRunOptions& opt) {
+  const Eigen::Matrix3d& P = ekf.covariance();
+  const double sPos = std::sqrt(std::max(0.0, std::max(P(0, 0), P(1, 1)))), sYaw = std::sqrt(std::max(0.0, P(2, 2)));
+  const bool wide = (opt.widePriorStd > 0 && sPos > opt.widePriorStd) ||
+                    (opt.widePriorYawStd > 0 && sYaw > opt.widePriorYawStd);
+  if (!wide) return std::nullopt;
+  CorrelativeSearchOptions w = opt.recoveryWindow;
+  w.linearWindow = std::min(w.linearWindow, 0.25 * std::ceil(2 * sPos / 0.25));
+  w.angularWindow = std::min(w.angularWindow, 0.1 * std::ceil(2 * sYaw / 0.1));
+  const CorrelativeMatch m = matcher.search(scan, ekf.pose(), w);
+  if (m.beams == 0) return std::nullopt;
+  return m.pose;
+}
 }  // namespace
 
 LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::RawlogStep>& steps,
@@ -124,7 +141,11 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
             ++sum.scanRecoveries;
           }
         }
-        UpdateStats u = ekf.updateScan(scan);
+        std::optional<Pose2> wideStart;
+        if (i == 0 && opt.matcher && !r.recovered) wideStart = widePriorSearch(*opt.matcher, scan, ekf, opt);
+        UpdateStats u = ekf.updateScan(scan, wideStart ? &*wideStart : nullptr);
+        sum.widePriorSearches += wideStart.has_value();
+        sum.widePriorStarts += u.startedAtExtra;
         if (i == 0 && opt.matcher) {
           const int measured = u.used + u.rejected - u.byStatus[size_t(BeamStatus::Invalid)] -
                                u.byStatus[size_t(BeamStatus::NoReturn)];

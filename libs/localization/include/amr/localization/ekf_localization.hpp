@@ -50,6 +50,7 @@ struct UpdateStats {
   int dof = 0;
   int iterations = 0;
   bool nisAboveBound = false;
+  bool startedAtExtra = false;  ///< the iteration started from updateScan's extraStart
 };
 
 class EkfLocalizer {
@@ -72,8 +73,10 @@ class EkfLocalizer {
   void predictOdometry(const Pose2& delta, const Eigen::Matrix3d* incrementCov = nullptr);
   void predict(const UnicycleControl& u);
 
-  /// Scan update; beams failing the gates are rejected and counted, never applied.
-  UpdateStats updateScan(const Scan& scan);
+  /// Scan update; beams failing the gates are rejected and counted, never applied. `extraStart` (e.g. a
+  /// correlative search's match over a wide prior) joins the multi-start's candidates: the iteration starts from
+  /// whichever has the lowest MAP cost (prior term included).
+  UpdateStats updateScan(const Scan& scan, const Pose2* extraStart = nullptr);
   /// Landmark update with the configured association; `sensorStd` (range, bearing) overrides when > 0.
   UpdateStats updateLandmarks(const std::vector<RangeBearingObs>& obs, const Pose2& sensorPose,
                               double rangeStd = 0, double bearingStd = 0, std::vector<int>* association = nullptr);

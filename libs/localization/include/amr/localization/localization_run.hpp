@@ -55,6 +55,11 @@ struct LocalizationRunOptions {
   /// A step after the first whose odometry increment is missing or exactly zero (a log without odometry between
   /// those scans: CARMEN Orebro, parts of Seattle) is searched within this window before its scan update.
   CorrelativeSearchOptions unknownMotionWindow{3.5, 1.6, 90, 2};
+  /// A prior wider than one basin of the scan cost (position sigma above `widePriorStd` m, or heading sigma above
+  /// `widePriorYawStd` rad: a start given roughly, or a covariance inflated by a recovery) may hold several local
+  /// minima that the multi-start's axis-aligned candidates miss: a correlative search within 2 sigma (at most the
+  /// recovery window) gives the scan update one more start, kept if its MAP cost is lower (0 = off).
+  double widePriorStd = 0.2, widePriorYawStd = 0.15;
   /// Landmarks: after this many consecutive steps whose observations, of two landmarks or more, were all gated
   /// out, the observations are re-gated against the prior inflated x4, x16, x64, x256; the prior is kept when
   /// none admits one (0 = off).
@@ -80,6 +85,7 @@ struct LocalizationRunSummary {
   size_t steps = 0, scans = 0, scansUpdated = 0, beamsUsed = 0, beamsRejected = 0;
   size_t divergenceEpisodes = 0, odometryCovarianceSteps = 0;
   size_t scanRecoveries = 0, landmarkRecoveries = 0, recoveryTries = 0;
+  size_t widePriorSearches = 0, widePriorStarts = 0;  ///< searches over a wide prior; the updates that started there
   CovarianceGuard covariance;  ///< the filter's checks after each measurement update
   double motionNoiseScale = 1;  ///< the adaptive motion-noise scale at the end
   double sumMs = 0, maxMs = 0;
