@@ -128,6 +128,9 @@ int main(int argc, char** argv) {
   app.add_option("--huber", cfg.huberThreshold,
                  "Robust update: innovation components beyond this many sigmas are down-weighted (0 = off)")
       ->capture_default_str();
+  app.add_option("--iterations", cfg.iterations, "Iterated EKF: linearisations per observation (1 = plain EKF)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 50));
   app.add_flag("--adaptive-motion", cfg.adaptiveMotionNoise,
                "Known ids: scale the motion noise by the landmarks' running mean NIS/dof (Xia 1994 fading factor)");
   app.add_option("--adaptive-motion-memory", cfg.adaptiveMotionMemory,
@@ -184,6 +187,7 @@ int main(int argc, char** argv) {
                     {"gt_positions_only", gtPositionsOnly},
                     {"joseph", cfg.josephUpdate},
                     {"huber", cfg.huberThreshold},
+                    {"iterations", cfg.iterations},
                     {"adaptive_motion", cfg.adaptiveMotionNoise},
                     {"adaptive_motion_memory", cfg.adaptiveMotionMemory},
                     {"adaptive_motion_min", cfg.adaptiveMotionMin}};

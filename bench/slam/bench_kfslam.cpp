@@ -2,7 +2,8 @@
 // over a rawlog with a kf-slam INI file, timing only the filter call of each step
 // (processActionObservation, as amr-slam's step_ms times only its predict + update), with the same clock.
 // Reading the rawlog, the per-step state copies and the logs of the kf-slam app are outside the timing.
-// Writes OUT/steps.csv (t = step index, step_ms, landmarks), OUT/trajectory.tum (stamped by step index) and prints, against ground truth when given, the
+// Writes OUT/steps.csv (t = step index, step_ms, landmarks), OUT/trajectory.tum (stamped by step index),
+// OUT/landmarks.csv (id, x, y) and prints, against ground truth when given, the
 // landmark mean error as kf-slam prints it (landmarks matched by id), the landmark RMSE and the ATE (SE(2)-aligned
 // and unaligned, step k matched to row k + 1 of MRPT's *_ground_truth_robot_path.txt when it has one row more
 // than the steps, as amr-slam matches it).
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "amr/core/csv.hpp"
+#include "amr/core/landmark.hpp"
 #include "amr/core/tum.hpp"
 #include "amr/eval/landmark_metrics.hpp"
 #include "amr/eval/trajectory_metrics.hpp"
@@ -61,13 +63,15 @@ int main(int argc, char** argv) {
   csv.commit();
   writeTum(out / "trajectory.tum", path);
   kf.getCurrentState(pose, lms, ids, state, cov);
+  std::vector<Landmark> est;
+  for (size_t i = 0; i < lms.size(); ++i) est.push_back({int(ids[unsigned(i)]), lms[i].x, lms[i].y});
+  writeLandmarksCsv(out / "landmarks.csv", est);
   std::printf("steps %zu, landmarks %zu, mean step %.6f ms\n", path.size(), lms.size(), msSum / double(path.size()));
   if (argc == 6) {
     mrpt::math::CMatrixDouble gtLm, gtPath;
     gtLm.loadFromTextFile(argv[4]);
     gtPath.loadFromTextFile(argv[5]);
-    std::vector<Landmark> est, truth;
-    for (size_t i = 0; i < lms.size(); ++i) est.push_back({int(ids[unsigned(i)]), lms[i].x, lms[i].y});
+    std::vector<Landmark> truth;
     for (int r = 0; r < int(gtLm.rows()); ++r)
       truth.push_back({gtLm.cols() >= 7 ? int(gtLm(r, 6)) : r, gtLm(r, 0), gtLm(r, 1)});
     eval::LandmarkOptions lo;

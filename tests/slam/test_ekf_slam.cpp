@@ -195,6 +195,7 @@ TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
     EkfSlamConfig cfg;
     cfg.josephUpdate = joseph;
     cfg.huberThreshold = 0;  // the plain EKF update (Huber weights only change R; EkfSlam.HuberUpdate...)
+    cfg.iterations = 1;      // one linearisation (EkfSlam.IteratedUpdateReachesTheMapOptimum)
     EkfSlam slam(cfg);
     slam.reset({0, 0, 0.1}, Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal());
     const Pose2 sensor{0.2, 0, 0};
@@ -237,6 +238,57 @@ TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
     EXPECT_LT((s2.landmarks()[0].P - (Gx * P3 * Gx.transpose() + Gz * R * Gz.transpose())).cwiseAbs().maxCoeff(), 1e-15);
     EXPECT_LT((s2.covariance().block(3, 0, 2, 3) - Gx * P3).cwiseAbs().maxCoeff(), 1e-15);
   }
+}
+
+TEST(EkfSlam, IteratedUpdateReachesTheMapOptimum) {
+  // A landmark mapped, then a turn with a wide heading uncertainty and a re-observation: the iterated update's
+  // mean is the maximum a posteriori state of prior + observation (the gradient of
+  //   (x - xbar)^T Pbar^-1 (x - xbar) + nu(x)^T R^-1 nu(x)
+  // vanishes), its covariance the EKF's at that point; the plain EKF's (one linearisation) mean is not.
+  auto run = [](int iterations, Eigen::VectorXd* xbar, Eigen::MatrixXd* Pbar) {
+    EkfSlamConfig cfg;
+    cfg.huberThreshold = 0;
+    cfg.iterations = iterations;
+    EkfSlam slam(cfg);
+    slam.reset({0, 0, 0}, Eigen::Vector3d(0.01, 0.01, 1e-3).asDiagonal());
+    slam.update({{4, 3.0, 0.2}}, Pose2{}, 0.05, 0.01);
+    const Pose2 d{0.5, 0, 0.4};
+    const Eigen::Matrix3d C = Eigen::Vector3d(0.01, 0.01, 0.09).asDiagonal();  // 17 deg
+    slam.predict(&d, &C);
+    *Pbar = slam.covariance();
+    *xbar = Eigen::VectorXd(5);
+    *xbar << slam.pose().x, slam.pose().y, slam.pose().yaw, slam.landmarks()[0].m;
+    slam.update({{4, 2.4, -0.55}}, Pose2{}, 0.05, 0.01);
+    Eigen::VectorXd x(5);
+    x << slam.pose().x, slam.pose().y, slam.pose().yaw, slam.landmarks()[0].m;
+    return std::pair<Eigen::VectorXd, Eigen::MatrixXd>{x, slam.covariance()};
+  };
+  const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.01 * 0.01).asDiagonal();
+  const RangeBearingObs z{4, 2.4, -0.55};
+  auto gradient = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& xbar, const Eigen::MatrixXd& Pbar) {
+    Eigen::Matrix<double, 2, 3> Hr;
+    Eigen::Matrix2d Hl;
+    const Eigen::Vector2d zp = localization::predictRangeBearing({x(0), x(1), x(2)}, Pose2{}, x(3), x(4), &Hr, &Hl);
+    Eigen::Matrix<double, 2, 5> H;
+    H << Hr, Hl;
+    Eigen::VectorXd dx = x - xbar;
+    dx(2) = wrapAngle(dx(2));
+    const Eigen::VectorXd g =
+        Pbar.ldlt().solve(dx) - H.transpose() * R.inverse() * localization::rangeBearingInnovation(z, zp);
+    return std::pair<double, Eigen::Matrix<double, 2, 5>>{g.norm(), H};
+  };
+  Eigen::VectorXd xbar;
+  Eigen::MatrixXd Pbar;
+  const auto plain = run(1, &xbar, &Pbar);
+  const auto iterated = run(10, &xbar, &Pbar);
+  const auto [gPlain, H0] = gradient(plain.first, xbar, Pbar);
+  const auto [gIter, H] = gradient(iterated.first, xbar, Pbar);
+  EXPECT_GT(gPlain, 1.0);
+  EXPECT_LT(gIter, 1e-6 * gPlain);
+  const Eigen::MatrixXd S = H * Pbar * H.transpose() + R;
+  const Eigen::MatrixXd P = Pbar - Pbar * H.transpose() * S.inverse() * H * Pbar;
+  EXPECT_LT((iterated.second - P).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((plain.first - iterated.first).norm(), 1e-4);
 }
 
 TEST(EkfSlam, KnownIdsMapsTheSimulatedWorld) {

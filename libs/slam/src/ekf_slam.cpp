@@ -183,7 +183,10 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
   Eigen::Matrix<double, 2, 3> Hr;
   Eigen::Matrix2d Hl;
   const Eigen::Vector2d zp = predictRangeBearing(robotPose(), sensor, x_(c), x_(c + 1), &Hr, &Hl);
-  const Eigen::Vector2d nu = rangeBearingInnovation(z, zp);
+  Eigen::Vector2d nu = rangeBearingInnovation(z, zp);
+  Eigen::Matrix2d Reff = R;
+  double nisPrior = 0;
+  if (cfg_.iterations > 1 && !iterate(idx, z, sensor, R, Hr, Hl, nu, Reff, nisPrior)) return false;
   if (U_.rows() < x_.size() || U_.cols() < q + w) {  // grows rarely: capacity doubles
     const Eigen::Index cols = std::max<Eigen::Index>(std::max<Eigen::Index>(U_.cols(), 32), 2 * (q + w));
     U_.conservativeResize(x_.size(), cols);
@@ -205,18 +208,13 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
     // Matrix-vector products (a 2-column GEMM would repack U).
     for (int k = 0; k < 2; ++k) A.col(k).noalias() -= U_.block(0, 0, n, q) * HV.row(k).transpose();
   }
-  Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2) + R;
-  if (cfg_.huberThreshold > 0) {  // Huber weights w = c / |r| on the measurement noise: R_ii / w
-    const Eigen::Vector2d d = S.diagonal();
-    for (int i = 0; i < 2; ++i) {
-      const double r = std::abs(nu(i)) / std::sqrt(d(i));
-      if (r > cfg_.huberThreshold) S(i, i) += R(i, i) * (r / cfg_.huberThreshold - 1);
-    }
-  }
+  Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2);
+  if (cfg_.iterations > 1) S += Reff;  // the Huber weights were taken at the prior by iterate()
+  else S += huberNoise(S, nu, R);
   Eigen::LLT<Eigen::Matrix2d> llt(S);
   if (llt.info() != Eigen::Success) return false;
   const Eigen::Matrix2d Sinv = llt.solve(Eigen::Matrix2d::Identity());
-  const double d2 = nu.dot(Sinv * nu);
+  const double d2 = cfg_.iterations > 1 ? nisPrior : nu.dot(Sinv * nu);  // at the prior
   if (!std::isfinite(d2)) return false;
   auto dx = dx_.head(n);
   dx.noalias() = A * (Sinv * nu);  // K nu
@@ -236,6 +234,64 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
   if (rd == 3) x_(2) = wrapAngle(x_(2));
   if (nis) *nis = d2;
   return true;
+}
+
+Eigen::Matrix2d EkfSlam::huberNoise(const Eigen::Matrix2d& HPH, const Eigen::Vector2d& nu, const Eigen::Matrix2d& R) const {
+  Eigen::Matrix2d Reff = R;
+  if (cfg_.huberThreshold > 0)  // Huber weights w = c / |r| on the measurement noise: R_ii / w
+    for (int i = 0; i < 2; ++i) {
+      const double r = std::abs(nu(i)) / std::sqrt(HPH(i, i) + R(i, i));
+      if (r > cfg_.huberThreshold) Reff(i, i) = R(i, i) * (r / cfg_.huberThreshold);
+    }
+  return Reff;
+}
+
+bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R,
+                      Eigen::Matrix<double, 2, 3>& Hr, Eigen::Matrix2d& Hl, Eigen::Vector2d& nu,
+                      Eigen::Matrix2d& Reff, double& nisPrior) const {
+  const int c = rd_ + 2 * idx, rd = rd_, d = rd + 2, q = (cfg_.josephUpdate ? 4 : 2) * pending_;
+  // Prior block of the robot and the landmark, with the pending covariance terms: P = P0 - U V^T.
+  int rows[5] = {0, 1, 2, 0, 0};
+  rows[rd] = c, rows[rd + 1] = c + 1;
+  Eigen::Matrix<double, 5, 5> Pyy = Eigen::Matrix<double, 5, 5>::Zero();
+  const Eigen::MatrixXd& V = cfg_.josephUpdate ? V_ : U_;
+  for (int a = 0; a < d; ++a)
+    for (int b = 0; b < d; ++b) {
+      Pyy(a, b) = P_(rows[a], rows[b]);
+      if (q > 0) Pyy(a, b) -= U_.row(rows[a]).head(q).dot(V.row(rows[b]).head(q));
+    }
+  const auto Hy = [&](const Eigen::Matrix<double, 2, 3>& hr, const Eigen::Matrix2d& hl) {
+    Eigen::Matrix<double, 2, 5> H = Eigen::Matrix<double, 2, 5>::Zero();
+    H.leftCols(rd) = hr.leftCols(rd);
+    H.block<2, 2>(0, rd) = hl;
+    return H;
+  };
+  const auto P5 = Pyy.topLeftCorner(d, d);
+  Eigen::Matrix<double, 2, 5> H = Hy(Hr, Hl);
+  Reff = huberNoise(H.leftCols(d) * P5 * H.leftCols(d).transpose(), nu, R);
+  const Pose2 x0 = robotPose();
+  const Eigen::Vector2d m0(x_(c), x_(c + 1));
+  Eigen::Matrix<double, 5, 1> dy = Eigen::Matrix<double, 5, 1>::Zero();  // y_i - ybar
+  Eigen::Vector2d nuEff = nu;  // z - h(y_i) - H_i (ybar - y_i)
+  for (int it = 1; it < cfg_.iterations; ++it) {
+    const auto Hd = H.leftCols(d);
+    const Eigen::Matrix2d S = Hd * P5 * Hd.transpose() + Reff;
+    Eigen::LLT<Eigen::Matrix2d> llt(S);
+    if (llt.info() != Eigen::Success) return false;
+    if (it == 1) nisPrior = nu.dot(llt.solve(nu));
+    Eigen::Matrix<double, 5, 1> next = Eigen::Matrix<double, 5, 1>::Zero();
+    next.head(d) = P5 * Hd.transpose() * llt.solve(nuEff);
+    if (!next.allFinite()) return false;
+    const double change = (next - dy).norm();
+    dy = next;
+    const Pose2 xi{x0.x + dy(0), x0.y + dy(1), rd == 3 ? wrapAngle(x0.yaw + dy(2)) : x0.yaw};
+    const Eigen::Vector2d zp = predictRangeBearing(xi, sensor, m0(0) + dy(rd), m0(1) + dy(rd + 1), &Hr, &Hl);
+    H = Hy(Hr, Hl);
+    nuEff = rangeBearingInnovation(z, zp) + H.leftCols(d) * dy.head(d);
+    if (change < 1e-9) break;
+  }
+  nu = nuEff;
+  return nu.allFinite();
 }
 
 void EkfSlam::flushUpdates() {

@@ -59,6 +59,10 @@ struct EkfSlamConfig {
   /// variance scaled by |r| / c (0 = off). 1.345 is Huber's constant (95 % efficiency on Gaussian noise); it bounds
   /// the pull of the bearing outliers and range biases of real data (MRCLAM) where known ids fuse every reading.
   double huberThreshold = 1.345;
+  /// Iterated EKF (Bell & Cathey 1993): each observation is relinearised this many times in all (1 = the plain
+  /// EKF), by Gauss-Newton on the robot and the landmark it involves (their 5 x 5 prior block), before the one
+  /// O(n) gain and O(n^2) covariance update at the last linearisation point.
+  int iterations = 2;
   /// Adaptive motion noise with known ids (amr/localization/adaptive_motion_noise.hpp): the motion noise is
   /// scaled by the running mean NIS / dof of the readings' landmark updates over about `adaptiveMotionMemory`
   /// readings, within [adaptiveMotionMin, adaptiveMotionMax]. Unknown associations do not feed it (their NIS
@@ -132,6 +136,14 @@ class EkfSlam {
   Pose2 robotPose() const;
   void predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2d& R, Predicted& p) const;
   bool fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis);
+  /// The measurement noise with the Huber weights of innovation nu (HPH = H P H^T).
+  Eigen::Matrix2d huberNoise(const Eigen::Matrix2d& HPH, const Eigen::Vector2d& nu, const Eigen::Matrix2d& R) const;
+  /// Iterated linearisation of one observation (EkfSlamConfig::iterations): on return Hr, Hl and nu are the
+  /// Jacobians and the effective innovation z - h(y) - H (ybar - y) at the last iterate y, Reff the weighted noise,
+  /// nisPrior the NIS at the prior.
+  bool iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R,
+               Eigen::Matrix<double, 2, 3>& Hr, Eigen::Matrix2d& Hl, Eigen::Vector2d& nu, Eigen::Matrix2d& Reff,
+               double& nisPrior) const;
   void addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R);
   void reserve(int n);
   void flushUpdates();  // applies the pending covariance terms of fuse() to P and checks it
