@@ -254,12 +254,15 @@ bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, co
   int rows[5] = {0, 1, 2, 0, 0};
   rows[rd] = c, rows[rd + 1] = c + 1;
   Eigen::Matrix<double, 5, 5> Pyy = Eigen::Matrix<double, 5, 5>::Zero();
-  const Eigen::MatrixXd& V = cfg_.josephUpdate ? V_ : U_;
   for (int a = 0; a < d; ++a)
-    for (int b = 0; b < d; ++b) {
-      Pyy(a, b) = P_(rows[a], rows[b]);
-      if (q > 0) Pyy(a, b) -= U_.row(rows[a]).head(q).dot(V.row(rows[b]).head(q));
-    }
+    for (int b = 0; b < d; ++b) Pyy(a, b) = P_(rows[a], rows[b]);
+  if (q > 0) {  // the pending terms' rows of the block, gathered once
+    const Eigen::MatrixXd& V = cfg_.josephUpdate ? V_ : U_;
+    Uy_.resize(d, q);
+    Vy_.resize(d, q);
+    for (int a = 0; a < d; ++a) Uy_.row(a) = U_.row(rows[a]).head(q), Vy_.row(a) = V.row(rows[a]).head(q);
+    Pyy.topLeftCorner(d, d).noalias() -= Uy_ * Vy_.transpose();
+  }
   const auto Hy = [&](const Eigen::Matrix<double, 2, 3>& hr, const Eigen::Matrix2d& hl) {
     Eigen::Matrix<double, 2, 5> H = Eigen::Matrix<double, 2, 5>::Zero();
     H.leftCols(rd) = hr.leftCols(rd);

@@ -163,6 +163,7 @@ class EkfSlam {
   // scratch for H V and the state increment (grown, never shrunk).
   Eigen::MatrixXd U_, V_, HV_;
   Eigen::VectorXd dx_;
+  mutable Eigen::MatrixXd Uy_, Vy_;  // iterate(): the robot's and the landmark's rows of U_ and V
   int pending_ = 0;
   std::vector<int> ids_;                 // landmark index -> id
   std::unordered_map<int, int> indexOf_; // id -> landmark index
