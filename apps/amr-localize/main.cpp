@@ -44,7 +44,9 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", outDir, "Output directory")->required();
   app.add_option("--landmarks", lmFile, "Landmark map CSV id,x,y for the range-bearing update");
   app.add_option("--init", initText, "Initial pose x,y,yaw_rad (default: first ground-truth pose)");
-  app.add_option("--init-std", initStdText, "Initial std sx,sy,syaw_deg")->capture_default_str();
+  app.add_option("--init-std", initStdText,
+                 "Initial std sx,sy,syaw_deg (wider than 0.2 m or 8.6 deg: the first scans are also searched within "
+                 "2 sigma)")->capture_default_str();
   app.add_option("--init-offset", offsetText, "Perturb the initial pose by dx,dy,dyaw_deg (tests of convergence)");
   app.add_option("--integration", integ, "Process model discretisation: euler | rk2 | exact")->capture_default_str();
   app.add_option("--gt", gtFile, "Ground truth TUM file (ATE, NEES)");

@@ -202,6 +202,14 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
     double Jbest = JbarStrided;
     bool moved = false;
+    const auto consider = [&](const Pose2& xs) {  // true when xs is the cheapest start so far
+      const double Js = cost(xs, msStride);
+      if (!(Js < Jbest)) return false;
+      Jbest = Js;
+      xi = xs;
+      moved = true;
+      return true;
+    };
     for (int m = 1; m <= c.yawSearch; ++m)
       for (int sg : {-1, 1})
         for (int axis = 0; axis < (c.positionSearch ? 3 : 1); ++axis) {
@@ -209,22 +217,9 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
           if (axis == 0) xs.yaw = wrapAngle(xbar.yaw + sg * m * sYaw);
           if (axis == 1) xs.x += sg * m * sX;
           if (axis == 2) xs.y += sg * m * sY;
-          const double Js = cost(xs, msStride);
-          if (Js < Jbest) {
-            Jbest = Js;
-            xi = xs;
-            moved = true;
-          }
+          consider(xs);
         }
-    if (extraStart) {
-      const double Js = cost(*extraStart, msStride);
-      if (Js < Jbest) {
-        Jbest = Js;
-        xi = *extraStart;
-        moved = true;
-        st.startedAtExtra = true;
-      }
-    }
+    if (extraStart) st.startedAtExtra = consider(*extraStart);
     if (msStride == 1) Ji = Jbest;
     else if (moved) Ji = cost(xi);
   }
