@@ -116,6 +116,14 @@ int main(int argc, char** argv) {
   app.add_flag("--no-adaptive-motion", noAdaptiveMotion,
                "Keep the motion noise as given instead of scaling it by the landmark innovations (known ids)");
   bool lmIgnoreObsNoise = false;
+  app.add_flag("--odo-calibration,!--no-odo-calibration", cfg.odometryCalibration.enabled,
+               "Learn scale factors of the odometry's translation and rotation online (augmented EKF)")
+      ->capture_default_str();
+  app.add_option("--odo-calibration-std", cfg.odometryCalibration.priorStd, "Prior sigma of each odometry scale")
+      ->capture_default_str();
+  app.add_option("--odo-calibration-drift", cfg.odometryCalibration.driftStd,
+                 "Random walk of the odometry scales per sqrt(m) travelled / sqrt(rad) turned")
+      ->capture_default_str();
   app.add_flag("--lm-ignore-obs-noise", lmIgnoreObsNoise, "Use --lm-range-std/--lm-bearing-std-deg even where the rawlog has sigmas");
   app.add_option("--divergence-steps", cfg.divergenceSteps, "Warn when the NIS stays above its bound this long")
       ->capture_default_str();
@@ -309,6 +317,8 @@ int main(int argc, char** argv) {
     m["wide_prior_starts"] = sum.widePriorStarts;
     m["recoveries_landmarks"] = sum.landmarkRecoveries;
     m["motion_noise_scale"] = sum.motionNoiseScale;
+    m["odometry_scales"] = {sum.odometryScales(0), sum.odometryScales(1)};
+    m["odometry_scales_std"] = {std::sqrt(sum.odometryScalesCov(0, 0)), std::sqrt(sum.odometryScalesCov(1, 1))};
     sum.covariance.report(run);
     if (useOdoCov) {
       m["odometry_covariance_steps"] = sum.odometryCovarianceSteps;

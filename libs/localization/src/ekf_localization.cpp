@@ -21,7 +21,7 @@
 namespace amr::localization {
 
 EkfLocalizer::EkfLocalizer(EkfConfig cfg, const RayCaster* caster, const LandmarkMap* landmarks)
-    : cfg_(cfg), rc_(caster), lm_(landmarks) {}
+    : cfg_(cfg), rc_(caster), lm_(landmarks), calib_(cfg.odometryCalibration) {}
 
 MotionNoise EkfLocalizer::scaledMotion() const {
   MotionNoise n = cfg_.motion;
@@ -35,10 +35,13 @@ void EkfLocalizer::reset(const Pose2& x, const Eigen::Matrix3d& P) {
   x_.yaw = wrapAngle(x_.yaw);
   P_ = 0.5 * (P + P.transpose());
   aboveCount_ = 0;
+  calib_.forgetCorrelation();
 }
 
-void EkfLocalizer::predictOdometry(const Pose2& d, const Eigen::Matrix3d* C) {
-  if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.yaw)) return;
+void EkfLocalizer::predictOdometry(const Pose2& measured, const Eigen::Matrix3d* C) {
+  if (!std::isfinite(measured.x) || !std::isfinite(measured.y) || !std::isfinite(measured.yaw)) return;
+  const Pose2 xPrev = x_;
+  const Pose2 d = calib_.corrected(measured);
   if (C && C->allFinite()) {  // the increment's own covariance: first order, P' = F P F^T + R C R^T
     if (cfg_.integration == Integration::Exact) {
       P_ = composeCovariance(x_, P_, d, *C);
@@ -50,14 +53,13 @@ void EkfLocalizer::predictOdometry(const Pose2& d, const Eigen::Matrix3d* C) {
       P_ = 0.5 * (Pn + Pn.transpose());
       x_ = unicyclePredict(x_, u, cfg_.integration);
     }
-    return;
-  }
-  if (cfg_.integration == Integration::Exact) {  // exact: SE(2) composition (keeps a lateral component)
+  } else if (cfg_.integration == Integration::Exact) {  // exact: SE(2) composition (keeps a lateral component)
     P_ = composeCovariance(x_, P_, d, scaledMotion());
     x_ = composePredict(x_, d);
-    return;
+  } else {
+    predict(controlFromOdometry(d));
   }
-  predict(controlFromOdometry(d));
+  calib_.predict(xPrev, measured, P_);  // (its cross terms use the composition's Jacobian for every integration)
 }
 
 void EkfLocalizer::predict(const UnicycleControl& u) {
@@ -82,6 +84,7 @@ bool EkfLocalizer::adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A) {
   if (!finitePose(xi)) return false;
   Eigen::Matrix3d Pn = A.inverse();
   if (!guard_.check(Pn, "EKF localization update")) return false;
+  calib_.update(P_, boxMinus(xi, x_), Pn);
   x_ = xi;
   P_ = Pn;
   return true;

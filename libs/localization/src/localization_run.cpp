@@ -105,6 +105,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   LocalizationRunSummary sum;
   sum.steps = steps.size();
   bool wasDiverging = false;
+  int nisSearchedAt = 0;      // the NIS streak's length at its last recovery search (0: none in this streak)
   int lmStarved = 0;          // consecutive landmark steps with every observation gated out
   std::set<int> starvedIds;   // the landmarks observed (and all rejected) in those steps
   const bool adapt = opt.adaptiveMotionNoise && ekf.config().landmarks.association == Association::Known;
@@ -149,9 +150,14 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         if (i == 0 && opt.matcher) {
           const int measured = u.used + u.rejected - u.byStatus[size_t(BeamStatus::Invalid)] -
                                u.byStatus[size_t(BeamStatus::NoReturn)];
-          const bool lost = measured > 0 && (u.used < opt.recoveryUsedFraction * measured ||
-                                             (opt.recoveryNisSteps > 0 && ekf.nisAboveCount() >= opt.recoveryNisSteps));
+          // A NIS streak is searched once per recoveryNisSteps updates: a search that found nothing better has
+          // confirmed the estimate, and the streak has to grow by as many updates again before the next.
+          const int streak = ekf.nisAboveCount();
+          if (streak < nisSearchedAt) nisSearchedAt = 0;  // the streak ended since the last search
+          const bool nisLost = opt.recoveryNisSteps > 0 && streak >= nisSearchedAt + opt.recoveryNisSteps;
+          const bool lost = measured > 0 && (u.used < opt.recoveryUsedFraction * measured || nisLost);
           if (lost) {
+            if (nisLost) nisSearchedAt = streak;
             ++sum.recoveryTries;
             const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.recoveryWindow);
             const double now = opt.matcher->score(scan, ekf.pose(), opt.recoveryWindow.maxBeams);
@@ -232,6 +238,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   }
   sum.covariance = ekf.covarianceGuard();
   sum.motionNoiseScale = ekf.motionNoiseScale();
+  sum.odometryScales = ekf.odometryCalibration().scales();
+  sum.odometryScalesCov = ekf.odometryCalibration().covariance();
   return sum;
 }
 

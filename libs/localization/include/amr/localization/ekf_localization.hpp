@@ -13,6 +13,7 @@
 #include "amr/localization/data_association.hpp"
 #include "amr/localization/landmark_model.hpp"
 #include "amr/localization/likelihood_field.hpp"
+#include "amr/localization/odometry_calibration.hpp"
 #include "amr/maps/ray_casting.hpp"
 #include "amr/localization/scan_model.hpp"
 #include "amr/localization/unicycle.hpp"
@@ -38,6 +39,7 @@ struct EkfConfig {
   MotionNoise motion;
   ScanModelConfig scan;
   LandmarkModelConfig landmarks;
+  OdometryCalibrationConfig odometryCalibration;  ///< scales of the odometry increments, learnt online
   double nisBoundProb = 0.99;  ///< divergence watch: NIS above chi2_dof(p) ...
   int divergenceSteps = 10;    ///< ... for this many consecutive updates
 };
@@ -67,11 +69,15 @@ class EkfLocalizer {
   bool hasMap() const { return rc_ != nullptr || lf_ != nullptr; }
   bool hasLandmarks() const { return lm_ != nullptr; }
 
-  /// Prediction by an odometry increment (robot frame at the previous step). With `incrementCov` (the
-  /// increment's covariance in the robot frame, as a rawlog stores it) that is the step's motion noise,
-  /// instead of the configured MotionNoise; the mean still follows the configured integration.
+  /// Prediction by an odometry increment (robot frame at the previous step), corrected by the learnt scales
+  /// (amr/localization/odometry_calibration.hpp). With `incrementCov` (the increment's covariance in the robot
+  /// frame, as a rawlog stores it) that is the step's motion noise, instead of the configured MotionNoise; the
+  /// mean still follows the configured integration.
   void predictOdometry(const Pose2& delta, const Eigen::Matrix3d* incrementCov = nullptr);
+  /// Prediction by a control (not corrected by the odometry scales).
   void predict(const UnicycleControl& u);
+  /// The odometry scales (k_s, k_theta) and their covariance.
+  const OdometryCalibration& odometryCalibration() const { return calib_; }
 
   /// Scan update; beams failing the gates are rejected and counted, never applied. `extraStart` (e.g. a
   /// correlative search's match over a wide prior) joins the multi-start's candidates: the iteration starts from
@@ -104,6 +110,7 @@ class EkfLocalizer {
   int aboveCount_ = 0;
   CovarianceGuard guard_;
   double motionScale_ = 1;  // setMotionNoiseScale
+  OdometryCalibration calib_;
   MotionNoise scaledMotion() const;
 };
 

@@ -43,9 +43,9 @@ class TrackingError {
 struct LocalizationRunOptions {
   bool useOdometryCovariance = false;  ///< the rawlog's increment covariance as motion noise where present
   /// Recovery of a lost scan track (needs `matcher`): when fewer than this fraction of the measured beams survive
-  /// the gates, or the NIS has been above its bound for `recoveryNisSteps` updates, a correlative search around
-  /// the prediction (window below) replaces the estimate if it scores better by `recoveryMargin`, and the scan
-  /// update is redone from there with the covariance reset to `recoveryStd`.
+  /// the gates, or the NIS has been above its bound for `recoveryNisSteps` updates (once per that many updates of
+  /// one streak), a correlative search around the prediction (window below) replaces the estimate if it scores
+  /// better by `recoveryMargin`, and the scan update is redone from there with the covariance reset to `recoveryStd`.
   const CorrelativeMatcher* matcher = nullptr;
   double recoveryUsedFraction = 0.5;
   int recoveryNisSteps = 3;
@@ -88,6 +88,8 @@ struct LocalizationRunSummary {
   size_t widePriorSearches = 0, widePriorStarts = 0;  ///< searches over a wide prior; the updates that started there
   CovarianceGuard covariance;  ///< the filter's checks after each measurement update
   double motionNoiseScale = 1;  ///< the adaptive motion-noise scale at the end
+  Eigen::Vector2d odometryScales{1, 1};  ///< the learnt odometry scales (k_s, k_theta) at the end
+  Eigen::Matrix2d odometryScalesCov = Eigen::Matrix2d::Zero();
   double sumMs = 0, maxMs = 0;
   TrackingError error;
 };

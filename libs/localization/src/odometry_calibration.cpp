@@ -1,0 +1,66 @@
+#include "amr/localization/odometry_calibration.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+namespace amr::localization {
+
+OdometryCalibration::OdometryCalibration(OdometryCalibrationConfig cfg) : cfg_(cfg) {
+  Pkk_ = Eigen::Matrix2d::Identity() * cfg_.priorStd * cfg_.priorStd;
+}
+
+Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J) {
+  const double phi = (k(1) - 1) * d.yaw / 2, c = std::cos(phi), s = std::sin(phi);
+  const double rx = c * d.x - s * d.y, ry = s * d.x + c * d.y;  // the chord turned by phi
+  if (J) *J << rx, -k(0) * ry * d.yaw / 2,  //
+               ry, k(0) * rx * d.yaw / 2,   //
+               0, d.yaw;
+  return {k(0) * rx, k(0) * ry, k(1) * d.yaw};
+}
+
+Eigen::Matrix<double, 3, 2> scaleJacobian(double yaw, const Eigen::Matrix<double, 3, 2>& J) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Eigen::Matrix<double, 3, 2> G;
+  G.row(0) = c * J.row(0) - s * J.row(1);
+  G.row(1) = s * J.row(0) + c * J.row(1);
+  G.row(2) = J.row(2);
+  return G;
+}
+
+Pose2 OdometryCalibration::corrected(const Pose2& d) const { return cfg_.enabled ? scaledIncrement(d, k_) : d; }
+
+void OdometryCalibration::predict(const Pose2& xPrev, const Pose2& d, Eigen::Matrix3d& P) {
+  if (!cfg_.enabled) return;
+  Eigen::Matrix<double, 3, 2> J;
+  const Pose2 dk = scaledIncrement(d, k_, &J);
+  const double c = std::cos(xPrev.yaw), s = std::sin(xPrev.yaw);
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();  // d(x (+) dk)/dx
+  F(0, 2) = -s * dk.x - c * dk.y;
+  F(1, 2) = c * dk.x - s * dk.y;
+  const Eigen::Matrix<double, 3, 2> G = scaleJacobian(xPrev.yaw, J);
+  const Eigen::Matrix<double, 3, 2> FC = F * C_;
+  P += FC * G.transpose() + G * FC.transpose() + G * Pkk_ * G.transpose();
+  P = 0.5 * (P + P.transpose());
+  C_ = FC + G * Pkk_;
+  const double q = cfg_.driftStd * cfg_.driftStd;
+  Pkk_(0, 0) += q * std::hypot(d.x, d.y);
+  Pkk_(1, 1) += q * std::abs(d.yaw);
+}
+
+void OdometryCalibration::update(const Eigen::Matrix3d& Pbar, const Eigen::Vector3d& dx, const Eigen::Matrix3d& Ppost) {
+  if (!cfg_.enabled) return;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(Pbar);
+  if (ldlt.info() != Eigen::Success || !dx.allFinite()) return;
+  const Eigen::Matrix<double, 2, 3> J = ldlt.solve(C_).transpose();  // C^T Pbar^-1 (Pbar symmetric)
+  if (!J.allFinite()) return;
+  const Eigen::Matrix2d Pk = Pkk_ - J * (Pbar - Ppost) * J.transpose();
+  if (!(Pk(0, 0) > 0 && Pk(1, 1) > 0 && Pk.determinant() > 0)) return;  // keep the last consistent state
+  k_ += J * dx;
+  k_ = k_.cwiseMax(cfg_.minScale).cwiseMin(cfg_.maxScale);
+  Pkk_ = 0.5 * (Pk + Pk.transpose());
+  C_ = Ppost * J.transpose();
+}
+
+}  // namespace amr::localization
