@@ -1,5 +1,6 @@
 #pragma once
 // Small helpers shared by the test suites (included through amr_add_test).
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -7,14 +8,40 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <string>
 
 namespace amr::test {
 
-/// A fresh, empty folder under the system temp directory, named after the test and the process
-/// (ctest -j runs the tests of one binary as concurrent processes).
-inline std::filesystem::path tempDir(const std::string& name) {
+/// The folders made by scratchDir / tempDir in this process, removed when it exits normally unless a test failed
+/// (then they stay for a look).
+struct ScratchDirs {
+  std::set<std::filesystem::path> dirs;
+  pid_t owner = ::getpid();  // a forked child that exits normally leaves them alone
+  ~ScratchDirs() {
+    const auto* unit = ::testing::UnitTest::GetInstance();
+    if (::getpid() != owner || (unit && unit->Failed())) return;
+    std::error_code ec;
+    for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+  }
+};
+inline ScratchDirs& scratchDirs() {
+  static ScratchDirs s;
+  return s;
+}
+
+/// A folder under the system temp directory named after `name` and the process (ctest -j runs the tests of one
+/// binary as concurrent processes), created if missing and kept for the rest of the process.
+inline std::filesystem::path scratchDir(const std::string& name) {
   const auto d = std::filesystem::temp_directory_path() / ("amr_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  scratchDirs().dirs.insert(d);
+  return d;
+}
+
+/// The same folder, emptied: a fresh one for each call.
+inline std::filesystem::path tempDir(const std::string& name) {
+  const auto d = scratchDir(name);
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

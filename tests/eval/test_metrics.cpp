@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "amr_test_util.hpp"
+
 #include <Eigen/Cholesky>
 #include <cstdlib>
 #include <fstream>
@@ -16,11 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path kData = fs::path(AMR_SOURCE_DIR) / "tests/eval/data";
-fs::path tmpDir() {
-  auto d = fs::temp_directory_path() / ("amr_eval_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return amr::test::scratchDir("eval"); }
 int runApp(const std::string& args, std::string* err = nullptr) {
   const auto e = tmpDir() / "stderr.txt";
   const int rc = std::system((std::string(AMR_BIN_DIR) + "/amr-eval " + args + " > /dev/null 2> " + e.string()).c_str());

@@ -17,15 +17,23 @@
 
 namespace amr::fuzz {
 
+/// The process's folder for the inputs (in memory where /dev/shm exists), removed when the process exits normally.
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
-    const std::filesystem::path shm = "/dev/shm";
-    const auto base = std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
-    auto d = base / ("amr_fuzz_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Scratch {
+    std::filesystem::path dir;
+    Scratch() {
+      const std::filesystem::path shm = "/dev/shm";
+      const auto base = std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
+      dir = base / ("amr_fuzz_" + std::to_string(::getpid()));
+      std::filesystem::create_directories(dir);
+    }
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const Scratch s;
+  return s.dir;
 }
 
 inline std::filesystem::path writeInput(const std::string& name, const uint8_t* data, size_t size) {

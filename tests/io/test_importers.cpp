@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "amr_test_util.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -20,11 +22,7 @@ const fs::path kShared = AMR_SHARED_DATASETS;
 const fs::path kIntel = kShared / "radish-carmen-corrected-logs/intel-corrected.log.gz";
 const fs::path kMrclam6 = kShared / "mrclam-utias/MRCLAM_Dataset6";
 const fs::path kVictoria = kShared / "victoria-park/victoria_park_isam.txt";
-fs::path tmpDir() {
-  auto d = fs::temp_directory_path() / ("amr_import_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return amr::test::scratchDir("import"); }
 int run(const std::string& tool, const std::string& args, std::string* err = nullptr) {
   const auto e = tmpDir() / "stderr.txt";
   const int rc =

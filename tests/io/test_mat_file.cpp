@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "amr_test_util.hpp"
 #include <unistd.h>
 #include <zlib.h>
 
@@ -16,11 +18,7 @@ namespace {
 const fs::path kGps = fs::path(AMR_SHARED_DATASETS) / "victoria-park/aa3_gpsx.mat";
 const fs::path kDr = fs::path(AMR_SHARED_DATASETS) / "victoria-park/aa3_dr.mat";
 
-fs::path tmpFile(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("amr_mat_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path tmpFile(const std::string& name) { return amr::test::scratchDir("mat") / name; }
 
 /// Bytes of a Level 5 MAT-file written here by hand, little- or big-endian, from the format description.
 struct MatBuilder {

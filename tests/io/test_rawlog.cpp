@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "amr_test_util.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -14,11 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path kMrpt = "/usr/share/mrpt/datasets";
-fs::path tmpDir() {
-  auto d = fs::temp_directory_path() / ("amr_io_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return amr::test::scratchDir("io"); }
 }  // namespace
 
 TEST(RawlogReader, LocalizationDemo) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "amr_test_util.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -15,11 +17,7 @@ using namespace amr;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path tmpDir() {
-  auto d = fs::temp_directory_path() / ("amr_sim_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return amr::test::scratchDir("sim"); }
 /// 12 x 8 m room (0.05 m cells) with walls, a pillar and a partition with a door.
 maps::OccupancyGrid room() {
   maps::OccupancyGrid g(240, 160, 0.05, {-1, -2, 0}, maps::OccupancyGrid::kFree);

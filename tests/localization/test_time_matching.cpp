@@ -3,6 +3,8 @@
 // pose-by-time matching refuses a many-to-one matching (amr::matchTimes / posesAtSteps / associateByTime).
 #include <gtest/gtest.h>
 
+#include "amr_test_util.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -17,11 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path kCarmen = fs::path(AMR_SHARED_DATASETS) / "radish-carmen-corrected-logs";
-fs::path tmpFile(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("amr_time_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path tmpFile(const std::string& name) { return amr::test::scratchDir("time") / name; }
 bool anyNoteHas(const io::ImportedLog& log, const std::string& s) {
   for (const auto& n : log.notes)
     if (n.find(s) != std::string::npos) return true;

@@ -1,6 +1,8 @@
 // amr-plan end to end: outputs and exit codes (0 found, 3 no path, 2 bad input) with clear messages.
 #include <gtest/gtest.h>
 
+#include "amr_test_util.hpp"
+
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -38,10 +40,7 @@ nlohmann::json readJson(const fs::path& f) {
 class AppTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = fs::temp_directory_path() / ("amr_plan_app_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = amr::test::tempDir(std::string("plan_app_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     // A 40 x 20 map, 0.1 m cells, with a wall splitting it except for a door; a sealed pocket at the right.
     cv::Mat img(20, 40, CV_8U, cv::Scalar(254));
     for (int r = 0; r < 20; ++r) img.at<uint8_t>(r, 15) = 0;
