@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
   app.add_option("--range-std", cfg.rangeStd, "Range sigma (m) when the rawlog has none")->capture_default_str();
   app.add_option("--bearing-std-deg", cfg.bearingStdDeg, "Bearing sigma (deg) when the rawlog has none")
       ->capture_default_str();
+  app.add_option("--range-std-rel", cfg.rangeStdRel, "Range sigma growing with the range: fraction of the range")
+      ->capture_default_str();
   app.add_flag("--ignore-obs-noise", noObsNoise, "Use --range-std/--bearing-std-deg even where the rawlog has sigmas");
   app.add_option("--gate", cfg.da.gateProb, "Chi-square probability of the individual / joint gate")
       ->default_str(formatNumber(cfg.da.gateProb));  // (CLI11's own default text rounds 0.9999999 to 1)

@@ -331,28 +331,10 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
     if (usable(o)) obs.push_back(o);
   const double sr = (c.useObservationNoise && rangeStd > 0) ? rangeStd : c.rangeStd;
   const double sb = (c.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(c.bearingStdDeg);
-  // Per observation noise: the measurement's own covariance where the rawlog has one, else the sigmas (the range's
-  // growing with the range when rangeStdRel > 0); the association tests use the mean range's, or the mean of the
-  // own covariances.
-  const auto noiseAt = [&](double range) {
-    Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
-    R(0, 0) = sr * sr + std::pow(c.rangeStdRel * range, 2);
-    R(1, 1) = sb * sb;
-    return R;
-  };
-  std::vector<Eigen::Matrix2d> R;
-  double meanRange = 0;
-  Eigen::Matrix2d sumR = Eigen::Matrix2d::Zero();
-  bool own = false;
-  for (const auto& o : obs) {
-    const bool hasOwn = c.useObservationNoise && o.covariance;
-    own = own || hasOwn;
-    R.push_back(hasOwn ? *o.covariance : noiseAt(o.range));
-    sumR += R.back();
-    meanRange += o.range / double(obs.size());
-  }
-  const Eigen::Matrix2d Rmean = own ? Eigen::Matrix2d(sumR / double(obs.size())) : noiseAt(meanRange);
-
+  // Per observation noise (the range's growing with the range when rangeStdRel > 0).
+  const ReadingNoise noise = readingNoise(obs, sr, sb, c.rangeStdRel, c.useObservationNoise);
+  const std::vector<Eigen::Matrix2d>& R = noise.each;
+  const Eigen::Matrix2d& Rmean = noise.mean;
   AssociationProblem ap{x_, P_, sensorPose, Rmean, lm_, obs, c.gateProb};
   std::vector<int> assoc(obs.size(), -1);
   if (c.association == Association::Known) {

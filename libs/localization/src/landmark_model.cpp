@@ -76,4 +76,27 @@ bool hasUsableCovariance(const RangeBearingObs& z) {
   return c.allFinite() && c(0, 0) > 0 && c(1, 1) > 0 && c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0) > 0;
 }
 
+ReadingNoise readingNoise(const std::vector<RangeBearingObs>& obs, double sr, double sb, double rangeStdRel,
+                          bool useOwn) {
+  const auto sigmasAt = [&](double range) {
+    Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
+    R(0, 0) = sr * sr + std::pow(rangeStdRel * range, 2);
+    R(1, 1) = sb * sb;
+    return R;
+  };
+  ReadingNoise n;
+  if (obs.empty()) return n;
+  double meanRange = 0;
+  bool own = false;
+  for (const auto& o : obs) {
+    const bool hasOwn = useOwn && o.covariance;
+    own = own || hasOwn;
+    n.each.push_back(hasOwn ? *o.covariance : sigmasAt(o.range));
+    n.mean += n.each.back() / double(obs.size());
+    meanRange += o.range / double(obs.size());
+  }
+  if (!own) n.mean = sigmasAt(meanRange);
+  return n;
+}
+
 }  // namespace amr::localization

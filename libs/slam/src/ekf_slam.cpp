@@ -335,7 +335,6 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
   st.landmarkIds.assign(obsIn.size(), -1);
   const double sr = (cfg_.useObservationNoise && rangeStd > 0) ? rangeStd : cfg_.rangeStd;
   const double sb = (cfg_.useObservationNoise && bearingStd > 0) ? bearingStd : deg2rad(cfg_.bearingStdDeg);
-  const Eigen::Matrix2d Rdeclared = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
   const double rMax = maxRange > 0 ? maxRange : cfg_.maxRange;
   const double halfFov = 0.5 * (fov > 0 ? fov : cfg_.fieldOfView);
 
@@ -353,17 +352,14 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
     if (!finitePose(sensor)) st.rejected = st.observations;
     return st;
   }
-  // Each valid measurement's noise: its own covariance where it has one, else the declared one; association and
-  // visibility use the reading's mean (the declared one when no measurement has its own).
-  std::vector<Eigen::Matrix2d> Rk(valid.size(), Rdeclared);
-  Eigen::Matrix2d R = Rdeclared;
-  bool own = false;
-  for (size_t k = 0; k < valid.size(); ++k)
-    if (cfg_.useObservationNoise && obsIn[valid[k]].covariance) Rk[k] = *obsIn[valid[k]].covariance, own = true;
-  if (own) {
-    R.setZero();
-    for (const auto& Ri : Rk) R += Ri / double(valid.size());
-  }
+  // Each valid measurement's noise: its own covariance where it has one, else the declared sigmas (the range's
+  // growing with the range when rangeStdRel > 0); association and visibility use the reading's mean.
+  std::vector<RangeBearingObs> validObs;
+  for (size_t j : valid) validObs.push_back(obsIn[j]);
+  const localization::ReadingNoise noise =
+      localization::readingNoise(validObs, sr, sb, cfg_.rangeStdRel, cfg_.useObservationNoise);
+  const std::vector<Eigen::Matrix2d>& Rk = noise.each;
+  const Eigen::Matrix2d& R = noise.mean;
 
   // Association at the predicted state. assoc: landmark index, kUnassociated or kNewLandmark.
   std::vector<int> assoc(valid.size(), kUnassociated);

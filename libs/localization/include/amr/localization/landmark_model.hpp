@@ -55,4 +55,14 @@ Eigen::Vector2d rangeBearingInnovation(const RangeBearingObs& z, const Eigen::Ve
 /// The observation has no covariance of its own, or a finite, positive definite one.
 bool hasUsableCovariance(const RangeBearingObs& z);
 
+/// The measurement noise of one sensor reading, for both filters: each observation's own covariance where it has
+/// one (and `useOwn`), else diag(sr^2 + (rangeStdRel r)^2, sb^2); `mean` (for the association tests) is the mean
+/// of those when any observation has its own, else the sigmas' at the mean range.
+struct ReadingNoise {
+  std::vector<Eigen::Matrix2d> each;
+  Eigen::Matrix2d mean = Eigen::Matrix2d::Zero();
+};
+ReadingNoise readingNoise(const std::vector<RangeBearingObs>& obs, double sr, double sb, double rangeStdRel,
+                          bool useOwn);
+
 }  // namespace amr::localization

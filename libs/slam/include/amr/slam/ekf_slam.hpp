@@ -34,6 +34,9 @@ struct EkfSlamConfig {
   double noOdometryStdXY = 0.1, noOdometryStdYawDeg = 2.0;
   /// Observation noise when the observation carries none (or useObservationNoise is off).
   double rangeStd = 0.1, bearingStdDeg = 2.0;
+  /// Range sigma growing with the range, sigma_r^2 = rangeStd^2 + (rangeStdRel r)^2, as amr-localize's
+  /// LandmarkModelConfig::rangeStdRel (not applied to a measurement's own covariance).
+  double rangeStdRel = 0;
   bool useObservationNoise = true;
   Association association = Association::Known;
   /// Gate chi2_2(1 - 1e-7) = 32.2, new landmark beyond chi2_2(1 - 1e-9) = 41.4, JCBB limits (newLandmarks is
