@@ -126,7 +126,7 @@ TEST_P(RealMrclam, KnownIdsTrackVicon) {
   const double ate = sum.error.ateRmse();
   std::cout << "MRCLAM 6 robot " << robot << ": ATE " << ate << " m, longest consistent gated-out stretch "
             << longestConsistentStarved << " s, " << sum.landmarkRecoveries << " re-gatings\n";
-  EXPECT_LT(ate, robot == 4 ? 0.30 : 0.25);
+  EXPECT_LT(ate, 0.25);  // the acceptance of issue 9, on every robot (robot 4 needs the odometry scales)
   EXPECT_LE(longestConsistentStarved, 10.0);
 }
 
