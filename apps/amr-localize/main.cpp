@@ -115,7 +115,6 @@ int main(int argc, char** argv) {
   bool noAdaptiveMotion = false;
   app.add_flag("--no-adaptive-motion", noAdaptiveMotion,
                "Keep the motion noise as given instead of scaling it by the landmark innovations (known ids)");
-  bool lmIgnoreObsNoise = false;
   app.add_flag("--odo-calibration,!--no-odo-calibration", cfg.odometryCalibration.enabled,
                "Learn scale factors of the odometry's translation and rotation online (augmented EKF)")
       ->capture_default_str();
@@ -124,6 +123,7 @@ int main(int argc, char** argv) {
   app.add_option("--odo-calibration-drift", cfg.odometryCalibration.driftStd,
                  "Random walk of the odometry scales per sqrt(m) travelled / sqrt(rad) turned")
       ->capture_default_str();
+  bool lmIgnoreObsNoise = false;
   app.add_flag("--lm-ignore-obs-noise", lmIgnoreObsNoise, "Use --lm-range-std/--lm-bearing-std-deg even where the rawlog has sigmas");
   app.add_option("--divergence-steps", cfg.divergenceSteps, "Warn when the NIS stays above its bound this long")
       ->capture_default_str();

@@ -5,10 +5,37 @@
 #include <vector>
 
 #include "amr/maps/ray_casting.hpp"
+#include "amr/localization/landmark_model.hpp"
 #include "amr/localization/scan_model.hpp"
 #include "amr/maps/occupancy_grid.hpp"
 
 namespace amr::localization::synth {
+
+/// 20 landmarks (ids 100..119) on a staggered 5 x 4 grid over a 20 m x 12 m area.
+inline LandmarkMap gridLandmarks() {
+  LandmarkMap m;
+  int id = 100;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 4; ++j) m.landmarks.push_back({id++, 2.0 + 4.0 * i + 0.7 * (j % 2), 1.0 + 3.5 * j});
+  return m;
+}
+
+/// Range-bearing readings (sigmas sR, sB) of the landmarks within 6 m and +-90 deg of the sensor at `truth`; ids
+/// kept when `knownIds`, else -1; `truthIdx` (if given) gets each reading's landmark index.
+inline std::vector<RangeBearingObs> observeLandmarks(const Pose2& truth, const Pose2& sensor, const LandmarkMap& map,
+                                                     double sR, double sB, std::mt19937& rng, bool knownIds = true,
+                                                     std::vector<int>* truthIdx = nullptr) {
+  std::normal_distribution<double> N(0, 1);
+  std::vector<RangeBearingObs> obs;
+  if (truthIdx) truthIdx->clear();
+  for (size_t l = 0; l < map.landmarks.size(); ++l) {
+    const Eigen::Vector2d z = predictRangeBearing(truth, sensor, map.landmarks[l].x, map.landmarks[l].y);
+    if (z(0) > 6 || std::abs(z(1)) > kPi / 2) continue;
+    obs.push_back({knownIds ? map.landmarks[l].id : -1, z(0) + sR * N(rng), wrapAngle(z(1) + sB * N(rng))});
+    if (truthIdx) truthIdx->push_back(int(l));
+  }
+  return obs;
+}
 
 /// Fills the cells whose centres are inside the polygon-free rectangle [x0,x1]x[y0,y1] with value v.
 inline void fillRect(maps::OccupancyGrid& g, double x0, double y0, double x1, double y1, int8_t v) {

@@ -8,21 +8,14 @@
 #include "amr/core/error.hpp"
 #include "amr_test_util.hpp"
 #include "amr/localization/ekf_localization.hpp"
+#include "synthetic.hpp"
 
 using namespace amr;
 using namespace amr::localization;
 
 namespace {
-LandmarkMap gridLandmarks() {
-  LandmarkMap m;
-  int id = 100;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 4; ++j) m.landmarks.push_back({id++, 2.0 + 4.0 * i + 0.7 * (j % 2), 1.0 + 3.5 * j});
-  return m;
-}
-
 double runLandmarks(Association assoc, unsigned seed, int* wrong = nullptr) {
-  const LandmarkMap map = gridLandmarks();
+  const LandmarkMap map = synth::gridLandmarks();
   std::mt19937 rng(seed);
   std::normal_distribution<double> N(0, 1);
   const double sR = 0.05, sB = deg2rad(1.0), sOdo = 0.01, sOdoYaw = deg2rad(0.5);
@@ -43,15 +36,9 @@ double runLandmarks(Association assoc, unsigned seed, int* wrong = nullptr) {
     if (ahead.x > 20 || ahead.x < 0 || ahead.y > 12 || ahead.y < 0) inc.yaw = 0.2;
     truth = truth.compose(inc);
     ekf.predictOdometry({inc.x + sOdo * N(rng), inc.y + sOdo * N(rng), inc.yaw + sOdoYaw * N(rng)});
-    std::vector<RangeBearingObs> obs;
     std::vector<int> truthIdx;
-    for (size_t l = 0; l < map.landmarks.size(); ++l) {
-      const Eigen::Vector2d z = predictRangeBearing(truth, sensor, map.landmarks[l].x, map.landmarks[l].y);
-      if (z(0) > 6 || std::abs(z(1)) > kPi / 2) continue;
-      obs.push_back({assoc == Association::Known ? map.landmarks[l].id : -1, z(0) + sR * N(rng),
-                     wrapAngle(z(1) + sB * N(rng))});
-      truthIdx.push_back(int(l));
-    }
+    const std::vector<RangeBearingObs> obs =
+        synth::observeLandmarks(truth, sensor, map, sR, sB, rng, assoc == Association::Known, &truthIdx);
     std::vector<int> a;
     ekf.updateLandmarks(obs, sensor, sR, sB, &a);
     if (wrong)

@@ -6,6 +6,7 @@
 
 #include "amr/localization/ekf_localization.hpp"
 #include "amr/localization/odometry_calibration.hpp"
+#include "synthetic.hpp"
 
 using namespace amr;
 using namespace amr::localization;
@@ -19,9 +20,7 @@ struct TourResult {
 // A robot whose true motion is (trueKs * translation, trueKt * rotation) of what its odometry reports tours 20
 // landmarks; after step 500 it sees none for 150 steps.
 TourResult tour(double trueKs, double trueKt, bool calibrate, unsigned seed) {
-  LandmarkMap map;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 4; ++j) map.landmarks.push_back({100 + 4 * i + j, 2.0 + 4.0 * i + 0.7 * (j % 2), 1.0 + 3.5 * j});
+  const LandmarkMap map = synth::gridLandmarks();
   std::mt19937 rng(seed);
   std::normal_distribution<double> N(0, 1);
   const double sR = 0.05, sB = deg2rad(1.0), sOdo = 0.005, sOdoYaw = deg2rad(0.3);
@@ -45,13 +44,7 @@ TourResult tour(double trueKs, double trueKt, bool calibrate, unsigned seed) {
     ekf.predictOdometry({reported.x * std::cos(reported.yaw / 2) + sOdo * N(rng),
                          reported.x * std::sin(reported.yaw / 2) + sOdo * N(rng), reported.yaw + sOdoYaw * N(rng)});
     if (k < 500) {
-      std::vector<RangeBearingObs> obs;
-      for (const auto& l : map.landmarks) {
-        const Eigen::Vector2d z = predictRangeBearing(truth, sensor, l.x, l.y);
-        if (z(0) > 6 || std::abs(z(1)) > kPi / 2) continue;
-        obs.push_back({l.id, z(0) + sR * N(rng), wrapAngle(z(1) + sB * N(rng))});
-      }
-      ekf.updateLandmarks(obs, sensor, sR, sB);
+      ekf.updateLandmarks(synth::observeLandmarks(truth, sensor, map, sR, sB, rng), sensor, sR, sB);
     } else {
       const double e = std::hypot(ekf.pose().x - truth.x, ekf.pose().y - truth.y);
       sumSq += e * e;
@@ -68,7 +61,7 @@ TEST(OdometryCalibration, LearnsTheScalesAndShortensTheBlindStretch) {
     EXPECT_NEAR(cal.k(0), 0.92, 0.02) << "seed " << seed;
     EXPECT_NEAR(cal.k(1), 0.88, 0.03) << "seed " << seed;
     // 150 steps (12 m) of dead reckoning: 8 % too long and 12 % too much turn without the scales (seeds 1-3:
-    // 0.11 / 0.30 / 0.19 m against 1.15 / 0.75 / 0.87 m; what is left is the heading error when the landmarks end).
+    // 0.05 / 0.32 / 0.22 m against 1.12 / 0.75 / 0.88 m; what is left is the heading error when the landmarks end).
     EXPECT_LT(cal.blindRmse, 0.5 * plain.blindRmse) << "seed " << seed << ": " << cal.blindRmse << " vs " << plain.blindRmse;
   }
 }
