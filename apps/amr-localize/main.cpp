@@ -144,6 +144,9 @@ int main(int argc, char** argv) {
     if (!std::isfinite(fieldUnknown)) throw BadInput("--field-unknown must be a number");
     if (!(cfg.scan.convergence >= 0)) throw BadInput("--convergence must be >= 0");
     if (cfg.scan.searchBeamStride < 1) throw BadInput("--search-stride must be >= 1");
+    if (!(cfg.odometryCalibration.priorStd > 0) || !std::isfinite(cfg.odometryCalibration.priorStd) ||
+        !(cfg.odometryCalibration.driftStd >= 0) || !std::isfinite(cfg.odometryCalibration.driftStd))
+      throw BadInput("--odo-calibration-std must be > 0 and --odo-calibration-drift >= 0");
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);

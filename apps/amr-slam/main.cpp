@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
       throw BadInput("--gate and --new-landmark-prob must be in (0, 1)");
     if (cfg.da.newLandmarkProb < cfg.da.gateProb) throw BadInput("--new-landmark-prob must be >= --gate");
     if (cfg.rangeStd <= 0 || cfg.bearingStdDeg <= 0) throw BadInput("--range-std and --bearing-std-deg must be > 0");
+    if (!(cfg.rangeStdRel >= 0) || !std::isfinite(cfg.rangeStdRel)) throw BadInput("--range-std-rel must be >= 0");
     if (cfg.da.jcbbMaxObs < 1) throw BadInput("--jcbb-max-obs must be >= 1");
     run.config() = {{"rawlog", rawlog},
                     {"association", association},
