@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   app::addCheckFlag(app);
   std::string rawlog, mapFile, outDir, lmFile, initText, initStdText = "0.1,0.1,5", integ = "exact", gtFile;
   std::string offsetText, alphaText = "0.01,0.0005,0.001,0.01", floorText = "0.05,3", association = "known";
+  std::string calibStdText = "0.03,0.1";
   EkfConfig cfg = defaultEkfConfig();
   bool useOdoCov = false, gtByIndex = false;
   int ellipseEvery = 0;
@@ -118,7 +119,7 @@ int main(int argc, char** argv) {
   app.add_flag("--odo-calibration,!--no-odo-calibration", cfg.odometryCalibration.enabled,
                "Learn scale factors of the odometry's translation and rotation online (augmented EKF)")
       ->capture_default_str();
-  app.add_option("--odo-calibration-std", cfg.odometryCalibration.priorStd, "Prior sigma of each odometry scale")
+  app.add_option("--odo-calibration-std", calibStdText, "Prior sigmas of the translation and rotation scales")
       ->capture_default_str();
   app.add_option("--odo-calibration-drift", cfg.odometryCalibration.driftStd,
                  "Random walk of the odometry scales per sqrt(m) travelled / sqrt(rad) turned")
@@ -144,9 +145,14 @@ int main(int argc, char** argv) {
     if (!std::isfinite(fieldUnknown)) throw BadInput("--field-unknown must be a number");
     if (!(cfg.scan.convergence >= 0)) throw BadInput("--convergence must be >= 0");
     if (cfg.scan.searchBeamStride < 1) throw BadInput("--search-stride must be >= 1");
-    if (!(cfg.odometryCalibration.priorStd > 0) || !std::isfinite(cfg.odometryCalibration.priorStd) ||
-        !(cfg.odometryCalibration.driftStd >= 0) || !std::isfinite(cfg.odometryCalibration.driftStd))
-      throw BadInput("--odo-calibration-std must be > 0 and --odo-calibration-drift >= 0");
+    {
+      const auto c = app::parseNumbers(calibStdText, 2, "--odo-calibration-std");
+      if (!(c[0] > 0) || !(c[1] > 0)) throw BadInput("--odo-calibration-std: values must be > 0");
+      cfg.odometryCalibration.translationPriorStd = c[0];
+      cfg.odometryCalibration.rotationPriorStd = c[1];
+      if (!(cfg.odometryCalibration.driftStd >= 0) || !std::isfinite(cfg.odometryCalibration.driftStd))
+        throw BadInput("--odo-calibration-drift must be >= 0");
+    }
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
@@ -189,6 +195,9 @@ int main(int argc, char** argv) {
     jc["min_obstacle_cells"] = minBlob;
     jc["odo_alpha"] = alphaText;
     jc["odo_floor"] = floorText;
+    jc["odo_calibration"] = cfg.odometryCalibration.enabled;
+    jc["odo_calibration_std"] = calibStdText;
+    jc["odo_calibration_drift"] = cfg.odometryCalibration.driftStd;
 
     std::optional<maps::OccupancyGrid> map;
     std::optional<RayCaster> caster;

@@ -148,7 +148,7 @@ const std::vector<Case> kCases = {
   {"loc_nan_init",          "amr-localize", "--rawlog {S}/datasets/office_laser.rawlog --map {S}/maps/office.yaml --init nan,1,0 -o {D}/loc4", 2, "init", ""},
   {"loc_bad_gt",            "amr-localize", "--rawlog {S}/datasets/office_laser.rawlog --map {S}/maps/office.yaml --gt {D}/text.tum -o {D}/loc5", 2, "text\\.tum", "loc5"},
   {"loc_nan_landmarks",     "amr-localize", "--rawlog {S}/datasets/landmarks.rawlog --landmarks {D}/nan_landmarks.csv --init 1,1,0 -o {D}/loc6", 2, "nan_landmarks\\.csv", "loc6"},
-  {"loc_negative_calibration_std", "amr-localize", "--rawlog {S}/datasets/landmarks.rawlog --landmarks {S}/datasets/landmarks.landmarks.csv --init 1,1,0 --odo-calibration-std -0.1 -o {D}/loc9", 2, "odo-calibration-std", "loc9"},
+  {"loc_negative_calibration_std", "amr-localize", "--rawlog {S}/datasets/landmarks.rawlog --landmarks {S}/datasets/landmarks.landmarks.csv --init 1,1,0 --odo-calibration-std -0.1,0.1 -o {D}/loc9", 2, "odo-calibration-std", "loc9"},
   {"loc_bad_integration",   "amr-localize", "--rawlog {S}/datasets/office_laser.rawlog --map {S}/maps/office.yaml --integration magic -o {D}/loc7", 2, "integration", ""},
   // amr-plan
   {"plan_bad_map",          "amr-plan", "--map {D}/noise.png --start 1,1 --goal 2,2 -o {D}/plan", 2, "noise\\.png", "plan"},

@@ -79,14 +79,14 @@ TEST(OdometryCalibration, AResetForgetsTheCorrelationButKeepsTheScales) {
   OdometryCalibration c;
   Eigen::Matrix3d P = Eigen::Matrix3d::Identity() * 1e-4;
   c.predict({0, 0, 0}, {1, 0, 0}, P);
-  // The scales' prior (sigma 0.1) enters the pose covariance along the motion: 0.1^2 * 1^2.
-  EXPECT_NEAR(P(0, 0), 1e-4 + 0.01, 1e-12);
+  // The translation scale's prior (sigma 0.03) enters the pose covariance along the motion: 0.03^2 * 1^2.
+  EXPECT_NEAR(P(0, 0), 1e-4 + 0.0009, 1e-12);
   EXPECT_NEAR(P(1, 1), 1e-4, 1e-12);
   // A pose measurement that says the robot went 0.9 m moves k_s toward 0.9.
   const Eigen::Matrix3d Pbar = P;
   Eigen::Matrix3d Ppost = Pbar;
   Ppost(0, 0) = 1e-4;
-  c.update(Pbar, Eigen::Vector3d(-0.1 * 0.01 / (0.01 + 1e-4), 0, 0), Ppost);
+  c.update(Pbar, Eigen::Vector3d(-0.1 * 0.0009 / (0.0009 + 1e-4), 0, 0), Ppost);
   EXPECT_LT(c.scales()(0), 0.95);
   EXPECT_NEAR(c.scales()(1), 1, 1e-12);
   const Eigen::Vector2d k = c.scales();

@@ -8,7 +8,8 @@
 namespace amr::localization {
 
 OdometryCalibration::OdometryCalibration(OdometryCalibrationConfig cfg) : cfg_(cfg) {
-  Pkk_ = Eigen::Matrix2d::Identity() * cfg_.priorStd * cfg_.priorStd;
+  Pkk_ = Eigen::Vector2d(cfg_.translationPriorStd * cfg_.translationPriorStd,
+                         cfg_.rotationPriorStd * cfg_.rotationPriorStd).asDiagonal();
 }
 
 Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J) {

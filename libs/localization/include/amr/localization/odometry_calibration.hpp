@@ -23,7 +23,11 @@ namespace amr::localization {
 
 struct OdometryCalibrationConfig {
   bool enabled = true;
-  double priorStd = 0.1;   ///< sigma of each scale at the start (about 1)
+  /// Sigmas of the scales at the start (about 1). Rotation is the less reliable: the systematic errors of wheel
+  /// odometry are dominated by the effective wheelbase and unequal wheel diameters, which turn the robot
+  /// (Borenstein & Feng, "Measurement and correction of systematic odometry errors in mobile robots", IEEE TRA
+  /// 12(6), 1996), while a wheel radius is known to a few per cent.
+  double translationPriorStd = 0.03, rotationPriorStd = 0.1;
   double driftStd = 0.003;  ///< random walk of k_s per sqrt(m) travelled and of k_theta per sqrt(rad) turned
   double minScale = 0.5, maxScale = 1.5;
 };
