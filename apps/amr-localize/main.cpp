@@ -354,7 +354,11 @@ int main(int argc, char** argv) {
       std::cout << "\n";
     }
     std::cout << "steps " << steps.size() << ", mean step " << sum.sumMs / double(steps.size()) << " ms, beams used "
-              << sum.beamsUsed << ", rejected " << sum.beamsRejected << "\n";
+              << sum.beamsUsed << ", rejected " << sum.beamsRejected;
+    if (cfg.odometryCalibration.enabled)
+      std::cout << ", odometry scales " << sum.odometryScales(0) << " (translation) " << sum.odometryScales(1)
+                << " (rotation)";
+    std::cout << "\n";
 
     // Picture: the map (or a blank canvas around the landmarks and the path).
     maps::OccupancyGrid canvasGrid;
