@@ -1,5 +1,7 @@
 #include "amr/localization/odometry_calibration.hpp"
 
+#include "amr/localization/landmark_model.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
@@ -12,7 +14,9 @@ OdometryCalibration::OdometryCalibration(OdometryCalibrationConfig cfg) : cfg_(c
                          cfg_.rotationPriorStd * cfg_.rotationPriorStd).asDiagonal();
 }
 
-Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J) {
+namespace {
+/// d(k) for the scales k = (k_s, k_theta), and in `J` (when given) d d(k) / d k, both in the robot frame.
+Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J = nullptr) {
   const double phi = (k(1) - 1) * d.yaw / 2, c = std::cos(phi), s = std::sin(phi);
   const double rx = c * d.x - s * d.y, ry = s * d.x + c * d.y;  // the chord turned by phi
   if (J) *J << rx, -k(0) * ry * d.yaw / 2,  //
@@ -20,15 +24,7 @@ Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<do
                0, d.yaw;
   return {k(0) * rx, k(0) * ry, k(1) * d.yaw};
 }
-
-Eigen::Matrix<double, 3, 2> scaleJacobian(double yaw, const Eigen::Matrix<double, 3, 2>& J) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  Eigen::Matrix<double, 3, 2> G;
-  G.row(0) = c * J.row(0) - s * J.row(1);
-  G.row(1) = s * J.row(0) + c * J.row(1);
-  G.row(2) = J.row(2);
-  return G;
-}
+}  // namespace
 
 Pose2 OdometryCalibration::corrected(const Pose2& d) const { return cfg_.enabled ? scaledIncrement(d, k_) : d; }
 
@@ -36,11 +32,9 @@ void OdometryCalibration::predict(const Pose2& xPrev, const Pose2& d, Eigen::Mat
   if (!cfg_.enabled) return;
   Eigen::Matrix<double, 3, 2> J;
   const Pose2 dk = scaledIncrement(d, k_, &J);
-  const double c = std::cos(xPrev.yaw), s = std::sin(xPrev.yaw);
-  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();  // d(x (+) dk)/dx
-  F(0, 2) = -s * dk.x - c * dk.y;
-  F(1, 2) = c * dk.x - s * dk.y;
-  const Eigen::Matrix<double, 3, 2> G = scaleJacobian(xPrev.yaw, J);
+  Eigen::Matrix3d F, Jd;  // d(x (+) dk)/dx and d(x (+) dk)/d dk
+  composeJacobians(xPrev, dk, &F, &Jd);
+  const Eigen::Matrix<double, 3, 2> G = Jd * J;
   const Eigen::Matrix<double, 3, 2> FC = F * C_;
   P += FC * G.transpose() + G * FC.transpose() + G * Pkk_ * G.transpose();
   P = 0.5 * (P + P.transpose());

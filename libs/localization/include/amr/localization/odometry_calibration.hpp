@@ -32,11 +32,6 @@ struct OdometryCalibrationConfig {
   double minScale = 0.5, maxScale = 1.5;
 };
 
-/// d(k) for the scales k = (k_s, k_theta), and in `J` (when given) d d(k) / d k, both in the robot frame.
-Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J = nullptr);
-/// G = d (x (+) d(k)) / d k: J with its translation rows rotated into the world frame at heading `yaw`.
-Eigen::Matrix<double, 3, 2> scaleJacobian(double yaw, const Eigen::Matrix<double, 3, 2>& J);
-
 class OdometryCalibration {
  public:
   explicit OdometryCalibration(OdometryCalibrationConfig cfg = {});
