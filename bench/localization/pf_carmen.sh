@@ -4,12 +4,13 @@
 # same map from the same start box (uniform +-0.3 m / +-10 deg around the first reference pose for the particle
 # filter; four starts 0.3 m / 10 deg off for the EKF). ATE RMSE against the corrected poses, mean per-step time.
 # Usage: bench/localization/pf_carmen.sh BUILD_DIR OUT_DIR [log names...]   (names: intel aces freiburg-079 ...)
+# CARMEN_DIR=dir reads NAME-corrected.log.gz from another folder (other buildings' logs).
 set -e
 B=${1:-build}/bin
 O=${2:-/tmp/amr-pf-carmen}
 shift 2 || true
 LOGS=${*:-intel aces freiburg-079 seattle belgioioso orebro}
-D=$(dirname "$0")/../../../shared/datasets/radish-carmen-corrected-logs
+D=${CARMEN_DIR:-$(dirname "$0")/../../../shared/datasets/radish-carmen-corrected-logs}
 mkdir -p "$O"
 for L in $LOGS; do
   "$B/amr-import" carmen "$D/$L-corrected.log.gz" -o "$O/$L.rawlog" > /dev/null 2>&1

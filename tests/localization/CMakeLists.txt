@@ -9,4 +9,4 @@ amr_add_test(test_localization_real SOURCES test_real.cpp DEPS amr::localization
 amr_add_test(test_localization_time_matching SOURCES test_time_matching.cpp DEPS amr::io amr::eval amr::core)
 amr_add_test(test_localization_mrpt_simulation SOURCES test_mrpt_simulation.cpp
              DEPS amr::localization amr::io amr::maps amr::core nlohmann_json::nlohmann_json APPS amr-localize)
-amr_add_test(test_localization_correlative SOURCES test_correlative.cpp DEPS amr::localization)
+amr_add_test(test_localization_correlative SOURCES test_correlative.cpp DEPS amr::localization amr::io)

@@ -1,5 +1,6 @@
 #pragma once
 // Synthetic worlds for the localization tests (seeded).
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -86,6 +87,23 @@ inline Scan simulateScan(const RayCaster& rc, const Pose2& x, int beams, double 
     s.ranges.push_back(float(std::min(r, maxRange)));
   }
   return s;
+}
+
+/// Beams of `s` (taken at robot pose x, sensor at the origin) that meet one of the discs (centre, radius) not in the
+/// map first are shortened to it (people around the robot); returns how many.
+inline int occludeByDiscs(Scan& s, const Pose2& x, const std::vector<std::array<double, 3>>& discs) {
+  int n = 0;
+  for (size_t b = 0; b < s.ranges.size(); ++b) {
+    const double a = x.yaw + s.angleStart + double(b) * s.angleIncrement, ux = std::cos(a), uy = std::sin(a);
+    double best = s.ranges[b];
+    for (const auto& d : discs) {  // ray-disc intersection
+      const double ox = x.x - d[0], oy = x.y - d[1];
+      const double bb = ox * ux + oy * uy, disc = bb * bb - (ox * ox + oy * oy - d[2] * d[2]);
+      if (disc > 0 && -bb - std::sqrt(disc) > 0) best = std::min(best, -bb - std::sqrt(disc));
+    }
+    if (best < s.ranges[b]) s.ranges[b] = float(best), ++n;
+  }
+  return n;
 }
 
 }  // namespace amr::localization::synth

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "amr/localization/correlative_search.hpp"
+#include "amr/localization/localization_run.hpp"
 #include "synthetic.hpp"
 
 using namespace amr;
@@ -37,4 +38,80 @@ TEST(CorrelativeSearch, FindsThePoseInTheUnknownMotionWindow) {
                 << matcher.score(scan, truth, window.maxBeams) << ")\n";
   }
   EXPECT_EQ(found, tried);
+}
+
+// occludedBeams: beams shortened by people the map does not hold are counted, beams on the map's walls are not
+// (the room's walls are > 0.3 m beyond every disc here).
+TEST(ScanModelOcclusion, CountsTheBeamsThatEndInFreeSpace) {
+  const maps::OccupancyGrid map = synth::roomMap();
+  const RayCaster rc(map);
+  std::mt19937 rng(5);
+  const Pose2 x{8, 6, 0.3};
+  Scan scan = synth::simulateScan(rc, x, 181, kPi, 30.0, 0.01, rng);
+  ScanModelConfig cfg;
+  cfg.maxBeams = 0;  // every beam
+  EXPECT_EQ(occludedBeams(rc, x, scan, cfg, 0.3), 0);
+  const int hit = synth::occludeByDiscs(scan, x, {{{9, 6.5, 0.25}}, {{8.2, 7.2, 0.25}}, {{7.0, 5.4, 0.25}}});
+  ASSERT_GT(hit, 20);
+  EXPECT_EQ(occludedBeams(rc, x, scan, cfg, 0.3), hit);
+}
+
+// The recovery of runLocalization on a tour of the room while a crowd (seven discs 0.6-1.2 m around the robot, not
+// in the map) hides 177 of the 181 beams for 25 steps: the rejected beams end in free space, in front of the map's
+// surfaces, so the filter keeps its track on the beams that reach the walls and the odometry; it must not jump to
+// a pose where the crowd's endpoints happen to line up with walls (CARMEN FHW, a museum: 1.9 m / 59 deg).
+TEST(Recovery, ACrowdAroundTheRobotIsNotALostTrack) {
+  const maps::OccupancyGrid map = synth::roomMap();
+  const RayCaster rc(map);
+  const LikelihoodField field(map, 1.0);
+  const CorrelativeMatcher matcher(field, map);
+  EkfConfig cfg = defaultEkfConfig();
+  EkfLocalizer ekf(cfg, &rc);
+  ekf.setLikelihoodField(&field);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> N(0, 1);
+  std::vector<io::RawlogStep> steps;
+  std::vector<std::optional<Pose2>> gt;
+  Pose2 truth{2, 2, 0.2};
+  int occluded = 0;
+  for (int k = 0; k < 120; ++k) {
+    const Pose2 inc = k == 0 ? Pose2{} : Pose2{0.12, 0.0, k < 60 ? 0.0 : 0.02};
+    truth = truth.compose(inc);
+    io::RawlogStep s;
+    s.t = k;
+    if (k > 0) {
+      s.odometry.emplace();
+      s.odometry->delta = {inc.x + 0.003 * N(rng), inc.y + 0.003 * N(rng), inc.yaw + 0.002 * N(rng)};
+    }
+    Scan scan = synth::simulateScan(rc, truth, 181, kPi, 30.0, 0.01, rng);
+    if (k >= 40 && k < 65) {  // the crowd walks with the robot
+      std::vector<std::array<double, 3>> crowd;
+      for (int i = 0; i < 7; ++i) {
+        const double a = truth.yaw - 1.5 + 0.5 * i, r = 0.6 + 0.15 * ((i + k) % 5);
+        crowd.push_back({truth.x + r * std::cos(a), truth.y + r * std::sin(a), 0.25});
+      }
+      occluded += synth::occludeByDiscs(scan, truth, crowd);
+    }
+    io::RangeScan rs;
+    rs.t = s.t;
+    rs.angleStart = scan.angleStart;
+    rs.angleIncrement = scan.angleIncrement;
+    rs.maxRange = float(scan.maxRange);
+    rs.ranges = scan.ranges;
+    s.scans.push_back(std::move(rs));
+    steps.push_back(std::move(s));
+    gt.push_back(truth);
+  }
+  ekf.reset(*gt[0], Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
+  LocalizationRunOptions ro;
+  ro.matcher = &matcher;
+  double maxErr = 0;
+  const auto sum = runLocalization(ekf, steps, gt, ro, [&](size_t k, const StepRecord& r) {
+    maxErr = std::max(maxErr, std::hypot(r.x.x - gt[k]->x, r.x.y - gt[k]->y));
+  });
+  std::cout << "crowd: " << occluded / 25 << " of 181 beams occluded a step; max error " << maxErr << " m, ATE " << sum.error.ateRmse() << " m, " << sum.recoveryTries
+            << " searches, " << sum.scanRecoveries << " adopted\n";
+  EXPECT_LT(maxErr, 0.1);
+  EXPECT_EQ(sum.recoveryTries, 0u);  // with the occluded beams counted as missing: 25 searches (none adopted)
+  EXPECT_EQ(sum.scanRecoveries, 0u);
 }

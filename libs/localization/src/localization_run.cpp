@@ -155,13 +155,23 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
           const int streak = ekf.nisAboveCount();
           if (streak < nisSearchedAt) nisSearchedAt = 0;  // the streak ended since the last search
           const bool nisLost = opt.recoveryNisSteps > 0 && streak >= nisSearchedAt + opt.recoveryNisSteps;
-          const bool lost = measured > 0 && (u.used < opt.recoveryUsedFraction * measured || nisLost);
+          // Few beams kept is a sign of a pose error only when the rejected ones contradict the map: beams that
+          // end in front of its surfaces (people around the robot) are rejected at the right pose too.
+          bool starved = measured > 0 && u.used < opt.recoveryUsedFraction * measured;
+          if (starved && !nisLost && ekf.rayCaster() && opt.occludedMargin > 0) {
+            const int occluded = occludedBeams(*ekf.rayCaster(), ekf.pose(), scan, ekf.config().scan, opt.occludedMargin);
+            starved = u.used < opt.recoveryUsedFraction * (measured - std::min(occluded, measured - u.used));
+          }
+          const bool lost = measured > 0 && (starved || nisLost);
           if (lost) {
             if (nisLost) nisSearchedAt = streak;
             ++sum.recoveryTries;
             const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.recoveryWindow);
             const double now = opt.matcher->score(scan, ekf.pose(), opt.recoveryWindow.maxBeams);
-            if (m.score > now + opt.recoveryMargin) {
+            // A candidate must itself fit: its score, a soft count of the endpoints on a surface, at least the fraction
+            // of kept beams whose lack started the search (a pose that explains less of the scan than that is no
+            // evidence to move the filter: CARMEN FHW, a crowd around the robot, jumped 1.9 m and 59 deg on 0.39).
+            if (m.score > now + opt.recoveryMargin && m.score >= opt.recoveryUsedFraction) {
               // Adopted only if the scan update from there keeps more beams than the one that was lost.
               const Pose2 keepX = ekf.pose();
               const Eigen::Matrix3d keepP = ekf.covariance();

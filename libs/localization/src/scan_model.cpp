@@ -92,6 +92,21 @@ double castRange(const RayCaster& rc, const Pose2& x, const Scan& scan, int k) {
 }
 }  // namespace
 
+int occludedBeams(const RayCaster& rc, const Pose2& x, const Scan& scan, const ScanModelConfig& cfg, double margin) {
+  int n = 0;
+  for (int k : selectBeams(scan, cfg)) {
+    const BeamStatus m = measuredStatus(scan, k, cfg);
+    if (m == BeamStatus::Invalid || m == BeamStatus::NoReturn) continue;
+    double sx, sy, phi;
+    sensorRay(x, scan, k, sx, sy, phi);
+    const double maxR = scan.maxRange > 0 ? scan.maxRange : 80.0;
+    const RayHit h = rc.cast(sx, sy, phi, maxR);
+    // Every cell the ray crosses up to the endpoint and `margin` beyond is free.
+    if (scan.ranges[size_t(k)] < h.range + (h.result == RayResult::Hit ? cfg.hitOffset : 0.0) - margin) ++n;
+  }
+  return n;
+}
+
 BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan, int k, const ScanModelConfig& cfg) {
   BeamPrediction p;
   double sx, sy, phi;

@@ -45,9 +45,13 @@ struct LocalizationRunOptions {
   /// Recovery of a lost scan track (needs `matcher`): when fewer than this fraction of the measured beams survive
   /// the gates, or the NIS has been above its bound for `recoveryNisSteps` updates (once per that many updates of
   /// one streak), a correlative search around the prediction (window below) replaces the estimate if it scores
-  /// better by `recoveryMargin`, and the scan update is redone from there with the covariance reset to `recoveryStd`.
+  /// better by `recoveryMargin` and at least `recoveryUsedFraction` itself, and the scan update is redone from there
+  /// with the covariance reset to `recoveryStd`.
   const CorrelativeMatcher* matcher = nullptr;
   double recoveryUsedFraction = 0.5;
+  /// Beams ending this far (m) in front of the map's surface at the estimate do not count in that fraction
+  /// (`occludedBeams`; 0 = they count).
+  double occludedMargin = 0.3;
   int recoveryNisSteps = 3;
   double recoveryMargin = 0.05;
   CorrelativeSearchOptions recoveryWindow{1.5, 1.6, 90, 2};
