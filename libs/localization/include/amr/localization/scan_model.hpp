@@ -90,9 +90,9 @@ BeamStatus measuredStatus(const Scan& scan, int k, const ScanModelConfig& cfg);
 /// Predicted range of beam k from robot pose x, with its Jacobian (analytic, via the normal at the hit).
 BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan, int k, const ScanModelConfig& cfg);
 /// Of the beams `selectBeams` keeps that hold a measurement, those that end in free space more than `margin` m in
-/// front of the first cell the ray from pose x meets that the map does not know to be free: returns from an object the map does not
-/// have — a person, a door moved — which the beam model's "short" component explains (Probabilistic Robotics
-/// 6.3.1, p_short), not a pose error.
+/// front of the first cell on their ray from pose x that the map does not know to be free: returns from an object
+/// the map does not have (a person, a door moved), which the beam model's "short" component explains
+/// (Probabilistic Robotics 6.3.1, p_short), not a pose error.
 int occludedBeams(const RayCaster& rc, const Pose2& x, const Scan& scan, const ScanModelConfig& cfg, double margin);
 /// The same by central finite differences of the ray cast (for tests).
 Eigen::RowVector3d numericBeamJacobian(const RayCaster& rc, const Pose2& x, const Scan& scan, int k,
