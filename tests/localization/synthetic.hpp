@@ -21,6 +21,13 @@ inline LandmarkMap gridLandmarks() {
   return m;
 }
 
+/// The heading change of a tour step over gridLandmarks()'s 20 m x 12 m area: `turn`, or 0.2 rad when the point 1 m
+/// ahead of `truth` lies outside the area (the tour bends back in).
+inline double turnInsideLandmarkArea(const Pose2& truth, double turn) {
+  const Pose2 ahead = truth.compose(Pose2{1.0, 0, 0});
+  return ahead.x > 20 || ahead.x < 0 || ahead.y > 12 || ahead.y < 0 ? 0.2 : turn;
+}
+
 /// Range-bearing readings (sigmas sR, sB) of the landmarks within 6 m and +-90 deg of the sensor at `truth`; ids
 /// kept when `knownIds`, else -1; `truthIdx` (if given) gets each reading's landmark index.
 inline std::vector<RangeBearingObs> observeLandmarks(const Pose2& truth, const Pose2& sensor, const LandmarkMap& map,

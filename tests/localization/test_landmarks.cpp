@@ -32,8 +32,7 @@ double runLandmarks(Association assoc, unsigned seed, int* wrong = nullptr) {
   for (int k = 0; k < 600; ++k) {
     // A figure-eight-ish tour.
     Pose2 inc{0.08, 0, 0.04 * std::sin(k * 0.01)};
-    const Pose2 ahead = truth.compose(Pose2{1.0, 0, 0});
-    if (ahead.x > 20 || ahead.x < 0 || ahead.y > 12 || ahead.y < 0) inc.yaw = 0.2;
+    inc.yaw = synth::turnInsideLandmarkArea(truth, inc.yaw);
     truth = truth.compose(inc);
     ekf.predictOdometry({inc.x + sOdo * N(rng), inc.y + sOdo * N(rng), inc.yaw + sOdoYaw * N(rng)});
     std::vector<int> truthIdx;

@@ -35,8 +35,7 @@ TourResult tour(double trueKs, double trueKt, bool calibrate, unsigned seed) {
   int blind = 0;
   for (int k = 0; k < 650; ++k) {
     Pose2 reported{0.08, 0, 0.04 * std::sin(k * 0.02)};
-    const Pose2 ahead = truth.compose(Pose2{1.0, 0, 0});
-    if (ahead.x > 20 || ahead.x < 0 || ahead.y > 12 || ahead.y < 0) reported.yaw = 0.2;
+    reported.yaw = synth::turnInsideLandmarkArea(truth, reported.yaw);
     // The true arc: trueKs times as long, turning trueKt times as much (its chord turns by half the turn).
     const double th = trueKt * reported.yaw, len = trueKs * reported.x;
     truth = truth.compose(Pose2{len * std::cos(th / 2), len * std::sin(th / 2), th});
