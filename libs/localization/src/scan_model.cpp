@@ -84,10 +84,14 @@ void sensorRay(const Pose2& x, const Scan& scan, int k, double& sx, double& sy, 
   x.transformPoint(scan.sensorPose.x, scan.sensorPose.y, sx, sy);
   phi = x.yaw + scan.sensorPose.yaw + scan.angleStart + k * scan.angleIncrement;
 }
-double castRange(const RayCaster& rc, const Pose2& x, const Scan& scan, int k) {
+// Beam k's ray from robot pose x, cast to the scan's maximum range.
+RayHit castBeam(const RayCaster& rc, const Pose2& x, const Scan& scan, int k) {
   double sx, sy, phi;
   sensorRay(x, scan, k, sx, sy, phi);
-  const RayHit h = rc.cast(sx, sy, phi, scan.maxRange > 0 ? scan.maxRange : 80.0);
+  return rc.cast(sx, sy, phi, scan.maxRange > 0 ? scan.maxRange : 80.0);
+}
+double castRange(const RayCaster& rc, const Pose2& x, const Scan& scan, int k) {
+  const RayHit h = castBeam(rc, x, scan, k);
   return h.result == RayResult::Hit ? h.range : std::numeric_limits<double>::quiet_NaN();
 }
 }  // namespace
@@ -97,10 +101,7 @@ int occludedBeams(const RayCaster& rc, const Pose2& x, const Scan& scan, const S
   for (int k : selectBeams(scan, cfg)) {
     const BeamStatus m = measuredStatus(scan, k, cfg);
     if (m == BeamStatus::Invalid || m == BeamStatus::NoReturn) continue;
-    double sx, sy, phi;
-    sensorRay(x, scan, k, sx, sy, phi);
-    const double maxR = scan.maxRange > 0 ? scan.maxRange : 80.0;
-    const RayHit h = rc.cast(sx, sy, phi, maxR);
+    const RayHit h = castBeam(rc, x, scan, k);
     // Every cell the ray crosses up to the endpoint and `margin` beyond is free.
     if (scan.ranges[size_t(k)] < h.range + (h.result == RayResult::Hit ? cfg.hitOffset : 0.0) - margin) ++n;
   }
