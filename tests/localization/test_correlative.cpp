@@ -40,6 +40,41 @@ TEST(CorrelativeSearch, FindsThePoseInTheUnknownMotionWindow) {
   EXPECT_EQ(found, tried);
 }
 
+// The branch and bound over the coarse lattice (Hess et al. 2016) prunes nodes by an upper bound only, so its
+// best lattice point is the exhaustive lattice's; the three runner-up candidates it refines as well are kept
+// separate by a greedy rule whose outcome depends on the order points are met in, so a few searches end on
+// another, nearly as good, match. Recovery and unknown-motion windows, and small windows near the map's border
+// (endpoints outside the map: the padded bounds).
+TEST(CorrelativeSearch, BranchAndBoundFindsTheExhaustiveLatticesMatch) {
+  const maps::OccupancyGrid map = synth::roomMap();
+  const RayCaster rc(map);
+  const LikelihoodField field(map, 1.0);
+  const CorrelativeMatcher matcher(field, map);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(0.3, 19.7), uy(0.3, 13.7), uyaw(-kPi, kPi), uoff(-1.2, 1.2),
+      urot(-1.0, 1.0);
+  int same = 0, tried = 0;
+  double worst = 0;  // the largest score the branch and bound's match falls short of the exhaustive one's by
+  for (const CorrelativeSearchOptions window : {CorrelativeSearchOptions{1.5, 1.6, 90, 2},
+                                                CorrelativeSearchOptions{3.5, 1.6, 90, 2},
+                                                CorrelativeSearchOptions{0.5, 0.3, 60, 1}}) {
+    for (int k = 0; k < 25; ++k) {
+      Pose2 truth{ux(rng), uy(rng), uyaw(rng)};
+      while (rc.clearance(truth.x, truth.y) < 0.2) truth = {ux(rng), uy(rng), uyaw(rng)};
+      const Scan scan = synth::simulateScan(rc, truth, 181, kPi, 30.0, 0.01, rng);
+      const Pose2 centre{truth.x + uoff(rng), truth.y + uoff(rng), wrapAngle(truth.yaw + urot(rng))};
+      CorrelativeSearchOptions exhaustive = window;
+      exhaustive.branchAndBound = false;
+      const CorrelativeMatch a = matcher.search(scan, centre, window), b = matcher.search(scan, centre, exhaustive);
+      ++tried;
+      same += a.pose.x == b.pose.x && a.pose.y == b.pose.y && a.pose.yaw == b.pose.yaw && a.score == b.score;
+      worst = std::max(worst, b.score - a.score);
+    }
+  }
+  EXPECT_GE(same, tried - 3);
+  EXPECT_LT(worst, 0.002);
+}
+
 // occludedBeams: beams shortened by people the map does not hold are counted, beams on the map's walls are not
 // (the room's walls are > 0.3 m beyond every disc here).
 TEST(ScanModelOcclusion, CountsTheBeamsThatEndInFreeSpace) {

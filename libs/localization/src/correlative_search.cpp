@@ -46,20 +46,19 @@ CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, in
 namespace {
 constexpr size_t kTop = 4;  // coarse candidates refined
 
-// The best `kTop` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
-void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR) {
-  for (size_t i = 0; i < top.size(); ++i) {
-    const CorrelativeMatch& t = top[i];
-    if (std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT &&
-        std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR) {
-      if (t.score >= c.score) return;
-      top.erase(top.begin() + ptrdiff_t(i));
-      break;
-    }
-  }
+// The best `keep` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
+void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR,
+             size_t keep = kTop) {
+  const auto near = [&](const CorrelativeMatch& t) {
+    return std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT &&
+           std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR;
+  };
+  for (const CorrelativeMatch& t : top)
+    if (near(t) && t.score >= c.score) return;
+  top.erase(std::remove_if(top.begin(), top.end(), near), top.end());  // every worse neighbour goes
   auto at = std::find_if(top.begin(), top.end(), [&](const CorrelativeMatch& t) { return t.score < c.score; });
   top.insert(at, c);
-  if (top.size() > kTop) top.pop_back();
+  if (top.size() > keep) top.pop_back();
 }
 }  // namespace
 
@@ -67,7 +66,10 @@ int CorrelativeMatcher::coarseStep(const CorrelativeSearchOptions& opt) const {
   return std::max(1, int(std::ceil(opt.linearWindow / res_)) / 12);
 }
 
-void CorrelativeMatcher::prepare(const CorrelativeSearchOptions& opt) const { pooled(coarseStep(opt) / 2); }
+void CorrelativeMatcher::prepare(const CorrelativeSearchOptions& opt) const {
+  pooled(coarseStep(opt) / 2);
+  if (opt.branchAndBound) pyramid(coarseStep(opt));
+}
 
 // The score table max-filtered over a (2h+1)^2 square (Olson 2009, multi-resolution): scored on it, a coarse
 // lattice point bounds every translation within h cells of it, so a coarse step of up to 2h+1 cells cannot step
@@ -93,6 +95,229 @@ const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
   return pooled_.emplace(h, maxFilter(maxFilter(score_, 0, 1), 1, 0)).first->second;
 }
 
+// The endpoints' cells at heading `th` relative to the centre's cell (cgx, cgy) and their bounding box.
+CorrelativeMatcher::Heading CorrelativeMatcher::rotate(const Endpoints& e, double cgx, double cgy, double th) const {
+  Heading hd;
+  hd.th = th;
+  const size_t n = e.x.size();
+  hd.ix.resize(n), hd.iy.resize(n), hd.lin.resize(n);
+  hd.minX = w_, hd.maxX = -1, hd.minY = h_, hd.maxY = -1;
+  const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw);
+  for (size_t b = 0; b < n; ++b) {
+    hd.ix[b] = int(std::floor(cgx + (c * e.x[b] - s * e.y[b]) / res_));
+    hd.iy[b] = int(std::floor(cgy + (s * e.x[b] + c * e.y[b]) / res_));
+    hd.lin[b] = ptrdiff_t(hd.iy[b]) * w_ + hd.ix[b];
+    hd.minX = std::min(hd.minX, hd.ix[b]), hd.maxX = std::max(hd.maxX, hd.ix[b]);
+    hd.minY = std::min(hd.minY, hd.iy[b]), hd.maxY = std::max(hd.maxY, hd.iy[b]);
+  }
+  return hd;
+}
+
+// Sum of `cells` over the endpoints shifted by (di, dj) cells; -1 once the sum so far plus one per endpoint left
+// falls below `sumNeed` (every score is <= 1, so the pose cannot count: the same choice as summing all).
+double CorrelativeMatcher::sumAt(const std::vector<float>& cells, const Heading& hd, int di, int dj,
+                                 double sumNeed) const {
+  const size_t n = hd.lin.size();
+  if (hd.minX + di >= 0 && hd.minY + dj >= 0 && hd.maxX + di < w_ && hd.maxY + dj < h_) {
+    // Four partial sums: one running sum is a chain of dependent additions (latency-bound).
+    const float* sc0 = cells.data() + (ptrdiff_t(dj) * w_ + di);
+    const ptrdiff_t* L = hd.lin.data();
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    size_t b = 0;
+    for (; b + 4 <= n; b += 4) {
+      s0 += sc0[L[b]], s1 += sc0[L[b + 1]], s2 += sc0[L[b + 2]], s3 += sc0[L[b + 3]];
+      if ((b & 12) == 12 && (s0 + s1) + (s2 + s3) + double(n - b - 4) < sumNeed) return -1;
+    }
+    for (; b < n; ++b) s0 += sc0[L[b]];
+    return (s0 + s1) + (s2 + s3);
+  }
+  double sum = 0;
+  for (size_t b = 0; b < n; ++b) {
+    const int q = hd.ix[b] + di, r = hd.iy[b] + dj;
+    if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += cells[size_t(r) * size_t(w_) + size_t(q)];
+  }
+  return sum;
+}
+
+namespace {
+constexpr int kLevels = 4;  // branch-and-bound levels above the lattice: nodes of up to 16 x 16 lattice points
+}  // namespace
+
+const CorrelativeMatcher::Pyramid& CorrelativeMatcher::pyramid(int step) const {
+  auto it = pyramids_.find(step);
+  if (it != pyramids_.end()) return it->second;
+  const int h0 = step / 2;
+  Pyramid p;
+  p.pad = ((1 << kLevels) - 1) * step + h0;
+  p.wp = w_ + p.pad + h0, p.hp = h_ + p.pad + h0;
+  const size_t wp = size_t(p.wp), np = wp * size_t(p.hp);
+  // Level 0, padded: the score rounded up to 1/255 (a bound stays a bound), max-filtered over (2 h0 + 1)^2 cells.
+  std::vector<uint8_t> q(np, 0), lev(np, 0);
+  for (int r = 0; r < h_; ++r)
+    for (int c = 0; c < w_; ++c)
+      q[size_t(r + p.pad) * wp + size_t(c + p.pad)] =
+          uint8_t(std::min(255.0f, std::ceil(score_[size_t(r) * size_t(w_) + size_t(c)] * 255.0f)));
+  // Each level from the one below by two shifted maxima per axis, whole rows at a time: level L at cell x covers
+  // x - h0 .. x + (2^L - 1) step + h0 = level L-1 at x and at x + 2^(L-1) step (contiguous, as 2 h0 + 1 >= step).
+  const auto maxAlongX = [&](const std::vector<uint8_t>& in, std::vector<uint8_t>& out, int lo, int hi) {
+    for (size_t r = 0; r < size_t(p.hp); ++r) {  // out[x] = max(in[x + lo .. x + hi]), 0 outside the row
+      const uint8_t* row = in.data() + r * wp;
+      uint8_t* o = out.data() + r * wp;
+      for (int x = 0; x < p.wp; ++x) {
+        uint8_t m = 0;
+        for (int k = std::max(lo, -x); k <= hi && x + k < p.wp; ++k) m = std::max(m, row[x + k]);
+        o[x] = m;
+      }
+    }
+  };
+  const auto maxAlongY = [&](const std::vector<uint8_t>& in, std::vector<uint8_t>& out, int lo, int hi) {
+    for (int r = 0; r < p.hp; ++r) {  // out row r = max of rows r + lo .. r + hi, elementwise
+      uint8_t* o = out.data() + size_t(r) * wp;
+      std::fill(o, o + wp, uint8_t(0));
+      for (int k = std::max(lo, -r); k <= hi && r + k < p.hp; ++k) {
+        const uint8_t* row = in.data() + size_t(r + k) * wp;
+        for (size_t x = 0; x < wp; ++x) o[x] = std::max(o[x], row[x]);
+      }
+    }
+  };
+  std::vector<uint8_t> tmp(np);
+  maxAlongX(q, tmp, -h0, h0);
+  maxAlongY(tmp, lev, -h0, h0);
+  for (int L = 1; L <= kLevels; ++L) {
+    const int d = (1 << (L - 1)) * step;
+    std::vector<uint8_t> next(np);
+    for (size_t r = 0; r < size_t(p.hp); ++r) {  // along x: max(lev[x], lev[x + d])
+      const uint8_t* row = lev.data() + r * wp;
+      uint8_t* o = tmp.data() + r * wp;
+      for (size_t x = 0; x < wp; ++x) o[x] = x + size_t(d) < wp ? std::max(row[x], row[x + size_t(d)]) : row[x];
+    }
+    for (size_t r = 0; r < size_t(p.hp); ++r) {  // along y: max(row r, row r + d)
+      const uint8_t* row = tmp.data() + r * wp;
+      uint8_t* o = next.data() + r * wp;
+      if (r + size_t(d) < size_t(p.hp)) {
+        const uint8_t* below = row + size_t(d) * wp;
+        for (size_t x = 0; x < wp; ++x) o[x] = std::max(row[x], below[x]);
+      } else {
+        std::copy(row, row + wp, o);
+      }
+    }
+    p.level.push_back(next);
+    lev = std::move(next);
+  }
+  return pyramids_.emplace(step, std::move(p)).first->second;
+}
+
+// Branch and bound over a lattice's translations (Hess, Kohler, Rapp, Andor, "Real-time loop closure in 2D LIDAR
+// SLAM", ICRA 2016, Algorithm 3), every heading's nodes in one depth-first search, best bound first: a node of
+// 2^L x 2^L lattice points is bounded by the pyramid's level L times the largest prior weight over it, and dropped
+// when that cannot beat the keep-th candidate; a single lattice point is scored exactly as grid() scores it, so
+// the best point is the exhaustive lattice's (the other keep - 1, separated as keepTop separates them, can differ
+// where the order in which near points are met decides which of them is kept).
+void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre, int halfCells, int step,
+                                        double halfAngle, double angleStep, const Pose2& prior, double sigmaT,
+                                        double sigmaR, size_t keep, std::vector<CorrelativeMatch>& top) const {
+  if (e.x.empty()) return;
+  const std::vector<float>& cells = step > 1 ? pooled(step / 2) : score_;
+  const Pyramid& pyr = pyramid(step);
+  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
+  const double cdx = centre.x - origin_.x, cdy = centre.y - origin_.y;
+  const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
+  // The prior's offset from the centre in the grid frame (m).
+  const double pgx = oc * (prior.x - centre.x) + os * (prior.y - centre.y);
+  const double pgy = -os * (prior.x - centre.x) + oc * (prior.y - centre.y);
+  const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
+  const int nT = halfCells / step, nSide = 2 * nT + 1;
+  const size_t n = e.x.size();
+  const double inv = 1.0 / double(n), lat = step * res_;
+  std::vector<double> wT(size_t(nSide) * size_t(nSide));  // a lattice point's prior weight, as grid() computes it
+  for (int j = -nT; j <= nT; ++j)
+    for (int i = -nT; i <= nT; ++i) {
+      const double gx = i * lat, gy = j * lat;
+      const double px = centre.x + oc * gx - os * gy, py = centre.y + os * gx + oc * gy;
+      wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] =
+          std::exp(-0.5 * (std::pow(px - prior.x, 2) + std::pow(py - prior.y, 2)) / (sigmaT * sigmaT));
+    }
+  std::vector<Heading> hds;
+  std::vector<std::vector<ptrdiff_t>> linP;  // the endpoints' padded cells in the pyramid
+  for (int a = -nA; a <= nA; ++a) {
+    Heading hd = rotate(e, cgx, cgy, centre.yaw + a * angleStep);
+    const double dr = wrapAngle(wrapAngle(hd.th) - prior.yaw);
+    hd.wR = std::exp(-0.5 * dr * dr / (sigmaR * sigmaR));
+    std::vector<ptrdiff_t> lp(n);
+    for (size_t b = 0; b < n; ++b) lp[b] = ptrdiff_t(hd.iy[b] + pyr.pad) * pyr.wp + hd.ix[b] + pyr.pad;
+    hds.push_back(std::move(hd)), linP.push_back(std::move(lp));
+  }
+  const auto need = [&] { return top.size() < keep ? -1.0 : top.back().score; };
+  struct Node {
+    int a, i, j, L;  // heading index, lattice anchor (lowest i, j), level (0: one lattice point)
+    double bound;
+  };
+  // A node's bound, or -1 once its sum cannot reach what a point needs. Its largest prior weight is the weight
+  // at the point of its box nearest the prior.
+  const auto bound = [&](int a, int i, int j, int L) {
+    const Heading& hd = hds[size_t(a)];
+    const int di = i * step, dj = j * step;
+    const double nd = need();
+    if (L == 0) {
+      const double w = wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * hd.wR;
+      const double sum = sumAt(cells, hd, di, dj, nd > 0 ? nd / (w * inv) * (1 - 1e-12) : -1.0);
+      return sum < 0 ? -1.0 : sum * inv * w;
+    }
+    const int i1 = std::min(nT, i + (1 << L) - 1), j1 = std::min(nT, j + (1 << L) - 1);
+    const double dx = std::clamp(pgx, i * lat, i1 * lat) - pgx, dy = std::clamp(pgy, j * lat, j1 * lat) - pgy;
+    const double w = std::exp(-0.5 * (dx * dx + dy * dy) / (sigmaT * sigmaT)) * hd.wR * (1 + 1e-9);
+    const std::vector<uint8_t>& lev = pyr.level[size_t(L - 1)];
+    const long needQ = nd > 0 ? long(std::floor(nd / (w * inv) * 255.0 * (1 - 1e-9))) : -1;
+    long sum = 0;
+    if (hd.minX + di + pyr.pad >= 0 && hd.minY + dj + pyr.pad >= 0 && hd.maxX + di + pyr.pad < pyr.wp &&
+        hd.maxY + dj + pyr.pad < pyr.hp) {
+      const uint8_t* base = lev.data() + (ptrdiff_t(dj) * pyr.wp + di);
+      const ptrdiff_t* lp = linP[size_t(a)].data();
+      for (size_t b = 0; b < n; ++b) {
+        sum += base[lp[b]];
+        if ((b & 15) == 15 && sum + long(n - b - 1) * 255 < needQ) return -1.0;
+      }
+    } else {
+      for (size_t b = 0; b < n; ++b) {
+        const int q = hd.ix[b] + di + pyr.pad, r = hd.iy[b] + dj + pyr.pad;
+        if (q >= 0 && r >= 0 && q < pyr.wp && r < pyr.hp) sum += lev[size_t(r) * size_t(pyr.wp) + size_t(q)];
+      }
+    }
+    return sum < needQ ? -1.0 : double(sum) / 255.0 * inv * w;
+  };
+  std::vector<Node> stack;
+  for (int a = 0; a < int(hds.size()); ++a)
+    for (int j = -nT; j <= nT; j += 1 << kLevels)
+      for (int i = -nT; i <= nT; i += 1 << kLevels) stack.push_back({a, i, j, kLevels, bound(a, i, j, kLevels)});
+  const auto byBound = [](const Node& x, const Node& y) { return x.bound < y.bound; };
+  std::sort(stack.begin(), stack.end(), byBound);  // the best last: popped first
+  std::vector<Node> children;
+  while (!stack.empty()) {
+    const Node nd = stack.back();
+    stack.pop_back();
+    if (nd.bound < 0 || nd.bound <= need()) continue;
+    if (nd.L == 0) {
+      const double gx = nd.i * lat, gy = nd.j * lat;
+      keepTop(top,
+              {{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(hds[size_t(nd.a)].th)},
+               nd.bound, int(n)},
+              2.5 * lat, 2.5 * angleStep, keep);
+      continue;
+    }
+    children.clear();
+    const int half = 1 << (nd.L - 1);
+    for (int dj = 0; dj <= half; dj += half)
+      for (int di = 0; di <= half; di += half) {
+        const int i = nd.i + di, j = nd.j + dj;
+        if (i > nT || j > nT) continue;
+        const double b = bound(nd.a, i, j, nd.L - 1);
+        if (b > need()) children.push_back({nd.a, i, j, nd.L - 1, b});
+      }
+    std::sort(children.begin(), children.end(), byBound);
+    stack.insert(stack.end(), children.begin(), children.end());
+  }
+}
+
 // Lattice around `centre`: offsets -halfCells..halfCells in steps of cellStep cells, headings +-halfAngle.
 // Scored on `table` (default: the plain score table); `top`, if given, collects the kTop best separate points.
 CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep,
@@ -109,8 +334,6 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
   const double cdx = centre.x - origin_.x, cdy = centre.y - origin_.y;
   const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
   const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
-  std::vector<int> ix(e.x.size()), iy(e.x.size());
-  std::vector<ptrdiff_t> lin(e.x.size());  // ix + iy * w_: a shift whose endpoints all stay inside is one offset
   const int nT = halfCells / std::max(1, cellStep);
   const double inv = 1.0 / double(e.x.size());
   // A Gaussian prior on the displacement (as Cartographer weights its candidates): its translation factor per
@@ -128,15 +351,7 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
     const double th = centre.yaw + a * angleStep;
     const double dr = prior ? wrapAngle(wrapAngle(th) - prior->yaw) : 0.0;
     const double wR = prior ? std::exp(-0.5 * dr * dr / (sigmaR * sigmaR)) : 1.0;
-    const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw);
-    int minX = w_, maxX = -1, minY = h_, maxY = -1;
-    for (size_t b = 0; b < e.x.size(); ++b) {  // endpoint cell relative to the centre, grid frame
-      ix[b] = int(std::floor(cgx + (c * e.x[b] - s * e.y[b]) / res_));
-      iy[b] = int(std::floor(cgy + (s * e.x[b] + c * e.y[b]) / res_));
-      lin[b] = ptrdiff_t(iy[b]) * w_ + ix[b];
-      minX = std::min(minX, ix[b]), maxX = std::max(maxX, ix[b]);
-      minY = std::min(minY, iy[b]), maxY = std::max(maxY, iy[b]);
-    }
+    const Heading hd = rotate(e, cgx, cgy, th);
     for (int j = -nT; j <= nT; ++j)
       for (int i = -nT; i <= nT; ++i) {
         const int di = i * cellStep, dj = j * cellStep;
@@ -144,37 +359,11 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
           const int rc = int(std::floor(cgx)) + di, rr = int(std::floor(cgy)) + dj;
           if (rc < 0 || rr < 0 || rc >= w_ || rr >= h_ || !(*onlyFree)[size_t(rr) * size_t(w_) + size_t(rc)]) continue;
         }
-        double sum = 0;
         const double weight = prior ? wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * wR : 1.0;
-        if (minX + di >= 0 && minY + dj >= 0 && maxX + di < w_ && maxY + dj < h_) {
-          // Four partial sums: one running sum is a chain of dependent additions (latency-bound). Branch and bound
-          // over the endpoints: every score is <= 1, so once the sum so far plus one per endpoint left cannot
-          // reach what the pose needs to count (beat the kTop-th candidate, or the best), the pose is dropped —
-          // the result is the same as summing all.
-          const double need = top ? (top->size() < kTop ? -1.0 : top->back().score) : best.score;
-          const double sumNeed = need > 0 ? need / (weight * inv) * (1 - 1e-12) : -1.0;
-          const float* sc0 = cells.data() + (ptrdiff_t(dj) * w_ + di);
-          const ptrdiff_t* L = lin.data();
-          const size_t n = lin.size();
-          double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-          size_t b = 0;
-          bool dropped = false;
-          for (; b + 4 <= n; b += 4) {
-            s0 += sc0[L[b]], s1 += sc0[L[b + 1]], s2 += sc0[L[b + 2]], s3 += sc0[L[b + 3]];
-            if ((b & 12) == 12 && (s0 + s1) + (s2 + s3) + double(n - b - 4) < sumNeed) {
-              dropped = true;
-              break;
-            }
-          }
-          if (dropped) continue;
-          for (; b < n; ++b) s0 += sc0[L[b]];
-          sum = (s0 + s1) + (s2 + s3);
-        } else {
-          for (size_t b = 0; b < ix.size(); ++b) {
-            const int q = ix[b] + di, r = iy[b] + dj;
-            if (q >= 0 && r >= 0 && q < w_ && r < h_) sum += cells[size_t(r) * size_t(w_) + size_t(q)];
-          }
-        }
+        // What the pose needs to count: beat the kTop-th candidate, or the best.
+        const double need = top ? (top->size() < kTop ? -1.0 : top->back().score) : best.score;
+        const double sum = sumAt(cells, hd, di, dj, need > 0 ? need / (weight * inv) * (1 - 1e-12) : -1.0);
+        if (sum < 0) continue;
         const double sc = sum * inv * weight;
         if (top && sc > (top->size() < kTop ? -1.0 : top->back().score)) {
           const double gx = di * res_, gy = dj * res_;
@@ -211,15 +400,23 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
   // Coarse: on the max-filtered table (an upper bound of every pose within half a step); the best few
   // separate candidates are refined and the best refined one kept.
   std::vector<CorrelativeMatch> top;
-  const CorrelativeMatch c0 =
-      grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR,
-           step > 1 ? &pooled(step / 2) : nullptr, &top);
-  if (c0.score < 0) return c0;
+  if (opt.branchAndBound) {
+    branchAndBound(ec, centre, half, step, opt.angularWindow, aStep, centre, sT, sR, kTop, top);
+  } else {
+    grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR,
+         step > 1 ? &pooled(step / 2) : nullptr, &top);
+  }
+  if (top.empty()) {
+    CorrelativeMatch none;
+    none.score = -1;
+    none.beams = int(e.x.size());
+    return none;
+  }
   CorrelativeMatch m;
   m.score = -1;
   for (const CorrelativeMatch& c : top) {
     // Fine: one cell and a quarter of the coarse heading step around the candidate.
-    CorrelativeMatch f = grid(e, c.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);
+    const CorrelativeMatch f = grid(e, c.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);
     if (f.score > m.score) m = f;
   }
   const CorrelativeMatch f = grid(e, m.pose, 1, 1, aStep / 4, std::max(0.0022, aStep / 16), nullptr, &centre, sT, sR);

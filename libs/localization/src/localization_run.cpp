@@ -113,6 +113,11 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   if (opt.matcher) {  // map preprocessing, outside the per-step times
     opt.matcher->prepare(opt.recoveryWindow);
     opt.matcher->prepare(opt.unknownMotionWindow);
+    for (double lw = 0.25; lw < opt.recoveryWindow.linearWindow; lw += 0.25) {  // widePriorSearch's windows
+      CorrelativeSearchOptions w = opt.recoveryWindow;
+      w.linearWindow = lw;
+      opt.matcher->prepare(w);
+    }
   }
   for (size_t k = 0; k < steps.size(); ++k) {
     const io::RawlogStep& s = steps[k];

@@ -3,6 +3,8 @@
 // window of Cartographer's RealTimeCorrelativeScanMatcher2D): every pose of a grid of headings and cell offsets
 // is scored by the mean, over the beams' endpoints, of exp(-f^2 / 2 s^2), f the endpoint's distance to the nearest
 // surface (the likelihood field). Used to re-localize when the EKF has lost track, and for a global initial pose.
+#include <cstddef>
+#include <cstdint>
 #include <map>
 #include <vector>
 
@@ -18,6 +20,9 @@ struct CorrelativeSearchOptions {
   double angularWindow = 0.8;   ///< and the heading within +- this (rad)
   int maxBeams = 90;            ///< endpoints used (evenly spread over the valid beams)
   int coarseStride = 1;         ///< the coarse lattice scores every coarseStride-th of them (the fine passes all)
+  /// The coarse lattice by branch and bound over translation (Hess et al. 2016) instead of scoring every point:
+  /// the same best points, fewer scored (false: exhaustive, kept as the reference the tests compare with).
+  bool branchAndBound = true;
 };
 
 struct CorrelativeMatch {
@@ -49,7 +54,28 @@ class CorrelativeMatcher {
   struct Endpoints {
     std::vector<double> x, y;  // in the robot frame
   };
+  /// The endpoints rotated to one heading: their cells relative to the search centre (grid frame).
+  struct Heading {
+    double th = 0, wR = 1;
+    std::vector<int> ix, iy;
+    std::vector<ptrdiff_t> lin;  // ix + iy * w_
+    int minX = 0, maxX = 0, minY = 0, maxY = 0;
+  };
+  /// Per-cell bounds for the branch and bound over a coarse lattice of `step` cells: level[L - 1] holds, at a
+  /// cell, the maximum of the score over the (2^L - 1) step + 2 (step / 2) + 1 cells each way from step / 2 before
+  /// it (so it bounds the 2^L x 2^L lattice points anchored there, each scored on pooled(step / 2)), quantised up
+  /// to 1/255; padded by `pad` cells below and step / 2 above.
+  struct Pyramid {
+    int pad = 0, wp = 0, hp = 0;
+    std::vector<std::vector<uint8_t>> level;
+  };
   Endpoints endpoints(const Scan& scan, int maxBeams) const;
+  Heading rotate(const Endpoints& e, double cgx, double cgy, double th) const;
+  double sumAt(const std::vector<float>& cells, const Heading& hd, int di, int dj, double sumNeed) const;
+  const Pyramid& pyramid(int step) const;
+  void branchAndBound(const Endpoints& e, const Pose2& centre, int halfCells, int step, double halfAngle,
+                      double angleStep, const Pose2& prior, double sigmaT, double sigmaR, size_t keep,
+                      std::vector<CorrelativeMatch>& top) const;
   CorrelativeMatch grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep, double halfAngle,
                         double angleStep, const std::vector<uint8_t>* onlyFree, const Pose2* prior, double sigmaT,
                         double sigmaR, const std::vector<float>* table = nullptr,
@@ -62,6 +88,7 @@ class CorrelativeMatcher {
   std::vector<float> score_;    // per cell
   std::vector<uint8_t> free_;   // per cell: free (candidate robot position)
   mutable std::map<int, std::vector<float>> pooled_;  // score_ max-filtered over (2h+1)^2 cells, by h
+  mutable std::map<int, Pyramid> pyramids_;            // by coarse step
 };
 
 }  // namespace amr::localization
