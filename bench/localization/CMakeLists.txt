@@ -12,3 +12,7 @@ set_target_properties(amr-bench-simplemap2grid PROPERTIES RUNTIME_OUTPUT_DIRECTO
 add_executable(amr-bench-mrpt-resimulate mrpt_resimulate.cpp)
 target_link_libraries(amr-bench-mrpt-resimulate PRIVATE amr::io amr::maps amr::core mrpt::maps mrpt::obs)
 set_target_properties(amr-bench-mrpt-resimulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# One correlative search: branch and bound against the exhaustive coarse lattice, on a rawlog's scans.
+add_executable(bench_localization_correlative bench_correlative.cpp)
+target_link_libraries(bench_localization_correlative PRIVATE amr::localization amr::io amr::maps)
+set_target_properties(bench_localization_correlative PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
