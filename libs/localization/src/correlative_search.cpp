@@ -67,7 +67,7 @@ int CorrelativeMatcher::coarseStep(const CorrelativeSearchOptions& opt) const {
 }
 
 void CorrelativeMatcher::prepare(const CorrelativeSearchOptions& opt) const {
-  pooled(coarseStep(opt) / 2);
+  if (coarseStep(opt) > 1) pooled(coarseStep(opt) / 2);  // a step of one cell is scored on score_ itself
   if (opt.branchAndBound) pyramid(coarseStep(opt));
 }
 
@@ -157,16 +157,14 @@ const CorrelativeMatcher::Pyramid& CorrelativeMatcher::pyramid(int step) const {
     for (int c = 0; c < w_; ++c)
       q[size_t(r + p.pad) * wp + size_t(c + p.pad)] =
           uint8_t(std::min(255.0f, std::ceil(score_[size_t(r) * size_t(w_) + size_t(c)] * 255.0f)));
-  // Each level from the one below by two shifted maxima per axis, whole rows at a time: level L at cell x covers
-  // x - h0 .. x + (2^L - 1) step + h0 = level L-1 at x and at x + 2^(L-1) step (contiguous, as 2 h0 + 1 >= step).
   const auto maxAlongX = [&](const std::vector<uint8_t>& in, std::vector<uint8_t>& out, int lo, int hi) {
     for (size_t r = 0; r < size_t(p.hp); ++r) {  // out[x] = max(in[x + lo .. x + hi]), 0 outside the row
       const uint8_t* row = in.data() + r * wp;
       uint8_t* o = out.data() + r * wp;
-      for (int x = 0; x < p.wp; ++x) {
-        uint8_t m = 0;
-        for (int k = std::max(lo, -x); k <= hi && x + k < p.wp; ++k) m = std::max(m, row[x + k]);
-        o[x] = m;
+      std::fill(o, o + wp, uint8_t(0));
+      for (int k = lo; k <= hi; ++k) {
+        const int x0 = std::max(0, -k), x1 = std::min(p.wp, p.wp - k);  // x + k inside the row
+        for (int x = x0; x < x1; ++x) o[x] = std::max(o[x], row[x + k]);
       }
     }
   };
@@ -183,13 +181,17 @@ const CorrelativeMatcher::Pyramid& CorrelativeMatcher::pyramid(int step) const {
   std::vector<uint8_t> tmp(np);
   maxAlongX(q, tmp, -h0, h0);
   maxAlongY(tmp, lev, -h0, h0);
+  // Each level from the one below by two shifted maxima per axis, whole rows at a time: level L at cell x covers
+  // x - h0 .. x + (2^L - 1) step + h0 = level L-1 at x and at x + 2^(L-1) step (contiguous, as 2 h0 + 1 >= step).
   for (int L = 1; L <= kLevels; ++L) {
     const int d = (1 << (L - 1)) * step;
     std::vector<uint8_t> next(np);
     for (size_t r = 0; r < size_t(p.hp); ++r) {  // along x: max(lev[x], lev[x + d])
       const uint8_t* row = lev.data() + r * wp;
       uint8_t* o = tmp.data() + r * wp;
-      for (size_t x = 0; x < wp; ++x) o[x] = x + size_t(d) < wp ? std::max(row[x], row[x + size_t(d)]) : row[x];
+      const size_t split = wp > size_t(d) ? wp - size_t(d) : 0;
+      for (size_t x = 0; x < split; ++x) o[x] = std::max(row[x], row[x + size_t(d)]);
+      std::copy(row + split, row + wp, o + split);
     }
     for (size_t r = 0; r < size_t(p.hp); ++r) {  // along y: max(row r, row r + d)
       const uint8_t* row = tmp.data() + r * wp;
@@ -201,8 +203,8 @@ const CorrelativeMatcher::Pyramid& CorrelativeMatcher::pyramid(int step) const {
         std::copy(row, row + wp, o);
       }
     }
-    p.level.push_back(next);
-    lev = std::move(next);
+    lev = next;
+    p.level.push_back(std::move(next));
   }
   return pyramids_.emplace(step, std::move(p)).first->second;
 }

@@ -80,6 +80,11 @@ void accumulate(UpdateStats& sum, const UpdateStats& u) {
   }
 }
 
+// A step whose motion the rawlog does not give: no odometry, or a zero increment (CARMEN Orebro).
+bool unknownMotionAt(const io::RawlogStep& s) {
+  return !s.odometry || (s.odometry->delta.x == 0 && s.odometry->delta.y == 0 && s.odometry->delta.yaw == 0);
+}
+
 // The correlative search's best pose within 2 sigma of a wide prior (LocalizationRunOptions::widePriorStd), the
 // window rounded up to quarter metres and tenths of a radian so that few score tables are built.
 std::optional<Pose2> widePriorSearch(const CorrelativeMatcher& matcher, const Scan& scan, const EkfLocalizer& ekf,
@@ -112,7 +117,12 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   AdaptiveMotionNoise adaptive(opt.adaptiveMotionMemory, 1 / opt.adaptiveMotionRange, opt.adaptiveMotionRange);
   if (opt.matcher) {  // map preprocessing, outside the per-step times
     opt.matcher->prepare(opt.recoveryWindow);
-    opt.matcher->prepare(opt.unknownMotionWindow);
+    // The unknown-motion window's tables only for a rawlog with scans at steps without an odometry increment.
+    for (size_t k = 1; k < steps.size(); ++k)
+      if (!steps[k].scans.empty() && unknownMotionAt(steps[k])) {
+        opt.matcher->prepare(opt.unknownMotionWindow);
+        break;
+      }
     for (double lw = 0.25; lw < opt.recoveryWindow.linearWindow; lw += 0.25) {  // widePriorSearch's windows
       CorrelativeSearchOptions w = opt.recoveryWindow;
       w.linearWindow = lw;
@@ -136,8 +146,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     if (ekf.hasMap())
       for (size_t i = 0; i < s.scans.size(); ++i) {
         const Scan scan = scanFromRawlog(s.scans[i]);
-        const bool unknownMotion =
-            k > 0 && (!s.odometry || (s.odometry->delta.x == 0 && s.odometry->delta.y == 0 && s.odometry->delta.yaw == 0));
+        const bool unknownMotion = k > 0 && unknownMotionAt(s);
         if (i == 0 && opt.matcher && unknownMotion) {
           ++sum.recoveryTries;
           const CorrelativeMatch m = opt.matcher->search(scan, xPrior, opt.unknownMotionWindow);
