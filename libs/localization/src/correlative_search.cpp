@@ -322,13 +322,16 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
 
 // Lattice around `centre`: offsets -halfCells..halfCells in steps of cellStep cells, headings +-halfAngle.
 // Scored on `table` (default: the plain score table); `top`, if given, collects the kTop best separate points.
+// Only a pose scoring above `floor` is returned (else the score stays at `floor`): a refinement that cannot beat
+// another candidate's drops its poses early.
 CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep,
                                           double halfAngle, double angleStep, const std::vector<uint8_t>* onlyFree,
                                           const Pose2* prior, double sigmaT, double sigmaR,
-                                          const std::vector<float>* table, std::vector<CorrelativeMatch>* top) const {
+                                          const std::vector<float>* table, std::vector<CorrelativeMatch>* top,
+                                          double floor) const {
   const std::vector<float>& cells = table ? *table : score_;
   CorrelativeMatch best;
-  best.score = -1;
+  best.score = floor;
   best.beams = int(e.x.size());
   if (e.x.empty()) return best;
   const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
@@ -418,7 +421,8 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
   m.score = -1;
   for (const CorrelativeMatch& c : top) {
     // Fine: one cell and a quarter of the coarse heading step around the candidate.
-    const CorrelativeMatch f = grid(e, c.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR);
+    const CorrelativeMatch f =
+        grid(e, c.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR, nullptr, nullptr, m.score);
     if (f.score > m.score) m = f;
   }
   const CorrelativeMatch f = grid(e, m.pose, 1, 1, aStep / 4, std::max(0.0022, aStep / 16), nullptr, &centre, sT, sR);

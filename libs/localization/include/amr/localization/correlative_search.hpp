@@ -79,7 +79,7 @@ class CorrelativeMatcher {
   CorrelativeMatch grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep, double halfAngle,
                         double angleStep, const std::vector<uint8_t>* onlyFree, const Pose2* prior, double sigmaT,
                         double sigmaR, const std::vector<float>* table = nullptr,
-                        std::vector<CorrelativeMatch>* top = nullptr) const;
+                        std::vector<CorrelativeMatch>* top = nullptr, double floor = -1) const;
   const std::vector<float>& pooled(int h) const;
   int coarseStep(const CorrelativeSearchOptions& opt) const;
   int w_ = 0, h_ = 0;
