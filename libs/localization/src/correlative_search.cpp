@@ -95,22 +95,33 @@ const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
   return pooled_.emplace(h, maxFilter(maxFilter(score_, 0, 1), 1, 0)).first->second;
 }
 
-// The endpoints' cells at heading `th` relative to the centre's cell (cgx, cgy) and their bounding box.
-CorrelativeMatcher::Heading CorrelativeMatcher::rotate(const Endpoints& e, double cgx, double cgy, double th) const {
-  Heading hd;
+// The endpoints' cells at heading `th` relative to the centre's cell (cgx, cgy) and their bounding box, into `hd`
+// (its buffers reused from heading to heading).
+void CorrelativeMatcher::rotate(const Endpoints& e, double cgx, double cgy, double th, Heading& hd) const {
   hd.th = th;
   const size_t n = e.x.size();
   hd.ix.resize(n), hd.iy.resize(n), hd.lin.resize(n);
-  hd.minX = w_, hd.maxX = -1, hd.minY = h_, hd.maxY = -1;
-  const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw);
+  const double c = std::cos(th - origin_.yaw), s = std::sin(th - origin_.yaw), res = res_;
+  const auto floorInt = [](double v) {  // std::floor for cells (|v| < 2^31), without its library call
+    const int i = int(v);
+    return i - int(v < double(i));
+  };
+  // Locals, not hd's members: the stores to the vectors would otherwise reload them every endpoint.
+  int minX = w_, maxX = -1, minY = h_, maxY = -1;
+  const ptrdiff_t w = w_;
+  const double* ex = e.x.data();
+  const double* ey = e.y.data();
+  int* ix = hd.ix.data();
+  int* iy = hd.iy.data();
+  ptrdiff_t* lin = hd.lin.data();
   for (size_t b = 0; b < n; ++b) {
-    hd.ix[b] = int(std::floor(cgx + (c * e.x[b] - s * e.y[b]) / res_));
-    hd.iy[b] = int(std::floor(cgy + (s * e.x[b] + c * e.y[b]) / res_));
-    hd.lin[b] = ptrdiff_t(hd.iy[b]) * w_ + hd.ix[b];
-    hd.minX = std::min(hd.minX, hd.ix[b]), hd.maxX = std::max(hd.maxX, hd.ix[b]);
-    hd.minY = std::min(hd.minY, hd.iy[b]), hd.maxY = std::max(hd.maxY, hd.iy[b]);
+    const int qx = floorInt(cgx + (c * ex[b] - s * ey[b]) / res);
+    const int qy = floorInt(cgy + (s * ex[b] + c * ey[b]) / res);
+    ix[b] = qx, iy[b] = qy, lin[b] = ptrdiff_t(qy) * w + qx;
+    minX = std::min(minX, qx), maxX = std::max(maxX, qx);
+    minY = std::min(minY, qy), maxY = std::max(maxY, qy);
   }
-  return hd;
+  hd.minX = minX, hd.maxX = maxX, hd.minY = minY, hd.maxY = maxY;
 }
 
 // Sum of `cells` over the endpoints shifted by (di, dj) cells; -1 once the sum so far plus one per endpoint left
@@ -239,16 +250,29 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
       wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] =
           std::exp(-0.5 * (std::pow(px - prior.x, 2) + std::pow(py - prior.y, 2)) / (sigmaT * sigmaT));
     }
-  std::vector<Heading> hds;
-  std::vector<std::vector<ptrdiff_t>> linP;  // the endpoints' padded cells in the pyramid
+  std::vector<Heading> hds(size_t(2 * nA + 1));
+  std::vector<ptrdiff_t> linP(hds.size() * n);  // the endpoints' padded cells in the pyramid, heading by heading
   for (int a = -nA; a <= nA; ++a) {
-    Heading hd = rotate(e, cgx, cgy, centre.yaw + a * angleStep);
+    Heading& hd = hds[size_t(a + nA)];
+    rotate(e, cgx, cgy, centre.yaw + a * angleStep, hd);
     const double dr = wrapAngle(wrapAngle(hd.th) - prior.yaw);
     hd.wR = std::exp(-0.5 * dr * dr / (sigmaR * sigmaR));
-    std::vector<ptrdiff_t> lp(n);
+    ptrdiff_t* lp = linP.data() + size_t(a + nA) * n;
     for (size_t b = 0; b < n; ++b) lp[b] = ptrdiff_t(hd.iy[b] + pyr.pad) * pyr.wp + hd.ix[b] + pyr.pad;
-    hds.push_back(std::move(hd)), linP.push_back(std::move(lp));
   }
+  // The largest translation weight over a node's box, one factor per axis: exp(-d^2 / 2 sigma^2) of the distance
+  // from the prior to the box along that axis, by anchor and level.
+  const auto axisWeights = [&](double pg) {
+    std::vector<double> w(size_t(nSide) * size_t(kLevels + 1));
+    for (int i = -nT; i <= nT; ++i)
+      for (int L = 0; L <= kLevels; ++L) {
+        const int i1 = std::min(nT, i + (1 << L) - 1);
+        const double d = std::clamp(pg, i * lat, i1 * lat) - pg;
+        w[size_t(i + nT) * size_t(kLevels + 1) + size_t(L)] = std::exp(-0.5 * d * d / (sigmaT * sigmaT));
+      }
+    return w;
+  };
+  const std::vector<double> wX = axisWeights(pgx), wY = axisWeights(pgy);
   const auto need = [&] { return top.size() < keep ? -1.0 : top.back().score; };
   struct Node {
     int a, i, j, L;  // heading index, lattice anchor (lowest i, j), level (0: one lattice point)
@@ -265,16 +289,15 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
       const double sum = sumAt(cells, hd, di, dj, nd > 0 ? nd / (w * inv) * (1 - 1e-12) : -1.0);
       return sum < 0 ? -1.0 : sum * inv * w;
     }
-    const int i1 = std::min(nT, i + (1 << L) - 1), j1 = std::min(nT, j + (1 << L) - 1);
-    const double dx = std::clamp(pgx, i * lat, i1 * lat) - pgx, dy = std::clamp(pgy, j * lat, j1 * lat) - pgy;
-    const double w = std::exp(-0.5 * (dx * dx + dy * dy) / (sigmaT * sigmaT)) * hd.wR * (1 + 1e-9);
+    const double w = wX[size_t(i + nT) * size_t(kLevels + 1) + size_t(L)] *
+                     wY[size_t(j + nT) * size_t(kLevels + 1) + size_t(L)] * hd.wR * (1 + 1e-9);
     const std::vector<uint8_t>& lev = pyr.level[size_t(L - 1)];
     const long needQ = nd > 0 ? long(std::floor(nd / (w * inv) * 255.0 * (1 - 1e-9))) : -1;
     long sum = 0;
     if (hd.minX + di + pyr.pad >= 0 && hd.minY + dj + pyr.pad >= 0 && hd.maxX + di + pyr.pad < pyr.wp &&
         hd.maxY + dj + pyr.pad < pyr.hp) {
       const uint8_t* base = lev.data() + (ptrdiff_t(dj) * pyr.wp + di);
-      const ptrdiff_t* lp = linP[size_t(a)].data();
+      const ptrdiff_t* lp = linP.data() + size_t(a) * n;
       for (size_t b = 0; b < n; ++b) {
         sum += base[lp[b]];
         if ((b & 15) == 15 && sum + long(n - b - 1) * 255 < needQ) return -1.0;
@@ -352,11 +375,12 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
       wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] =
           std::exp(-0.5 * (std::pow(px - prior->x, 2) + std::pow(py - prior->y, 2)) / (sigmaT * sigmaT));
     }
+  Heading hd;
   for (int a = -nA; a <= nA; ++a) {
     const double th = centre.yaw + a * angleStep;
     const double dr = prior ? wrapAngle(wrapAngle(th) - prior->yaw) : 0.0;
     const double wR = prior ? std::exp(-0.5 * dr * dr / (sigmaR * sigmaR)) : 1.0;
-    const Heading hd = rotate(e, cgx, cgy, th);
+    rotate(e, cgx, cgy, th, hd);
     for (int j = -nT; j <= nT; ++j)
       for (int i = -nT; i <= nT; ++i) {
         const int di = i * cellStep, dj = j * cellStep;

@@ -70,7 +70,7 @@ class CorrelativeMatcher {
     std::vector<std::vector<uint8_t>> level;
   };
   Endpoints endpoints(const Scan& scan, int maxBeams) const;
-  Heading rotate(const Endpoints& e, double cgx, double cgy, double th) const;
+  void rotate(const Endpoints& e, double cgx, double cgy, double th, Heading& hd) const;
   double sumAt(const std::vector<float>& cells, const Heading& hd, int di, int dj, double sumNeed) const;
   const Pyramid& pyramid(int step) const;
   void branchAndBound(const Endpoints& e, const Pose2& centre, int halfCells, int step, double halfAngle,
