@@ -39,8 +39,9 @@ class CorrelativeMatcher {
   /// Score of one pose.
   double score(const Scan& scan, const Pose2& pose, int maxBeams = 90) const;
   /// Best pose within the window around `centre`: a coarse lattice (about 12 steps each way, 30 in heading)
-  /// scored on the max-filtered table (each point bounds the translations of its step), its 4 best separate
-  /// points refined to one cell and ~0.75 deg, the best of those to ~0.2 deg; candidates are weighted by a
+  /// scored on the max-filtered table (each point bounds the translations of its step) and searched by branch and
+  /// bound (opt.branchAndBound), its 4 best separate points refined to one cell and ~0.75 deg, the best of those
+  /// to ~0.2 deg; candidates are weighted by a
   /// Gaussian prior on their displacement from the centre (sigma 3x the window), so that an ambiguous corridor
   /// keeps the nearest fit. The returned score is the match's own (no prior).
   CorrelativeMatch search(const Scan& scan, const Pose2& centre, const CorrelativeSearchOptions& opt) const;
