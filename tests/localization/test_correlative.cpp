@@ -55,8 +55,8 @@ TEST(CorrelativeSearch, BranchAndBoundFindsTheExhaustiveLatticesMatch) {
       urot(-1.0, 1.0);
   int same = 0, tried = 0;
   double worst = 0;  // the largest score the branch and bound's match falls short of the exhaustive one's by
-  for (const CorrelativeSearchOptions window : {CorrelativeSearchOptions{1.5, 1.6, 90, 2},
-                                                CorrelativeSearchOptions{3.5, 1.6, 90, 2},
+  const LocalizationRunOptions defaults;
+  for (const CorrelativeSearchOptions window : {defaults.recoveryWindow, defaults.unknownMotionWindow,
                                                 CorrelativeSearchOptions{0.5, 0.3, 60, 1}}) {
     for (int k = 0; k < 25; ++k) {
       Pose2 truth{ux(rng), uy(rng), uyaw(rng)};

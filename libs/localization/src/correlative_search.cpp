@@ -46,9 +46,8 @@ CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, in
 namespace {
 constexpr size_t kTop = 4;  // coarse candidates refined
 
-// The best `keep` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
-void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR,
-             size_t keep = kTop) {
+// The best `kTop` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
+void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR) {
   const auto near = [&](const CorrelativeMatch& t) {
     return std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT &&
            std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR;
@@ -58,7 +57,45 @@ void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, doub
   top.erase(std::remove_if(top.begin(), top.end(), near), top.end());  // every worse neighbour goes
   auto at = std::find_if(top.begin(), top.end(), [&](const CorrelativeMatch& t) { return t.score < c.score; });
   top.insert(at, c);
-  if (top.size() > keep) top.pop_back();
+  if (top.size() > kTop) top.pop_back();
+}
+
+// out = the maximum of `in` (w x h, row-major) over the (2 r + 1)^2 cells around each cell, cells outside the
+// grid left out; separable, whole rows at a time.
+template <typename T>
+std::vector<T> boxMax(const std::vector<T>& in, int w, int h, int r) {
+  std::vector<T> rows(in.size(), T(0)), out(in.size(), T(0));
+  for (size_t y = 0; y < size_t(h); ++y) {  // along x
+    const T* row = in.data() + y * size_t(w);
+    T* o = rows.data() + y * size_t(w);
+    for (int k = -r; k <= r; ++k)
+      for (int x = std::max(0, -k); x < std::min(w, w - k); ++x) o[x] = std::max(o[x], row[x + k]);
+  }
+  for (int y = 0; y < h; ++y) {  // along y
+    T* o = out.data() + size_t(y) * size_t(w);
+    for (int k = std::max(-r, -y); k <= r && y + k < h; ++k) {
+      const T* row = rows.data() + size_t(y + k) * size_t(w);
+      for (size_t x = 0; x < size_t(w); ++x) o[x] = std::max(o[x], row[x]);
+    }
+  }
+  return out;
+}
+
+// The prior weight of each lattice point (offsets -nT..nT of `step` cells around `centre`, row-major by j then
+// i): a Gaussian (sigma `sigmaT`) of its distance to `prior`, as Cartographer weights its candidates.
+std::vector<double> priorWeights(const Pose2& centre, const Pose2& prior, const Pose2& origin, int nT, int step,
+                                 double res, double sigmaT) {
+  const double oc = std::cos(origin.yaw), os = std::sin(origin.yaw);
+  const size_t nSide = size_t(2 * nT + 1);
+  std::vector<double> wT(nSide * nSide);
+  for (int j = -nT; j <= nT; ++j)
+    for (int i = -nT; i <= nT; ++i) {
+      const double gx = i * step * res, gy = j * step * res;
+      const double px = centre.x + oc * gx - os * gy, py = centre.y + os * gx + oc * gy;
+      wT[size_t(j + nT) * nSide + size_t(i + nT)] =
+          std::exp(-0.5 * (std::pow(px - prior.x, 2) + std::pow(py - prior.y, 2)) / (sigmaT * sigmaT));
+    }
+  return wT;
 }
 }  // namespace
 
@@ -78,21 +115,7 @@ void CorrelativeMatcher::prepare(const CorrelativeSearchOptions& opt) const {
 const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
   auto it = pooled_.find(h);
   if (it != pooled_.end()) return it->second;
-  // Separable: the maximum within h cells along the columns (dq = 1), then along the rows (dr = 1).
-  const auto maxFilter = [&](const std::vector<float>& in, int dr, int dq) {
-    std::vector<float> out(in.size());
-    for (int r = 0; r < h_; ++r)
-      for (int q = 0; q < w_; ++q) {
-        float m = 0;
-        for (int k = -h; k <= h; ++k) {
-          const int rr = r + k * dr, qq = q + k * dq;
-          if (rr >= 0 && rr < h_ && qq >= 0 && qq < w_) m = std::max(m, in[size_t(rr) * size_t(w_) + size_t(qq)]);
-        }
-        out[size_t(r) * size_t(w_) + size_t(q)] = m;
-      }
-    return out;
-  };
-  return pooled_.emplace(h, maxFilter(maxFilter(score_, 0, 1), 1, 0)).first->second;
+  return pooled_.emplace(h, boxMax(score_, w_, h_, h)).first->second;
 }
 
 // The endpoints' cells at heading `th` relative to the centre's cell (cgx, cgy) and their bounding box, into `hd`
@@ -163,35 +186,12 @@ const CorrelativeMatcher::Pyramid& CorrelativeMatcher::pyramid(int step) const {
   p.wp = w_ + p.pad + h0, p.hp = h_ + p.pad + h0;
   const size_t wp = size_t(p.wp), np = wp * size_t(p.hp);
   // Level 0, padded: the score rounded up to 1/255 (a bound stays a bound), max-filtered over (2 h0 + 1)^2 cells.
-  std::vector<uint8_t> q(np, 0), lev(np, 0);
+  std::vector<uint8_t> q(np, 0);
   for (int r = 0; r < h_; ++r)
     for (int c = 0; c < w_; ++c)
       q[size_t(r + p.pad) * wp + size_t(c + p.pad)] =
           uint8_t(std::min(255.0f, std::ceil(score_[size_t(r) * size_t(w_) + size_t(c)] * 255.0f)));
-  const auto maxAlongX = [&](const std::vector<uint8_t>& in, std::vector<uint8_t>& out, int lo, int hi) {
-    for (size_t r = 0; r < size_t(p.hp); ++r) {  // out[x] = max(in[x + lo .. x + hi]), 0 outside the row
-      const uint8_t* row = in.data() + r * wp;
-      uint8_t* o = out.data() + r * wp;
-      std::fill(o, o + wp, uint8_t(0));
-      for (int k = lo; k <= hi; ++k) {
-        const int x0 = std::max(0, -k), x1 = std::min(p.wp, p.wp - k);  // x + k inside the row
-        for (int x = x0; x < x1; ++x) o[x] = std::max(o[x], row[x + k]);
-      }
-    }
-  };
-  const auto maxAlongY = [&](const std::vector<uint8_t>& in, std::vector<uint8_t>& out, int lo, int hi) {
-    for (int r = 0; r < p.hp; ++r) {  // out row r = max of rows r + lo .. r + hi, elementwise
-      uint8_t* o = out.data() + size_t(r) * wp;
-      std::fill(o, o + wp, uint8_t(0));
-      for (int k = std::max(lo, -r); k <= hi && r + k < p.hp; ++k) {
-        const uint8_t* row = in.data() + size_t(r + k) * wp;
-        for (size_t x = 0; x < wp; ++x) o[x] = std::max(o[x], row[x]);
-      }
-    }
-  };
-  std::vector<uint8_t> tmp(np);
-  maxAlongX(q, tmp, -h0, h0);
-  maxAlongY(tmp, lev, -h0, h0);
+  std::vector<uint8_t> lev = boxMax(q, p.wp, p.hp, h0), tmp(np);
   // Each level from the one below by two shifted maxima per axis, whole rows at a time: level L at cell x covers
   // x - h0 .. x + (2^L - 1) step + h0 = level L-1 at x and at x + 2^(L-1) step (contiguous, as 2 h0 + 1 >= step).
   for (int L = 1; L <= kLevels; ++L) {
@@ -220,60 +220,45 @@ const CorrelativeMatcher::Pyramid& CorrelativeMatcher::pyramid(int step) const {
   return pyramids_.emplace(step, std::move(p)).first->second;
 }
 
-// Branch and bound over a lattice's translations (Hess, Kohler, Rapp, Andor, "Real-time loop closure in 2D LIDAR
-// SLAM", ICRA 2016, Algorithm 3), every heading's nodes in one depth-first search, best bound first: a node of
-// 2^L x 2^L lattice points is bounded by the pyramid's level L times the largest prior weight over it, and dropped
-// when that cannot beat the keep-th candidate; a single lattice point is scored exactly as grid() scores it, so
-// the best point is the exhaustive lattice's (the other keep - 1, separated as keepTop separates them, can differ
-// where the order in which near points are met decides which of them is kept).
+// Branch and bound over the coarse lattice's translations (Hess, Kohler, Rapp, Andor, "Real-time loop closure in
+// 2D LIDAR SLAM", ICRA 2016, Algorithm 3), every heading's nodes in one depth-first search, best bound first: a node
+// of 2^L x 2^L lattice points is bounded by the pyramid's level L times the largest prior weight over it (the prior
+// is centred on `centre`), and dropped when that cannot beat the kTop-th candidate; a single lattice point is
+// scored exactly as grid() scores it, so the best point is the exhaustive lattice's (the other kTop - 1, separated
+// as keepTop separates them, can differ where the order in which near points are met decides which is kept).
 void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre, int halfCells, int step,
-                                        double halfAngle, double angleStep, const Pose2& prior, double sigmaT,
-                                        double sigmaR, size_t keep, std::vector<CorrelativeMatch>& top) const {
+                                        double halfAngle, double angleStep, double sigmaT, double sigmaR,
+                                        std::vector<CorrelativeMatch>& top) const {
   if (e.x.empty()) return;
   const std::vector<float>& cells = step > 1 ? pooled(step / 2) : score_;
   const Pyramid& pyr = pyramid(step);
   const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
   const double cdx = centre.x - origin_.x, cdy = centre.y - origin_.y;
   const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
-  // The prior's offset from the centre in the grid frame (m).
-  const double pgx = oc * (prior.x - centre.x) + os * (prior.y - centre.y);
-  const double pgy = -os * (prior.x - centre.x) + oc * (prior.y - centre.y);
   const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
   const int nT = halfCells / step, nSide = 2 * nT + 1;
   const size_t n = e.x.size();
   const double inv = 1.0 / double(n), lat = step * res_;
-  std::vector<double> wT(size_t(nSide) * size_t(nSide));  // a lattice point's prior weight, as grid() computes it
-  for (int j = -nT; j <= nT; ++j)
-    for (int i = -nT; i <= nT; ++i) {
-      const double gx = i * lat, gy = j * lat;
-      const double px = centre.x + oc * gx - os * gy, py = centre.y + os * gx + oc * gy;
-      wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] =
-          std::exp(-0.5 * (std::pow(px - prior.x, 2) + std::pow(py - prior.y, 2)) / (sigmaT * sigmaT));
-    }
+  const std::vector<double> wT = priorWeights(centre, centre, origin_, nT, step, res_, sigmaT);  // as grid() has them
   std::vector<Heading> hds(size_t(2 * nA + 1));
   std::vector<ptrdiff_t> linP(hds.size() * n);  // the endpoints' padded cells in the pyramid, heading by heading
   for (int a = -nA; a <= nA; ++a) {
     Heading& hd = hds[size_t(a + nA)];
     rotate(e, cgx, cgy, centre.yaw + a * angleStep, hd);
-    const double dr = wrapAngle(wrapAngle(hd.th) - prior.yaw);
+    const double dr = wrapAngle(wrapAngle(hd.th) - centre.yaw);
     hd.wR = std::exp(-0.5 * dr * dr / (sigmaR * sigmaR));
     ptrdiff_t* lp = linP.data() + size_t(a + nA) * n;
     for (size_t b = 0; b < n; ++b) lp[b] = ptrdiff_t(hd.iy[b] + pyr.pad) * pyr.wp + hd.ix[b] + pyr.pad;
   }
   // The largest translation weight over a node's box, one factor per axis: exp(-d^2 / 2 sigma^2) of the distance
-  // from the prior to the box along that axis, by anchor and level.
-  const auto axisWeights = [&](double pg) {
-    std::vector<double> w(size_t(nSide) * size_t(kLevels + 1));
-    for (int i = -nT; i <= nT; ++i)
-      for (int L = 0; L <= kLevels; ++L) {
-        const int i1 = std::min(nT, i + (1 << L) - 1);
-        const double d = std::clamp(pg, i * lat, i1 * lat) - pg;
-        w[size_t(i + nT) * size_t(kLevels + 1) + size_t(L)] = std::exp(-0.5 * d * d / (sigmaT * sigmaT));
-      }
-    return w;
-  };
-  const std::vector<double> wX = axisWeights(pgx), wY = axisWeights(pgy);
-  const auto need = [&] { return top.size() < keep ? -1.0 : top.back().score; };
+  // from the centre to the box along that axis, by anchor and level (the same for x and y).
+  std::vector<double> wAxis(size_t(nSide) * size_t(kLevels + 1));
+  for (int i = -nT; i <= nT; ++i)
+    for (int L = 0; L <= kLevels; ++L) {
+      const double d = std::clamp(0.0, i * lat, std::min(nT, i + (1 << L) - 1) * lat);
+      wAxis[size_t(i + nT) * size_t(kLevels + 1) + size_t(L)] = std::exp(-0.5 * d * d / (sigmaT * sigmaT));
+    }
+  const auto need = [&] { return top.size() < kTop ? -1.0 : top.back().score; };
   struct Node {
     int a, i, j, L;  // heading index, lattice anchor (lowest i, j), level (0: one lattice point)
     double bound;
@@ -289,8 +274,8 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
       const double sum = sumAt(cells, hd, di, dj, nd > 0 ? nd / (w * inv) * (1 - 1e-12) : -1.0);
       return sum < 0 ? -1.0 : sum * inv * w;
     }
-    const double w = wX[size_t(i + nT) * size_t(kLevels + 1) + size_t(L)] *
-                     wY[size_t(j + nT) * size_t(kLevels + 1) + size_t(L)] * hd.wR * (1 + 1e-9);
+    const double w = wAxis[size_t(i + nT) * size_t(kLevels + 1) + size_t(L)] *
+                     wAxis[size_t(j + nT) * size_t(kLevels + 1) + size_t(L)] * hd.wR * (1 + 1e-9);
     const std::vector<uint8_t>& lev = pyr.level[size_t(L - 1)];
     const long needQ = nd > 0 ? long(std::floor(nd / (w * inv) * 255.0 * (1 - 1e-9))) : -1;
     long sum = 0;
@@ -326,7 +311,7 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
       keepTop(top,
               {{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(hds[size_t(nd.a)].th)},
                nd.bound, int(n)},
-              2.5 * lat, 2.5 * angleStep, keep);
+              2.5 * lat, 2.5 * angleStep);
       continue;
     }
     children.clear();
@@ -364,17 +349,11 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
   const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
   const int nT = halfCells / std::max(1, cellStep);
   const double inv = 1.0 / double(e.x.size());
-  // A Gaussian prior on the displacement (as Cartographer weights its candidates): its translation factor per
-  // lattice offset, computed once (the heading factor once per heading).
+  // A Gaussian prior on the displacement: its translation factor per lattice offset, computed once (the heading
+  // factor once per heading).
   const int nSide = 2 * nT + 1;
-  std::vector<double> wT(prior ? size_t(nSide) * size_t(nSide) : 0);
-  for (int j = -nT; j <= nT && prior; ++j)
-    for (int i = -nT; i <= nT; ++i) {
-      const double gx = i * cellStep * res_, gy = j * cellStep * res_;
-      const double px = centre.x + oc * gx - os * gy, py = centre.y + os * gx + oc * gy;
-      wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] =
-          std::exp(-0.5 * (std::pow(px - prior->x, 2) + std::pow(py - prior->y, 2)) / (sigmaT * sigmaT));
-    }
+  const std::vector<double> wT =
+      prior ? priorWeights(centre, *prior, origin_, nT, cellStep, res_, sigmaT) : std::vector<double>{};
   Heading hd;
   for (int a = -nA; a <= nA; ++a) {
     const double th = centre.yaw + a * angleStep;
@@ -430,7 +409,7 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
   // separate candidates are refined and the best refined one kept.
   std::vector<CorrelativeMatch> top;
   if (opt.branchAndBound) {
-    branchAndBound(ec, centre, half, step, opt.angularWindow, aStep, centre, sT, sR, kTop, top);
+    branchAndBound(ec, centre, half, step, opt.angularWindow, aStep, sT, sR, top);
   } else {
     grid(ec, centre, half, step, opt.angularWindow, aStep, nullptr, &centre, sT, sR,
          step > 1 ? &pooled(step / 2) : nullptr, &top);

@@ -85,8 +85,11 @@ bool unknownMotionAt(const io::RawlogStep& s) {
   return !s.odometry || (s.odometry->delta.x == 0 && s.odometry->delta.y == 0 && s.odometry->delta.yaw == 0);
 }
 
+// widePriorSearch's windows are rounded up to these steps (m, rad) so that few score tables are built.
+constexpr double kWidePriorLinearStep = 0.25, kWidePriorAngularStep = 0.1;
+
 // The correlative search's best pose within 2 sigma of a wide prior (LocalizationRunOptions::widePriorStd), the
-// window rounded up to quarter metres and tenths of a radian so that few score tables are built.
+// window rounded up to kWidePriorLinearStep / kWidePriorAngularStep.
 std::optional<Pose2> widePriorSearch(const CorrelativeMatcher& matcher, const Scan& scan, const EkfLocalizer& ekf,
                                      const LocalizationRunOptions& opt) {
   const Eigen::Matrix3d& P = ekf.covariance();
@@ -95,8 +98,8 @@ std::optional<Pose2> widePriorSearch(const CorrelativeMatcher& matcher, const Sc
                     (opt.widePriorYawStd > 0 && sYaw > opt.widePriorYawStd);
   if (!wide) return std::nullopt;
   CorrelativeSearchOptions w = opt.recoveryWindow;
-  w.linearWindow = std::min(w.linearWindow, 0.25 * std::ceil(2 * sPos / 0.25));
-  w.angularWindow = std::min(w.angularWindow, 0.1 * std::ceil(2 * sYaw / 0.1));
+  w.linearWindow = std::min(w.linearWindow, kWidePriorLinearStep * std::ceil(2 * sPos / kWidePriorLinearStep));
+  w.angularWindow = std::min(w.angularWindow, kWidePriorAngularStep * std::ceil(2 * sYaw / kWidePriorAngularStep));
   const CorrelativeMatch m = matcher.search(scan, ekf.pose(), w);
   if (m.beams == 0) return std::nullopt;
   return m.pose;
@@ -123,7 +126,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         opt.matcher->prepare(opt.unknownMotionWindow);
         break;
       }
-    for (double lw = 0.25; lw < opt.recoveryWindow.linearWindow; lw += 0.25) {  // widePriorSearch's windows
+    for (double lw = kWidePriorLinearStep; lw < opt.recoveryWindow.linearWindow; lw += kWidePriorLinearStep) {
+      // widePriorSearch's windows
       CorrelativeSearchOptions w = opt.recoveryWindow;
       w.linearWindow = lw;
       opt.matcher->prepare(w);

@@ -75,8 +75,7 @@ class CorrelativeMatcher {
   double sumAt(const std::vector<float>& cells, const Heading& hd, int di, int dj, double sumNeed) const;
   const Pyramid& pyramid(int step) const;
   void branchAndBound(const Endpoints& e, const Pose2& centre, int halfCells, int step, double halfAngle,
-                      double angleStep, const Pose2& prior, double sigmaT, double sigmaR, size_t keep,
-                      std::vector<CorrelativeMatch>& top) const;
+                      double angleStep, double sigmaT, double sigmaR, std::vector<CorrelativeMatch>& top) const;
   CorrelativeMatch grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep, double halfAngle,
                         double angleStep, const std::vector<uint8_t>* onlyFree, const Pose2* prior, double sigmaT,
                         double sigmaR, const std::vector<float>* table = nullptr,
