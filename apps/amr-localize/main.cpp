@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool noAdaptiveMotion = false;
   app.add_flag("--no-adaptive-motion", noAdaptiveMotion,
-               "Keep the motion noise as given instead of scaling it by the landmark innovations (known ids)");
+               "Keep the motion noise as given instead of scaling it to the updates (scan corrections, known-id landmark NIS)");
   app.add_flag("--odo-calibration,!--no-odo-calibration", cfg.odometryCalibration.enabled,
                "Learn scale factors of the odometry's translation and rotation online (augmented EKF)")
       ->capture_default_str();

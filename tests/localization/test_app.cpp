@@ -115,3 +115,38 @@ TEST_F(AppFixture, BundledOfficeSimulationWithDefaults) {
   EXPECT_GT(m["covariance_checks"].get<int>(), 500);  // every scan update's P checked, none indefinite
   EXPECT_EQ(m["covariance_repairs"].get<int>(), 0);
 }
+
+// Issue 9, noise that fits the data: the motion noise scaled to the scan updates' corrections of the prior
+// (adaptive_motion_noise.hpp, correctionNis) grows on odometry far noisier than the default model (0.15 m / 10 deg
+// a step against its 0.05 m / 3 deg floor) and tracks it better than the fixed model; on near-perfect odometry it
+// shrinks to its lower bound and tracks as well as the fixed one.
+TEST_F(AppFixture, MotionNoiseFitsTheOdometry) {
+  const fs::path src = AMR_SOURCE_DIR;
+  const std::string office = (src / "maps/office.yaml").string();
+  const auto metrics = [&](const std::string& name, const std::string& flags) {
+    const fs::path rawlog = dir / (name + ".rawlog");
+    const std::string gt = (dir / (name + ".gt.tum")).string();
+    const std::string out = (dir / (name + (flags.empty() ? "_fit" : "_fixed"))).string();
+    EXPECT_EQ(run(loc() + " --rawlog " + rawlog.string() + " --map " + office + " --gt " + gt + " -o " + out + " " +
+                  flags),
+              0);
+    std::ifstream f(fs::path(out) / "run.json");
+    return nlohmann::json::parse(f)["metrics"];
+  };
+  for (const auto& [name, odo] : {std::pair<std::string, std::string>{"noisy", "--odo-std-xy 0.15 --odo-std-yaw-deg 10"},
+                                  {"quiet", "--odo-std-xy 0.005 --odo-std-yaw-deg 0.2"}})
+    ASSERT_EQ(run((bin / "amr-simulate").string() + " laser --map " + office + " --steps 400 --seed 5 " + odo + " -o " +
+                  (dir / (name + ".rawlog")).string()),
+              0);
+  const auto noisyFit = metrics("noisy", ""), noisyFixed = metrics("noisy", "--no-adaptive-motion");
+  const auto quietFit = metrics("quiet", ""), quietFixed = metrics("quiet", "--no-adaptive-motion");
+  std::cout << "noisy odometry: ATE fitted " << noisyFit["ate_rmse_m"] << " m (scale " << noisyFit["motion_noise_scale"]
+            << "), fixed " << noisyFixed["ate_rmse_m"] << " m; quiet: fitted " << quietFit["ate_rmse_m"] << " m (scale "
+            << quietFit["motion_noise_scale"] << "), fixed " << quietFixed["ate_rmse_m"] << " m\n";
+  EXPECT_GT(noisyFit["motion_noise_scale"].get<double>(), 1.3);
+  EXPECT_EQ(noisyFixed["motion_noise_scale"].get<double>(), 1.0);
+  EXPECT_LT(noisyFit["ate_rmse_m"].get<double>(), 0.9 * noisyFixed["ate_rmse_m"].get<double>());
+  EXPECT_LT(quietFit["motion_noise_scale"].get<double>(), 0.2);
+  EXPECT_LT(quietFit["ate_rmse_m"].get<double>(), 0.01);
+  EXPECT_LT(quietFit["ate_rmse_m"].get<double>(), quietFixed["ate_rmse_m"].get<double>() + 0.002);
+}

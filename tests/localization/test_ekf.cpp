@@ -6,6 +6,7 @@
 #include <random>
 
 #include "amr/core/consistency.hpp"
+#include "amr/localization/adaptive_motion_noise.hpp"
 #include "amr/localization/ekf_localization.hpp"
 #include "synthetic.hpp"
 
@@ -360,4 +361,25 @@ TEST(LikelihoodFieldSurfaces, InterpolationEqualsCatmullRomInDouble) {
   }
   EXPECT_LT(maxErr, 1e-6);      // m
   EXPECT_LT(maxGradErr, 2e-5);  // per m (the derivative of a 0.05 m cell's float samples)
+}
+
+// correctionNis: for a consistent linear-Gaussian update the correction d = x+ - x- has covariance P- - P+, so the
+// statistic has mean 3 (seeded draws; the standard error of the mean of 20000 chi-square(3) draws is 0.017).
+TEST(AdaptiveMotionNoise, CorrectionNisHasMeanThreeForAConsistentUpdate) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01;
+  Eigen::Matrix3d Pm, R;
+  Pm << 0.04, 0.01, 0.002, 0.01, 0.03, -0.001, 0.002, -0.001, 0.01;
+  R << 0.01, 0.002, 0, 0.002, 0.02, 0.001, 0, 0.001, 0.005;
+  const Eigen::Matrix3d Lp = Pm.llt().matrixL(), Lr = R.llt().matrixL();
+  const Eigen::Matrix3d K = Pm * (Pm + R).inverse(), Pp = (Eigen::Matrix3d::Identity() - K) * Pm;
+  double sum = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d x = Lp * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));  // truth about the prior mean 0
+    const Eigen::Vector3d z = x + Lr * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    sum += localization::correctionNis(K * z, Pm, Pp);
+  }
+  EXPECT_NEAR(sum / n, 3.0, 0.06);
+  EXPECT_TRUE(std::isnan(localization::correctionNis(Eigen::Vector3d::Ones(), Pp, Pm)));  // P- - P+ not PD
 }

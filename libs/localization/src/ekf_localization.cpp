@@ -201,8 +201,11 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   // poorly (fewer than searchInlierFraction of the predicted beams inside the gate), or an extra start is given.
   if (extraStart || (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 ||
                                          costInliers < c.searchInlierFraction * costBeams))) {
-    const double sYaw = std::sqrt(std::max(Pbar(2, 2), 0.0));
-    const double sX = std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = std::sqrt(std::max(Pbar(1, 1), 0.0));
+    // The starts span the unscaled motion noise's sigmas when an adaptive scale below 1 has narrowed the prior:
+    // the scale fits the prior to the odometry's usual error, the starts are there for its rare large ones.
+    const double spread = 1 / std::sqrt(std::min(1.0, motionScale_));
+    const double sYaw = spread * std::sqrt(std::max(Pbar(2, 2), 0.0));
+    const double sX = spread * std::sqrt(std::max(Pbar(0, 0), 0.0)), sY = spread * std::sqrt(std::max(Pbar(1, 1), 0.0));
     double Jbest = JbarStrided;
     bool moved = false;
     const auto consider = [&](const Pose2& xs) {  // true when xs is the cheapest start so far

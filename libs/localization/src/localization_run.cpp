@@ -117,6 +117,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   int lmStarved = 0;          // consecutive landmark steps with every observation gated out
   std::set<int> starvedIds;   // the landmarks observed (and all rejected) in those steps
   const bool adapt = opt.adaptiveMotionNoise && ekf.config().landmarks.association == Association::Known;
+  const bool adaptToScans = opt.adaptiveMotionNoise && !ekf.hasLandmarks();
   AdaptiveMotionNoise adaptive(opt.adaptiveMotionMemory, 1 / opt.adaptiveMotionRange, opt.adaptiveMotionRange);
   if (opt.matcher) {  // map preprocessing, outside the per-step times
     opt.matcher->prepare(opt.recoveryWindow);
@@ -147,6 +148,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
       ekf.predictOdometry(s.odometry->delta, C);
     }
     const Pose2 xPrior = ekf.pose();
+    const Eigen::Matrix3d PPrior = ekf.covariance();
     if (ekf.hasMap())
       for (size_t i = 0; i < s.scans.size(); ++i) {
         const Scan scan = scanFromRawlog(s.scans[i]);
@@ -205,6 +207,13 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
             }
           }
         }
+        // Adaptive process noise from the scan update's correction of the prior (correctionNis); not from a step
+        // whose pose a search replaced (that jump is no sample of the odometry's error).
+        if (adaptToScans && i == 0 && u.applied && !r.recovered) {
+          const Pose2 x = ekf.pose();
+          const Eigen::Vector3d d(x.x - xPrior.x, x.y - xPrior.y, wrapAngle(x.yaw - xPrior.yaw));
+          ekf.setMotionNoiseScale(adaptive.update(correctionNis(d, PPrior, ekf.covariance()), 3));
+        }
         accumulate(r.scan, u);
         sum.scansUpdated += u.applied;
       }
@@ -241,9 +250,10 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         }
         accumulate(r.landmarks, u);
       }
-    // Adaptive process noise (amr/localization/adaptive_motion_noise.hpp). Only landmark updates with known ids
-    // feed it: their noise is the sensor's declared one, whereas the scan model's sigma is a deliberately wide
-    // robustness setting and an unknown association's NIS mixes in wrong pairings.
+    // Adaptive process noise (amr/localization/adaptive_motion_noise.hpp) from the landmark updates' NIS, with
+    // known ids only: their noise is the sensor's declared one (an unknown association's NIS mixes in wrong
+    // pairings). Scans feed it their corrections instead (above): the scan model's sigma is a deliberately wide
+    // robustness setting, so their NIS says little about the motion noise.
     if (adapt && r.landmarks.applied)  // (an update without dof or with a NaN NIS leaves the scale as it is)
       ekf.setMotionNoiseScale(adaptive.update(r.landmarks.nis, r.landmarks.dof));
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

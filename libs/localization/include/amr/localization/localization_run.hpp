@@ -68,8 +68,9 @@ struct LocalizationRunOptions {
   /// out, the observations are re-gated against the prior inflated x4, x16, x64, x256; the prior is kept when
   /// none admits one (0 = off).
   int landmarkRegateSteps = 3;
-  /// Adaptive motion noise from the landmark innovations (known ids): the scale follows the mean NIS / dof over
-  /// about `adaptiveMotionMemory` updates, within [1 / adaptiveMotionRange, adaptiveMotionRange].
+  /// Adaptive motion noise: the scale follows, over about `adaptiveMotionMemory` updates and within
+  /// [1 / adaptiveMotionRange, adaptiveMotionRange], the mean NIS / dof of the landmark updates (known ids), or,
+  /// on a map without landmarks, the scan updates' corrections of the prior (`correctionNis` / 3).
   bool adaptiveMotionNoise = true;
   double adaptiveMotionMemory = 20, adaptiveMotionRange = 10;
 };
