@@ -43,13 +43,14 @@ void EkfLocalizer::predictOdometry(const Pose2& measured, const Eigen::Matrix3d*
   const Pose2 xPrev = x_;
   const Pose2 d = calib_.corrected(measured);
   if (C && C->allFinite()) {  // the increment's own covariance: first order, P' = F P F^T + R C R^T
+    const Eigen::Matrix3d Cs = motionScale_ * *C;  // scaled like the model noise (setMotionNoiseScale)
     if (cfg_.integration == Integration::Exact) {
-      P_ = composeCovariance(x_, P_, d, *C);
+      P_ = composeCovariance(x_, P_, d, Cs);
       x_ = composePredict(x_, d);
     } else {
       const UnicycleControl u = controlFromOdometry(d);
       const Eigen::Matrix3d Pn = unicycleCovariance(x_, P_, u, cfg_.integration, MotionNoise{0, 0, 0, 0, 0, 0}) +
-                                 robotToWorldCovariance(x_.yaw, *C);
+                                 robotToWorldCovariance(x_.yaw, Cs);
       P_ = 0.5 * (Pn + Pn.transpose());
       x_ = unicyclePredict(x_, u, cfg_.integration);
     }

@@ -94,7 +94,7 @@ class EkfLocalizer {
   /// The covariance checks after each measurement update (amr/core/covariance_guard.hpp).
   const CovarianceGuard& covarianceGuard() const { return guard_; }
   const RayCaster* rayCaster() const { return rc_; }
-  /// Scales every term of the motion noise (the alphas and the floors; not an increment's own covariance).
+  /// Scales every term of the motion noise (the alphas and the floors, or an increment's own covariance).
   void setMotionNoiseScale(double s) { motionScale_ = s; }
   double motionNoiseScale() const { return motionScale_; }
 
