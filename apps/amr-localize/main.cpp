@@ -44,7 +44,9 @@ int main(int argc, char** argv) {
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
   app.add_option("-o,--output", outDir, "Output directory")->required();
   app.add_option("--landmarks", lmFile, "Landmark map CSV id,x,y for the range-bearing update");
-  app.add_option("--init", initText, "Initial pose x,y,yaw_rad (default: first ground-truth pose)");
+  app.add_option("--init", initText,
+                 "Initial pose x,y,yaw_rad, or 'global': a global initialisation on the map (default: the first "
+                 "ground-truth pose, else global)");
   app.add_option("--init-std", initStdText,
                  "Initial std sx,sy,syaw_deg (wider than 0.2 m or 8.6 deg: the first scans are also searched within "
                  "2 sigma)")->capture_default_str();
@@ -234,33 +236,51 @@ int main(int argc, char** argv) {
     if (map && nScans == 0) throwBadInput(rawlog, "a map was given but the rawlog has no range scans");
     if (lms && nLm == 0 && !map) throwBadInput(rawlog, "landmarks were given but the rawlog has no range-bearing observations");
 
-    // Initial pose.
+    // Initial pose: --init, else the ground truth's first pose, else a global initialisation on the map (below,
+    // once the filter is configured: its hypotheses are tracked by it).
     Pose2 x0;
-    if (!initText.empty()) {
+    bool globalInit = false;
+    if (!initText.empty() && initText != "global") {
       const auto v = app::parseNumbers(initText, 3, "--init");
       x0 = {v[0], v[1], wrapAngle(v[2])};
-    } else if (!gt.empty()) {
+    } else if (!gt.empty() && initText.empty()) {
       x0 = gtAtSteps.front() ? *gtAtSteps.front() : gt.front().pose;
     } else if (matcher) {
-      // No initial pose: global correlative search of the first scan over the map's free space.
-      auto first = std::find_if(steps.begin(), steps.end(), [](const io::RawlogStep& st) { return !st.scans.empty(); });
-      if (first != steps.begin()) throwBadInput(rawlog, "no --init and the first step has no scan to initialise from");
-      const CorrelativeMatch g = matcher->global(scanFromRawlog(first->scans.front()));
-      if (g.score <= 0) throwBadInput(rawlog, "no --init, and the first scan matches nowhere on the map: give --init x,y,yaw");
-      x0 = g.pose;
-      run.metrics()["global_init_score"] = g.score;
-      run.warn("no --init: initial pose from a global correlative search of the first scan over the map: " +
-               formatNumber(x0.x) + "," + formatNumber(x0.y) + "," + formatNumber(x0.yaw) + " (mean endpoint score " +
-               formatNumber(g.score) + "); give --init x,y,yaw if it is wrong");
+      if (steps.front().scans.empty()) throwBadInput(rawlog, "no --init and the first step has no scan to initialise from");
+      globalInit = true;
+    } else if (initText == "global") {
+      throw BadInput("--init global needs a --map with a scan model");
     } else {
       throw BadInput("--init x,y,yaw is required without --gt (or a --map for a global initialisation)");
+    }
+    const auto sd = app::parseNumbers(initStdText, 3, "--init-std");
+    if (sd[0] <= 0 || sd[1] <= 0 || sd[2] <= 0) throw BadInput("--init-std: values must be > 0");
+    const Eigen::Matrix3d P0 = Eigen::Vector3d(sd[0] * sd[0], sd[1] * sd[1], std::pow(deg2rad(sd[2]), 2)).asDiagonal();
+    EkfLocalizer ekf(cfg, caster ? &*caster : nullptr, lms ? &*lms : nullptr);
+    if (field && cfg.scan.model == ScanMeasurement::LikelihoodField) ekf.setLikelihoodField(&*field);
+    LocalizationRunOptions ro;
+    ro.useOdometryCovariance = useOdoCov;
+    if (matcher && !noRecovery) ro.matcher = &*matcher;
+    if (noRecovery) ro.landmarkRegateSteps = 0;
+    ro.adaptiveMotionNoise = !noAdaptiveMotion;
+    if (globalInit) {
+      const GlobalInitialisation g = globalInitialisation(ekf, *matcher, steps, P0, ro);
+      if (g.hypotheses == 0 || g.firstScore <= 0)
+        throwBadInput(rawlog, "no --init, and the first scan matches nowhere on the map: give --init x,y,yaw");
+      x0 = g.pose;
+      run.metrics()["global_init_score"] = g.firstScore;
+      run.metrics()["global_init_track_score"] = g.trackScore;
+      run.metrics()["global_init_hypotheses"] = g.hypotheses;
+      run.metrics()["global_init_rank"] = g.rank;
+      run.warn("no --init: initial pose from a global correlative search of the first scan over the map, the best "
+               "fit of its " + std::to_string(g.hypotheses) + " best places over the first steps: " +
+               formatNumber(x0.x) + "," + formatNumber(x0.y) + "," + formatNumber(x0.yaw) + " (mean endpoint score " +
+               formatNumber(g.trackScore) + "); give --init x,y,yaw if it is wrong");
     }
     if (!offsetText.empty()) {
       const auto o = app::parseNumbers(offsetText, 3, "--init-offset");
       x0 = {x0.x + o[0], x0.y + o[1], wrapAngle(x0.yaw + deg2rad(o[2]))};
     }
-    const auto sd = app::parseNumbers(initStdText, 3, "--init-std");
-    if (sd[0] <= 0 || sd[1] <= 0 || sd[2] <= 0) throw BadInput("--init-std: values must be > 0");
     if (map) {
       const int st = caster->stateAt(x0.x, x0.y);
       if (st == 3)
@@ -270,9 +290,7 @@ int main(int argc, char** argv) {
         throw BadInput(mapFile + ": the initial pose (" + std::to_string(x0.x) + ", " + std::to_string(x0.y) +
                        ") is inside an obstacle");
     }
-    EkfLocalizer ekf(cfg, caster ? &*caster : nullptr, lms ? &*lms : nullptr);
-    if (field && cfg.scan.model == ScanMeasurement::LikelihoodField) ekf.setLikelihoodField(&*field);
-    ekf.reset(x0, Eigen::Vector3d(sd[0] * sd[0], sd[1] * sd[1], std::pow(deg2rad(sd[2]), 2)).asDiagonal());
+    ekf.reset(x0, P0);
     if (app::stopAfterCheck("amr-localize")) return kExitOk;
 
     std::vector<std::string> cols = {"t", "x", "y", "yaw", "cov_xx", "cov_xy", "cov_xyaw", "cov_yy", "cov_yyaw",
@@ -284,11 +302,6 @@ int main(int argc, char** argv) {
     std::vector<StampedPose2> traj;
     std::vector<Eigen::Matrix3d> covs;
     Progress progress("amr-localize", steps.size());
-    LocalizationRunOptions ro;
-    ro.useOdometryCovariance = useOdoCov;
-    if (matcher && !noRecovery) ro.matcher = &*matcher;
-    if (noRecovery) ro.landmarkRegateSteps = 0;
-    ro.adaptiveMotionNoise = !noAdaptiveMotion;
     const auto sum = runLocalization(ekf, steps, gtAtSteps, ro, [&](size_t k, const StepRecord& r) {
       traj.push_back({r.t, r.x});
       covs.push_back(r.P);

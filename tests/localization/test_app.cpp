@@ -1,12 +1,16 @@
 // App-level tests: amr-simulate (io) makes a small rawlog on a synthetic map, amr-localize runs on it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "amr/core/tum.hpp"
+#include "amr/io/rawlog_reader.hpp"
+#include "amr/localization/correlative_search.hpp"
+#include "amr/localization/rawlog_scan.hpp"
 #include "amr/maps/map_io.hpp"
 #include "amr_test_util.hpp"
 #include "synthetic.hpp"
@@ -149,4 +153,28 @@ TEST_F(AppFixture, MotionNoiseFitsTheOdometry) {
   EXPECT_LT(quietFit["motion_noise_scale"].get<double>(), 0.2);
   EXPECT_LT(quietFit["ate_rmse_m"].get<double>(), 0.01);
   EXPECT_LT(quietFit["ate_rmse_m"].get<double>(), quietFixed["ate_rmse_m"].get<double>() + 0.002);
+}
+
+// Issue 9, a global initialisation that the EKF then tracks: on the bundled office (rooms that one scan fits
+// alike) the single best match of the first scan is not the start; tracking the 8 best separate matches over the
+// first 100 steps and keeping the best-fitting one is (`--init global` searches even though --gt is given).
+TEST_F(AppFixture, GlobalInitialisationTracksItsHypotheses) {
+  const fs::path src = AMR_SOURCE_DIR;
+  ASSERT_EQ(run(loc() + " --rawlog " + (src / "datasets/office_laser.rawlog").string() + " --map " +
+                (src / "maps/office.yaml").string() + " --gt " + (src / "datasets/office_laser.gt.tum").string() +
+                " --init global -o " + (dir / "global").string()),
+            0);
+  std::ifstream f(dir / "global" / "run.json");
+  const auto m = nlohmann::json::parse(f)["metrics"];
+  std::cout << "office --init global: ATE " << m["ate_rmse_m"] << " m, hypothesis " << m["global_init_rank"] << " of "
+            << m["global_init_hypotheses"] << "\n";
+  EXPECT_EQ(m["global_init_hypotheses"].get<int>(), 8);
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.02);
+  const maps::OccupancyGrid map = maps::loadMap(src / "maps/office.yaml");
+  const auto steps = io::readRawlog(src / "datasets/office_laser.rawlog");
+  const localization::LikelihoodField field(map, 1.0, 2.0);
+  const localization::CorrelativeMatcher matcher(field, map);
+  const localization::CorrelativeMatch single = matcher.global(localization::scanFromRawlog(steps.front().scans.front()));
+  const Pose2 truth = readTum(src / "datasets/office_laser.gt.tum").front().pose;
+  EXPECT_GT(std::hypot(single.pose.x - truth.x, single.pose.y - truth.y), 1.0);  // one scan alone is ambiguous here
 }

@@ -44,10 +44,10 @@ CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, in
 }
 
 namespace {
-constexpr size_t kTop = 4;  // coarse candidates refined
+constexpr size_t kTop = CorrelativeMatcher::kRefined;
 
-// The best `kTop` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
-void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR) {
+// The best `keep` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
+void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR, size_t keep = kTop) {
   const auto near = [&](const CorrelativeMatch& t) {
     return std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT &&
            std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR;
@@ -57,7 +57,7 @@ void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, doub
   top.erase(std::remove_if(top.begin(), top.end(), near), top.end());  // every worse neighbour goes
   auto at = std::find_if(top.begin(), top.end(), [&](const CorrelativeMatch& t) { return t.score < c.score; });
   top.insert(at, c);
-  if (top.size() > kTop) top.pop_back();
+  if (top.size() > keep) top.pop_back();
 }
 
 // out = the maximum of `in` (w x h, row-major) over the (2 r + 1)^2 cells around each cell, cells outside the
@@ -329,14 +329,14 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
 }
 
 // Lattice around `centre`: offsets -halfCells..halfCells in steps of cellStep cells, headings +-halfAngle.
-// Scored on `table` (default: the plain score table); `top`, if given, collects the kTop best separate points.
+// Scored on `table` (default: the plain score table); `top`, if given, collects the `keep` best separate points.
 // Only a pose scoring above `floor` is returned (else the score stays at `floor`): a refinement that cannot beat
 // another candidate's drops its poses early.
 CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep,
                                           double halfAngle, double angleStep, const std::vector<uint8_t>* onlyFree,
                                           const Pose2* prior, double sigmaT, double sigmaR,
                                           const std::vector<float>* table, std::vector<CorrelativeMatch>* top,
-                                          double floor) const {
+                                          double floor, size_t keep) const {
   const std::vector<float>& cells = table ? *table : score_;
   CorrelativeMatch best;
   best.score = floor;
@@ -368,15 +368,15 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
           if (rc < 0 || rr < 0 || rc >= w_ || rr >= h_ || !(*onlyFree)[size_t(rr) * size_t(w_) + size_t(rc)]) continue;
         }
         const double weight = prior ? wT[size_t(j + nT) * size_t(nSide) + size_t(i + nT)] * wR : 1.0;
-        // What the pose needs to count: beat the kTop-th candidate, or the best.
-        const double need = top ? (top->size() < kTop ? -1.0 : top->back().score) : best.score;
+        // What the pose needs to count: beat the keep-th candidate, or the best.
+        const double need = top ? (top->size() < keep ? -1.0 : top->back().score) : best.score;
         const double sum = sumAt(cells, hd, di, dj, need > 0 ? need / (weight * inv) * (1 - 1e-12) : -1.0);
         if (sum < 0) continue;
         const double sc = sum * inv * weight;
-        if (top && sc > (top->size() < kTop ? -1.0 : top->back().score)) {
+        if (top && sc > (top->size() < keep ? -1.0 : top->back().score)) {
           const double gx = di * res_, gy = dj * res_;
           keepTop(*top, {{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(th)}, sc, best.beams},
-                  2.5 * cellStep * res_, 2.5 * angleStep);
+                  2.5 * cellStep * res_, 2.5 * angleStep, keep);
         }
         if (sc > best.score) {
           const double gx = di * res_, gy = dj * res_;
@@ -436,21 +436,32 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
 
 CorrelativeMatch CorrelativeMatcher::global(const Scan& scan, double linearStep, double angularStep,
                                             int maxBeams) const {
+  const std::vector<CorrelativeMatch> best = globalCandidates(scan, 1, linearStep, angularStep, maxBeams);
+  return best.empty() ? CorrelativeMatch{} : best.front();
+}
+
+std::vector<CorrelativeMatch> CorrelativeMatcher::globalCandidates(const Scan& scan, size_t n, double linearStep,
+                                                                   double angularStep, int maxBeams) const {
   const Endpoints e = endpoints(scan, maxBeams);
-  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
   // The lattice centred on the map's centre, covering it whole.
+  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
   const double gx = 0.5 * w_ * res_, gy = 0.5 * h_ * res_;
   const Pose2 centre{origin_.x + oc * gx - os * gy, origin_.y + os * gx + oc * gy, 0.0};
   const int half = (std::max(w_, h_) + 1) / 2;
   const int step = std::max(1, int(std::round(linearStep / res_)));
-  CorrelativeMatch m = grid(e, centre, half, step, kPi - 1e-9, angularStep, &free_, nullptr, 1, 1);
-  if (m.score < 0) return m;
+  std::vector<CorrelativeMatch> top;
+  grid(e, centre, half, step, kPi - 1e-9, angularStep, &free_, nullptr, 1, 1, nullptr, &top, -1, std::max<size_t>(n, 1));
   CorrelativeSearchOptions o;
   o.linearWindow = linearStep;
   o.angularWindow = angularStep;
   o.maxBeams = maxBeams;
-  const CorrelativeMatch f = search(scan, m.pose, o);
-  return f.score >= m.score ? f : m;
+  for (CorrelativeMatch& m : top) {
+    const CorrelativeMatch f = search(scan, m.pose, o);
+    if (f.score >= m.score) m = f;
+  }
+  std::stable_sort(top.begin(), top.end(),
+                   [](const CorrelativeMatch& a, const CorrelativeMatch& b) { return a.score > b.score; });
+  return top;
 }
 
 }  // namespace amr::localization

@@ -281,4 +281,36 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   return sum;
 }
 
+GlobalInitialisation globalInitialisation(const EkfLocalizer& ekf, const CorrelativeMatcher& matcher,
+                                          const std::vector<io::RawlogStep>& steps, const Eigen::Matrix3d& P0,
+                                          const LocalizationRunOptions& opt, size_t hypotheses, size_t trackSteps) {
+  GlobalInitialisation best;
+  const auto first = std::find_if(steps.begin(), steps.end(), [](const io::RawlogStep& s) { return !s.scans.empty(); });
+  if (first == steps.end()) return best;
+  const std::vector<CorrelativeMatch> candidates =
+      matcher.globalCandidates(scanFromRawlog(first->scans.front()), hypotheses);
+  const std::vector<io::RawlogStep> head(steps.begin(), steps.begin() + std::ptrdiff_t(std::min(trackSteps, steps.size())));
+  best.hypotheses = int(candidates.size());
+  best.trackScore = -1;
+  for (size_t h = 0; h < candidates.size(); ++h) {
+    EkfLocalizer e = ekf;
+    e.reset(candidates[h].pose, P0);
+    double sum = 0;
+    int n = 0;
+    runLocalization(e, head, {}, opt, [&](size_t k, const StepRecord& r) {
+      if (head[k].scans.empty()) return;
+      sum += matcher.score(scanFromRawlog(head[k].scans.front()), r.x);
+      ++n;
+    });
+    const double mean = n > 0 ? sum / n : 0.0;
+    if (mean > best.trackScore) {
+      best.pose = candidates[h].pose;
+      best.firstScore = candidates[h].score;
+      best.trackScore = mean;
+      best.rank = int(h);
+    }
+  }
+  return best;
+}
+
 }  // namespace amr::localization

@@ -50,6 +50,11 @@ class CorrelativeMatcher {
   /// Best pose over every free cell of the map (global initialisation), heading step `angularStep`.
   CorrelativeMatch global(const Scan& scan, double linearStep = 0.2, double angularStep = 0.0873,
                           int maxBeams = 60) const;
+  /// The `n` best separate poses of that lattice (none within 2.5 steps and 2.5 heading steps of a better one),
+  /// each refined as `global` refines its best, best first: the hypotheses of a first scan that several places fit.
+  std::vector<CorrelativeMatch> globalCandidates(const Scan& scan, size_t n, double linearStep = 0.2,
+                                                 double angularStep = 0.0873, int maxBeams = 60) const;
+  static constexpr size_t kRefined = 4;  ///< coarse candidates a search refines
 
  private:
   struct Endpoints {
@@ -79,7 +84,8 @@ class CorrelativeMatcher {
   CorrelativeMatch grid(const Endpoints& e, const Pose2& centre, int halfCells, int cellStep, double halfAngle,
                         double angleStep, const std::vector<uint8_t>* onlyFree, const Pose2* prior, double sigmaT,
                         double sigmaR, const std::vector<float>* table = nullptr,
-                        std::vector<CorrelativeMatch>* top = nullptr, double floor = -1) const;
+                        std::vector<CorrelativeMatch>* top = nullptr, double floor = -1,
+                        size_t keep = kRefined) const;
   const std::vector<float>& pooled(int h) const;
   int coarseStep(const CorrelativeSearchOptions& opt) const;
   int w_ = 0, h_ = 0;

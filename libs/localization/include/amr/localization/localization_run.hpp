@@ -106,4 +106,22 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
                                        const LocalizationRunOptions& opt = {},
                                        const std::function<void(size_t, const StepRecord&)>& onStep = {});
 
+/// A pose for a run given none (global initialisation, the multiple-hypothesis idea of Probabilistic Robotics
+/// §7.4 with one EKF per hypothesis): the `hypotheses` best separate poses of a global correlative search of the
+/// first scan (CorrelativeMatcher::globalCandidates), each tracked by a copy of `ekf` (covariance P0, options
+/// `opt`) over the first `trackSteps` steps; the hypothesis whose tracked scans fit the map best (the mean
+/// correlative score at the estimates) wins. One scan can fit several places of a building alike (rooms, corridor
+/// ends); the first metres of the run tell them apart.
+struct GlobalInitialisation {
+  Pose2 pose;              ///< the winner's pose at the first step
+  double firstScore = 0;   ///< its first scan's correlative score
+  double trackScore = 0;   ///< the mean score of its tracked scans
+  int hypotheses = 0;      ///< hypotheses tracked
+  int rank = 0;            ///< the winner's rank by first-scan score (0 = the best single-scan match)
+};
+GlobalInitialisation globalInitialisation(const EkfLocalizer& ekf, const CorrelativeMatcher& matcher,
+                                          const std::vector<io::RawlogStep>& steps, const Eigen::Matrix3d& P0,
+                                          const LocalizationRunOptions& opt, size_t hypotheses = 8,
+                                          size_t trackSteps = 100);
+
 }  // namespace amr::localization
