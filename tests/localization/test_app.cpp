@@ -155,13 +155,14 @@ TEST_F(AppFixture, MotionNoiseFitsTheOdometry) {
   EXPECT_LT(quietFit["ate_rmse_m"].get<double>(), quietFixed["ate_rmse_m"].get<double>() + 0.002);
 }
 
-// Issue 9, a global initialisation that the EKF then tracks: on the bundled office (rooms that one scan fits
-// alike) the single best match of the first scan is not the start; tracking the 8 best separate matches over the
-// first 100 steps and keeping the best-fitting one is (`--init global` searches even though --gt is given).
+// Issue 9, a global initialisation that the EKF then tracks: in the office (rooms that one scan fits alike) the
+// first scan's best-scoring match is not the start; tracking the 8 best separate matches over the first 100
+// steps and keeping the best-fitting one is (`--init global` searches even though --gt is given).
 TEST_F(AppFixture, GlobalInitialisationTracksItsHypotheses) {
   const fs::path src = AMR_SOURCE_DIR;
-  ASSERT_EQ(run(loc() + " --rawlog " + (src / "datasets/office_laser.rawlog").string() + " --map " +
-                (src / "maps/office.yaml").string() + " --gt " + (src / "datasets/office_laser.gt.tum").string() +
+  const std::string office = (src / "maps/office.yaml").string(), rawlog = (dir / "office.rawlog").string();
+  ASSERT_EQ(run((bin / "amr-simulate").string() + " laser --map " + office + " --steps 400 --seed 3 -o " + rawlog), 0);
+  ASSERT_EQ(run(loc() + " --rawlog " + rawlog + " --map " + office + " --gt " + (dir / "office.gt.tum").string() +
                 " --init global -o " + (dir / "global").string()),
             0);
   std::ifstream f(dir / "global" / "run.json");
@@ -169,12 +170,15 @@ TEST_F(AppFixture, GlobalInitialisationTracksItsHypotheses) {
   std::cout << "office --init global: ATE " << m["ate_rmse_m"] << " m, hypothesis " << m["global_init_rank"] << " of "
             << m["global_init_hypotheses"] << "\n";
   EXPECT_EQ(m["global_init_hypotheses"].get<int>(), 8);
+  EXPECT_GT(m["global_init_rank"].get<int>(), 0);
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.02);
-  const maps::OccupancyGrid map = maps::loadMap(src / "maps/office.yaml");
-  const auto steps = io::readRawlog(src / "datasets/office_laser.rawlog");
+  const maps::OccupancyGrid map = maps::loadMap(office);
+  const auto steps = io::readRawlog(rawlog);
   const localization::LikelihoodField field(map, 1.0, 2.0);
   const localization::CorrelativeMatcher matcher(field, map);
-  const localization::CorrelativeMatch single = matcher.global(localization::scanFromRawlog(steps.front().scans.front()));
-  const Pose2 truth = readTum(src / "datasets/office_laser.gt.tum").front().pose;
-  EXPECT_GT(std::hypot(single.pose.x - truth.x, single.pose.y - truth.y), 1.0);  // one scan alone is ambiguous here
+  const auto candidates = matcher.globalCandidates(localization::scanFromRawlog(steps.front().scans.front()), 8);
+  ASSERT_EQ(candidates.size(), 8u);
+  const Pose2 truth = readTum(dir / "office.gt.tum").front().pose;
+  // One scan alone is ambiguous here: the place it fits best is not the start.
+  EXPECT_GT(std::hypot(candidates.front().pose.x - truth.x, candidates.front().pose.y - truth.y), 1.0);
 }

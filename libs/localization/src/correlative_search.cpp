@@ -450,14 +450,18 @@ std::vector<CorrelativeMatch> CorrelativeMatcher::globalCandidates(const Scan& s
   const int half = (std::max(w_, h_) + 1) / 2;
   const int step = std::max(1, int(std::round(linearStep / res_)));
   std::vector<CorrelativeMatch> top;
-  grid(e, centre, half, step, kPi - 1e-9, angularStep, &free_, nullptr, 1, 1, nullptr, &top, -1, std::max<size_t>(n, 1));
+  // Each lattice point scored on the table max-filtered over its cell (an upper bound of every translation it
+  // stands for, as the recovery search's coarse lattice), so that a start between lattice points is not lost;
+  // the refinement then scores exactly.
+  grid(e, centre, half, step, kPi - 1e-9, angularStep, &free_, nullptr, 1, 1, &pooled(step / 2), &top, -1,
+       std::max<size_t>(n, 1));
   CorrelativeSearchOptions o;
   o.linearWindow = linearStep;
   o.angularWindow = angularStep;
   o.maxBeams = maxBeams;
   for (CorrelativeMatch& m : top) {
     const CorrelativeMatch f = search(scan, m.pose, o);
-    if (f.score >= m.score) m = f;
+    if (f.beams > 0) m = f;
   }
   std::stable_sort(top.begin(), top.end(),
                    [](const CorrelativeMatch& a, const CorrelativeMatch& b) { return a.score > b.score; });

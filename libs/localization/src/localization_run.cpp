@@ -287,8 +287,17 @@ GlobalInitialisation globalInitialisation(const EkfLocalizer& ekf, const Correla
   GlobalInitialisation best;
   const auto first = std::find_if(steps.begin(), steps.end(), [](const io::RawlogStep& s) { return !s.scans.empty(); });
   if (first == steps.end()) return best;
-  const std::vector<CorrelativeMatch> candidates =
-      matcher.globalCandidates(scanFromRawlog(first->scans.front()), hypotheses);
+  // The lattice's separate points can refine to one place (the same spot at headings a few degrees apart): a
+  // hypothesis within 2 sigma of P0 of a better-scoring one is the same hypothesis to the filter, so four times
+  // as many points are refined and the first `hypotheses` distinct ones kept.
+  const double dT = 2 * std::sqrt(std::max(P0(0, 0), P0(1, 1))), dR = 2 * std::sqrt(P0(2, 2));
+  std::vector<CorrelativeMatch> candidates;
+  for (const CorrelativeMatch& c : matcher.globalCandidates(scanFromRawlog(first->scans.front()), 4 * hypotheses)) {
+    const bool same = std::any_of(candidates.begin(), candidates.end(), [&](const CorrelativeMatch& b) {
+      return std::hypot(b.pose.x - c.pose.x, b.pose.y - c.pose.y) < dT && std::abs(wrapAngle(b.pose.yaw - c.pose.yaw)) < dR;
+    });
+    if (!same && candidates.size() < hypotheses) candidates.push_back(c);
+  }
   const std::vector<io::RawlogStep> head(steps.begin(), steps.begin() + std::ptrdiff_t(std::min(trackSteps, steps.size())));
   best.hypotheses = int(candidates.size());
   best.trackScore = -1;

@@ -47,13 +47,15 @@ class CorrelativeMatcher {
   CorrelativeMatch search(const Scan& scan, const Pose2& centre, const CorrelativeSearchOptions& opt) const;
   /// Builds the tables a search with `opt` uses (else built at the first such search).
   void prepare(const CorrelativeSearchOptions& opt) const;
-  /// Best pose over every free cell of the map (global initialisation), heading step `angularStep`.
-  CorrelativeMatch global(const Scan& scan, double linearStep = 0.2, double angularStep = 0.0873,
-                          int maxBeams = 60) const;
-  /// The `n` best separate poses of that lattice (none within 2.5 steps and 2.5 heading steps of a better one),
-  /// each refined as `global` refines its best, best first: the hypotheses of a first scan that several places fit.
+  /// The `n` best separate poses over every free cell of the map (global initialisation), best first: a lattice of
+  /// `linearStep` and heading step `angularStep` scored on the table max-filtered over each lattice cell, its `n`
+  /// best points none within 2.5 steps and 2.5 heading steps of a better one, each refined to one cell and a
+  /// fraction of the heading step: the hypotheses of a first scan that several places fit.
   std::vector<CorrelativeMatch> globalCandidates(const Scan& scan, size_t n, double linearStep = 0.2,
-                                                 double angularStep = 0.0873, int maxBeams = 60) const;
+                                                 double angularStep = 0.0175, int maxBeams = 60) const;
+  /// The best of those (globalCandidates with n = 1).
+  CorrelativeMatch global(const Scan& scan, double linearStep = 0.2, double angularStep = 0.0175,
+                          int maxBeams = 60) const;
   static constexpr size_t kRefined = 4;  ///< coarse candidates a search refines
 
  private:
