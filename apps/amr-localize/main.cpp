@@ -264,6 +264,7 @@ int main(int argc, char** argv) {
     if (noRecovery) ro.landmarkRegateSteps = 0;
     ro.adaptiveMotionNoise = !noAdaptiveMotion;
     if (globalInit) {
+      if (Progress::enabled()) std::cerr << "amr-localize: no --init: searching the map for the first scan's pose\n";
       const GlobalInitialisation g = globalInitialisation(ekf, *matcher, steps, P0, ro);
       if (g.hypotheses == 0 || g.firstScore <= 0)
         throwBadInput(rawlog, "no --init, and the first scan matches nowhere on the map: give --init x,y,yaw");
