@@ -69,8 +69,8 @@ TEST_P(RealCarmen, TracksWithinTenCentimetres) {
 }
 
 // Ray casting, measured with the app (120 beams): Intel 0.053 m, ACES 0.073 m, FR079 0.064 m; ACES runs with 60
-// beams here (faster). Defaults (docs/localization.md): Intel 0.038, ACES 0.058, FR079 0.062, Seattle 0.023,
-// Belgioioso 0.036, Orebro 0.058 m (no odometry: a correlative search every step). FR079 runs once only (the
+// beams here (faster). Defaults (docs/localization.md): Intel 0.039, ACES 0.056, FR079 0.057, Seattle 0.023,
+// Belgioioso 0.035, Orebro 0.048 m (no odometry: a correlative search every step). FR079 runs once only (the
 // longest log), with the defaults.
 INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
                          ::testing::Values(RealLog{"intel-corrected.log.gz", 120, 0.10},
