@@ -378,8 +378,9 @@ TEST(AdaptiveMotionNoise, CorrectionNisHasMeanThreeForAConsistentUpdate) {
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d x = Lp * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));  // truth about the prior mean 0
     const Eigen::Vector3d z = x + Lr * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
-    sum += localization::correctionNis(K * z, Pm, Pp);
+    const Eigen::Vector3d d = K * z;  // the correction of the prior mean 0
+    sum += localization::correctionNis({d(0), d(1), d(2)}, {}, Pm, Pp);
   }
   EXPECT_NEAR(sum / n, 3.0, 0.06);
-  EXPECT_TRUE(std::isnan(localization::correctionNis(Eigen::Vector3d::Ones(), Pp, Pm)));  // P- - P+ not PD
+  EXPECT_TRUE(std::isnan(localization::correctionNis({1, 1, 1}, {}, Pp, Pm)));  // P- - P+ not PD
 }

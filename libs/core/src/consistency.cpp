@@ -31,8 +31,7 @@ double nees(const Eigen::VectorXd& e, const Eigen::MatrixXd& P) {
 }
 
 double poseNees(const Pose2& est, const Pose2& truth, const Eigen::Matrix3d& P) {
-  Eigen::Vector3d e(est.x - truth.x, est.y - truth.y, wrapAngle(est.yaw - truth.yaw));
-  return nees(e, P);
+  return nees(poseError(est, truth), P);
 }
 
 ConsistencySummary summarizeConsistency(const std::vector<double>& values, double dof, double alpha) {

@@ -44,10 +44,8 @@ CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, in
 }
 
 namespace {
-constexpr size_t kTop = CorrelativeMatcher::kRefined;
-
 // The best `keep` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
-void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR, size_t keep = kTop) {
+void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR, size_t keep) {
   const auto near = [&](const CorrelativeMatch& t) {
     return std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT &&
            std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR;
@@ -223,9 +221,10 @@ const CorrelativeMatcher::Pyramid& CorrelativeMatcher::pyramid(int step) const {
 // Branch and bound over the coarse lattice's translations (Hess, Kohler, Rapp, Andor, "Real-time loop closure in
 // 2D LIDAR SLAM", ICRA 2016, Algorithm 3), every heading's nodes in one depth-first search, best bound first: a node
 // of 2^L x 2^L lattice points is bounded by the pyramid's level L times the largest prior weight over it (the prior
-// is centred on `centre`), and dropped when that cannot beat the kTop-th candidate; a single lattice point is
-// scored exactly as grid() scores it, so the best point is the exhaustive lattice's (the other kTop - 1, separated
-// as keepTop separates them, can differ where the order in which near points are met decides which is kept).
+// is centred on `centre`), and dropped when that cannot beat the kRefined-th candidate; a single lattice point is
+// scored exactly as grid() scores it, so the best point is the exhaustive lattice's (the other kRefined - 1,
+// separated as keepTop separates them, can differ where the order in which near points are met decides which is
+// kept).
 void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre, int halfCells, int step,
                                         double halfAngle, double angleStep, double sigmaT, double sigmaR,
                                         std::vector<CorrelativeMatch>& top) const {
@@ -258,7 +257,7 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
       const double d = std::clamp(0.0, i * lat, std::min(nT, i + (1 << L) - 1) * lat);
       wAxis[size_t(i + nT) * size_t(kLevels + 1) + size_t(L)] = std::exp(-0.5 * d * d / (sigmaT * sigmaT));
     }
-  const auto need = [&] { return top.size() < kTop ? -1.0 : top.back().score; };
+  const auto need = [&] { return top.size() < kRefined ? -1.0 : top.back().score; };
   struct Node {
     int a, i, j, L;  // heading index, lattice anchor (lowest i, j), level (0: one lattice point)
     double bound;
@@ -311,7 +310,7 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
       keepTop(top,
               {{centre.x + oc * gx - os * gy, centre.y + os * gx + oc * gy, wrapAngle(hds[size_t(nd.a)].th)},
                nd.bound, int(n)},
-              2.5 * lat, 2.5 * angleStep);
+              2.5 * lat, 2.5 * angleStep, kRefined);
       continue;
     }
     children.clear();

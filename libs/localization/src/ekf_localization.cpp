@@ -71,7 +71,6 @@ void EkfLocalizer::predict(const UnicycleControl& u) {
 
 namespace {
 Pose2 boxPlus(const Pose2& a, const Eigen::Vector3d& d) { return {a.x + d(0), a.y + d(1), wrapAngle(a.yaw + d(2))}; }
-Eigen::Vector3d boxMinus(const Pose2& a, const Pose2& b) { return {a.x - b.x, a.y - b.y, wrapAngle(a.yaw - b.yaw)}; }
 bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 // A landmark observation the update can use: finite, positive range, and a usable covariance if it has one.
 bool usable(const RangeBearingObs& o) {
@@ -85,7 +84,7 @@ bool EkfLocalizer::adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A) {
   if (!finitePose(xi)) return false;
   Eigen::Matrix3d Pn = A.inverse();
   if (!guard_.check(Pn, "EKF localization update")) return false;
-  calib_.update(P_, boxMinus(xi, x_), Pn);
+  calib_.update(P_, poseError(xi, x_), Pn);
   x_ = xi;
   P_ = Pn;
   return true;
@@ -169,7 +168,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   // returns), from the same predictions.
   auto cost = [&](const Pose2& x, size_t stride = 1, double* strided = nullptr) {
     int nBeams = 0, nInliers = 0;  // in registers (the stores to `cached` may alias the captured counters)
-    const Eigen::Vector3d d = boxMinus(x, xbar);
+    const Eigen::Vector3d d = poseError(x, xbar);
     double J = d.dot(Pinv * d), Js = J;
     if (stride == 1) cachedAt = x;
     for (size_t i = 0; i < beams.size(); i += stride) {
@@ -240,7 +239,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     Eigen::Matrix3d Ai = Pinv;
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     double nuRnu = 0;
-    const Eigen::Vector3d dPrior = boxMinus(xbar, xi);  // xbar - x_i
+    const Eigen::Vector3d dPrior = poseError(xbar, xi);  // xbar - x_i
     const bool useCache = cachedAt.x == xi.x && cachedAt.y == xi.y && cachedAt.yaw == xi.yaw;
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) {
@@ -279,7 +278,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     // Candidate, with step halving until the cost decreases (not below the convergence step: a smaller step would
     // end the iteration anyway).
     const Pose2 xc = boxPlus(xbar, dx);
-    const Eigen::Vector3d step = boxMinus(xc, xi);
+    const Eigen::Vector3d step = poseError(xc, xi);
     bool accepted = false;
     Pose2 xn = xc;
     const double stepNorm = step.norm();
@@ -296,7 +295,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     st.applied = true;
     st.iterations = it + 1;
     if (!accepted) break;
-    const double change = boxMinus(xn, xi).norm();
+    const double change = poseError(xn, xi).norm();
     xi = xn;
     if (change < convTol) break;
   }
@@ -377,7 +376,7 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
     A = Pinv;
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     double nuRnu = 0;
-    const Eigen::Vector3d dPrior = boxMinus(xbar, xi);
+    const Eigen::Vector3d dPrior = poseError(xbar, xi);
     for (size_t j : js) {
       const Landmark& m = lm_->landmarks[size_t(assoc[j])];
       Eigen::Matrix<double, 2, 3> H;
@@ -396,7 +395,7 @@ UpdateStats EkfLocalizer::updateLandmarks(const std::vector<RangeBearingObs>& ob
       st.dof = 2 * int(js.size());
     }
     const Pose2 xn = boxPlus(xbar, dx);
-    const double change = boxMinus(xn, xi).norm();
+    const double change = poseError(xn, xi).norm();
     xi = xn;
     st.applied = true;
     st.iterations = it + 1;

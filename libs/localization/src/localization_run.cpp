@@ -209,11 +209,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         }
         // Adaptive process noise from the scan update's correction of the prior (correctionNis); not from a step
         // whose pose a search replaced (that jump is no sample of the odometry's error).
-        if (adaptToScans && i == 0 && u.applied && !r.recovered) {
-          const Pose2 x = ekf.pose();
-          const Eigen::Vector3d d(x.x - xPrior.x, x.y - xPrior.y, wrapAngle(x.yaw - xPrior.yaw));
-          ekf.setMotionNoiseScale(adaptive.update(correctionNis(d, PPrior, ekf.covariance()), 3));
-        }
+        if (adaptToScans && i == 0 && u.applied && !r.recovered)
+          ekf.setMotionNoiseScale(adaptive.update(correctionNis(ekf.pose(), xPrior, PPrior, ekf.covariance()), 3));
         accumulate(r.scan, u);
         sum.scansUpdated += u.applied;
       }
@@ -296,9 +293,13 @@ GlobalInitialisation globalInitialisation(const EkfLocalizer& ekf, const Correla
     const bool same = std::any_of(candidates.begin(), candidates.end(), [&](const CorrelativeMatch& b) {
       return std::hypot(b.pose.x - c.pose.x, b.pose.y - c.pose.y) < dT && std::abs(wrapAngle(b.pose.yaw - c.pose.yaw)) < dR;
     });
-    if (!same && candidates.size() < hypotheses) candidates.push_back(c);
+    if (!same) candidates.push_back(c);
+    if (candidates.size() == hypotheses) break;
   }
   const std::vector<io::RawlogStep> head(steps.begin(), steps.begin() + std::ptrdiff_t(std::min(trackSteps, steps.size())));
+  std::vector<std::optional<Scan>> scans(head.size());  // each step's first scan, scored for every hypothesis
+  for (size_t k = 0; k < head.size(); ++k)
+    if (!head[k].scans.empty()) scans[k] = scanFromRawlog(head[k].scans.front());
   best.hypotheses = int(candidates.size());
   best.trackScore = -1;
   for (size_t h = 0; h < candidates.size(); ++h) {
@@ -307,8 +308,8 @@ GlobalInitialisation globalInitialisation(const EkfLocalizer& ekf, const Correla
     double sum = 0;
     int n = 0;
     runLocalization(e, head, {}, opt, [&](size_t k, const StepRecord& r) {
-      if (head[k].scans.empty()) return;
-      sum += matcher.score(scanFromRawlog(head[k].scans.front()), r.x);
+      if (!scans[k]) return;
+      sum += matcher.score(*scans[k], r.x);
       ++n;
     });
     const double mean = n > 0 ? sum / n : 0.0;

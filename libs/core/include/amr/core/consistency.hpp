@@ -26,6 +26,11 @@ double nees(const Eigen::VectorXd& error, const Eigen::MatrixXd& covariance);
 /// NIS is the same quadratic form on an innovation and its covariance S.
 inline double nis(const Eigen::VectorXd& innovation, const Eigen::MatrixXd& S) { return nees(innovation, S); }
 
+/// a - b as x, y and the wrapped yaw difference (the error of a planar pose, or a filter's correction).
+inline Eigen::Vector3d poseError(const Pose2& a, const Pose2& b) {
+  return {a.x - b.x, a.y - b.y, wrapAngle(a.yaw - b.yaw)};
+}
+
 /// NEES of a planar pose estimate (error x, y, wrapped yaw) with its 3x3 covariance.
 double poseNees(const Pose2& estimate, const Pose2& truth, const Eigen::Matrix3d& covariance);
 

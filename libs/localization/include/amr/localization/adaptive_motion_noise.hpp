@@ -11,6 +11,8 @@
 #include <cmath>
 #include <limits>
 
+#include "amr/core/consistency.hpp"
+
 namespace amr::localization {
 
 class AdaptiveMotionNoise {
@@ -32,15 +34,19 @@ class AdaptiveMotionNoise {
 };
 
 /// Covariance matching on the state correction (Mohamed & Schwarz, "Adaptive Kalman filtering for INS/GPS",
-/// J. Geodesy 73, 1999): an update moves the estimate by d = x+ - x-, whose covariance is K S K^T = P- - P+ when
+/// J. Geodesy 73, 1999): an update moves the estimate by d = x+ - x- (poseError), whose covariance is K S K^T = P- - P+ when
 /// the filter is consistent, so d^T (P- - P+)^-1 d has mean 3 (dof). Fed to AdaptiveMotionNoise it scales the
 /// motion noise to the corrections the updates make. It matches the sum of the prior's and the measurement's
 /// covariance to the data: where the measurement's is small against the prior's (a scan of many beams), d is
 /// about the odometry's error over the step and the fit is the motion noise's; where an overstated measurement
 /// covariance is not small, the fitted motion noise comes out too small. NaN when P- - P+ is not positive definite.
-inline double correctionNis(const Eigen::Vector3d& d, const Eigen::Matrix3d& Pprior, const Eigen::Matrix3d& Ppost) {
+/// (Unlike poseNees, which throws, an indefinite P- - P+ is an ordinary outcome here: a direction the update did
+/// not observe.)
+inline double correctionNis(const Pose2& posterior, const Pose2& prior, const Eigen::Matrix3d& Pprior,
+                            const Eigen::Matrix3d& Ppost) {
   const Eigen::LLT<Eigen::Matrix3d> llt(Pprior - Ppost);
   if (llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3d d = poseError(posterior, prior);
   return d.dot(llt.solve(d));
 }
 

@@ -56,7 +56,6 @@ class CorrelativeMatcher {
   /// The best of those (globalCandidates with n = 1).
   CorrelativeMatch global(const Scan& scan, double linearStep = 0.2, double angularStep = 0.0175,
                           int maxBeams = 60) const;
-  static constexpr size_t kRefined = 4;  ///< coarse candidates a search refines
 
  private:
   struct Endpoints {
@@ -77,6 +76,7 @@ class CorrelativeMatcher {
     int pad = 0, wp = 0, hp = 0;
     std::vector<std::vector<uint8_t>> level;
   };
+  static constexpr size_t kRefined = 4;  // coarse candidates a search refines
   Endpoints endpoints(const Scan& scan, int maxBeams) const;
   void rotate(const Endpoints& e, double cgx, double cgy, double th, Heading& hd) const;
   double sumAt(const std::vector<float>& cells, const Heading& hd, int di, int dj, double sumNeed) const;
