@@ -403,10 +403,16 @@ int main(int argc, char** argv) {
       const auto lm0 = eval::evaluateLandmarks(est, gtLm, lo);
       lo.align = eval::Alignment::SE2;
       const auto lm1 = eval::evaluateLandmarks(est, gtLm, lo);
+      lo.withScale = lo.useIds;
+      const auto lm2 = eval::evaluateLandmarks(est, gtLm, lo);
       m["landmark_rmse_m"] = lm0.rmse;
       m["landmark_mean_m"] = lm0.mean;
       m["landmark_max_m"] = lm0.max;
       m["landmark_rmse_aligned_m"] = lm1.rmse;
+      if (lo.useIds) {  // the map's shape without its scale: a range scale error shows as a scale, not as RMSE
+        m["landmark_rmse_similarity_m"] = lm2.rmse;
+        m["landmark_map_scale"] = lm2.scale;
+      }
       m["landmarks_matched"] = lm0.matched;
       m["landmarks_missing"] = lm0.missing;
       m["landmarks_spurious"] = lm0.spurious;

@@ -3,7 +3,7 @@
 # (`amr-import mrclam --robot N`), kf-slam's filter through bench_slam_kfslam (EKF-SLAM_test_2d.ini, range / bearing
 # sigma set to the importer's 0.15 m / 1 deg). ATE against Vicon, SE(2)-aligned (kf-slam's step k at the time of
 # amr-slam's step k, bench/slam/kfslam_ate.py's alignment); landmark RMSE after the SE(2) alignment of the map
-# (15 surveyed landmarks, by id). Extra amr-slam options (e.g. --huber 0) go after the directories.
+# (15 surveyed landmarks, by id), and after a similarity alignment (with its scale). Extra amr-slam options (e.g. --huber 0) go after the directories.
 # usage: bench/slam/mrclam_known_ids.sh [BUILD_DIR] [WORKDIR] [amr-slam options]   (from the repository root)
 set -eu
 B=${1:-build}/bin
@@ -55,7 +55,18 @@ for k, p in enumerate(kf):
         est.append(p[1:3])
         ref.append(gt[j][1:3])
 lm = re.search(r'\(([0-9.]+) m aligned\)', open('%s/kf_%s.out' % (w, r)).read())
-print('robot %s | amr-slam ATE %.3f m, landmark RMSE %.4f m aligned | kf-slam ATE %.3f m, landmark RMSE %s m aligned'
-      % (r, m['ate_rmse_m'], m['landmark_rmse_aligned_m'], aligned_ate(est, ref)[0], lm.group(1) if lm else '?'))
+def similarity(path):  # landmark RMSE after the least-squares similarity (2-D Umeyama in complex numbers), scale
+    load = lambda p: {int(l.split(',')[0]): complex(float(l.split(',')[1]), float(l.split(',')[2]))
+                      for l in open(p).readlines()[1:]}
+    e, g = load(path), load('%s/k%s.landmarks.csv' % (w, r))
+    ids = sorted(set(e) & set(g))
+    me, mg = sum(e[i] for i in ids) / len(ids), sum(g[i] for i in ids) / len(ids)
+    a = sum((e[i] - me).conjugate() * (g[i] - mg) for i in ids) / sum(abs(e[i] - me) ** 2 for i in ids)
+    return (sum(abs(a * (e[i] - me) + mg - g[i]) ** 2 for i in ids) / len(ids)) ** 0.5, abs(a)
+sa, sk = similarity('%s/amr_%s/landmarks.csv' % (w, r)), similarity('%s/kf_%s/landmarks.csv' % (w, r))
+print('robot %s | amr-slam ATE %.3f m, landmark RMSE %.4f m aligned (%.4f m, scale %.3f similarity) | kf-slam ATE %.3f m, '
+      'landmark RMSE %s m aligned (%.4f m, scale %.3f similarity)'
+      % (r, m['ate_rmse_m'], m['landmark_rmse_aligned_m'], sa[0], sa[1], aligned_ate(est, ref)[0],
+         lm.group(1) if lm else '?', sk[0], sk[1]))
 PY
 done

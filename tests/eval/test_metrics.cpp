@@ -116,6 +116,29 @@ TEST(LandmarkMetrics, KnownAndUnknownIds) {
   EXPECT_NEAR(u.rmse, m.rmse, 1e-9);
 }
 
+TEST(LandmarkMetrics, SimilarityAlignmentSeparatesScaleFromShape) {
+  io::Rng rng(4);
+  const double area[4] = {-10, 10, -5, 5};
+  const auto gt = io::randomLandmarks(15, area, rng);
+  const Pose2 T{2.0, -1.0, 0.7};
+  const double k = 1.03;  // a map 3 % too large (ranges read 3 % long): its shape is exact
+  std::vector<io::Landmark> est;
+  for (const auto& l : gt) {
+    double x, y;
+    T.inverse().transformPoint(l.x, l.y, x, y);
+    est.push_back({l.id, k * x, k * y});
+  }
+  eval::LandmarkOptions o;
+  const auto rigid = eval::evaluateLandmarks(est, gt, o);
+  o.withScale = true;
+  const auto sim = eval::evaluateLandmarks(est, gt, o);
+  EXPECT_GT(rigid.rmse, 0.05);
+  EXPECT_LT(sim.rmse, 1e-9);
+  EXPECT_NEAR(sim.scale, 1 / k, 1e-12);
+  EXPECT_NEAR(sim.alignment.yaw, 0.7, 1e-12);
+  EXPECT_NEAR(rigid.scale, 1.0, 0.0);
+}
+
 TEST(EvalApp, TrajMetricsJsonAndBadInput) {
   const auto d = tmpDir();
   const auto out = d / "traj";

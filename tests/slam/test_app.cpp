@@ -122,6 +122,10 @@ TEST(SlamApp, MrclamRobotKeepsTrackAndKfSlamCanReadTheRawlog) {
   // kf-slam on the same rawlog: ATE 0.264 m (SE(2)-aligned, docs/slam.md).
   EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.264);
   EXPECT_LT(m["landmark_rmse_aligned_m"].get<double>(), 0.15);
+  // Most of that error is the map's scale (robot 2's ranges read ~1.7 % short; docs/slam.md): similarity-aligned
+  // 0.104 m, scale 1.017.
+  EXPECT_NEAR(m["landmark_map_scale"].get<double>(), 1.017, 0.005);
+  EXPECT_LT(m["landmark_rmse_similarity_m"].get<double>(), 0.11);
   EXPECT_EQ(m["association_recall"], 1.0);
   // Robot 3 has bearing outliers: kf-slam 1.363 m ATE, landmark RMSE 1.178 m aligned; the Huber weights bound them
   // (1.29 m without).
@@ -129,6 +133,8 @@ TEST(SlamApp, MrclamRobotKeepsTrackAndKfSlamCanReadTheRawlog) {
   ASSERT_FALSE(m3.empty());
   EXPECT_LT(m3["ate_rmse_m"].get<double>(), 0.5);
   EXPECT_LT(m3["landmark_rmse_aligned_m"].get<double>(), 0.4);
+  EXPECT_NEAR(m3["landmark_map_scale"].get<double>(), 1.057, 0.01);  // similarity-aligned 0.116 m
+  EXPECT_LT(m3["landmark_rmse_similarity_m"].get<double>(), 0.13);
 }
 
 TEST(SlamApp, MrclamUnknownIdsBelowKfSlam) {

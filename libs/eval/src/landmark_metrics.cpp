@@ -1,4 +1,4 @@
-// Landmark map RMSE. Known ids: pairs by id, then the optional rigid alignment (Umeyama 1991).
+// Landmark map RMSE. Known ids: pairs by id, then the optional rigid or similarity alignment (Umeyama 1991).
 // Unknown ids: ICP (Besl & McKay, IEEE PAMI 14(2), 1992) over mutual nearest neighbours within
 // the gate, alternating association and alignment until the pairs stop changing.
 #include "amr/eval/landmark_metrics.hpp"
@@ -42,34 +42,35 @@ std::vector<std::pair<size_t, size_t>> mutualNearest(const std::vector<io::Landm
 LandmarkMetrics evaluateLandmarks(const std::vector<io::Landmark>& est, const std::vector<io::Landmark>& gt,
                                   const LandmarkOptions& opt) {
   LandmarkMetrics m;
-  auto align = [&](const std::vector<std::pair<size_t, size_t>>& pairs) {
-    if (opt.align == Alignment::None || pairs.size() < 2) return Pose2{};
+  auto align = [&](const std::vector<std::pair<size_t, size_t>>& pairs, bool withScale) {
+    if (opt.align == Alignment::None || pairs.size() < 2) return Similarity2{};
     std::vector<Eigen::Vector2d> s, d;
     for (auto [i, j] : pairs) {
       s.push_back({est[i].x, est[i].y});
       d.push_back({gt[j].x, gt[j].y});
     }
-    return umeyamaSE2(s, d);
+    return withScale ? umeyamaSim2(s, d) : Similarity2{umeyamaSE2(s, d), 1.0};
   };
+  Similarity2 T;
   if (opt.useIds) {
     std::map<int, size_t> byId;
     for (size_t j = 0; j < gt.size(); ++j) byId[gt[j].id] = j;
     for (size_t i = 0; i < est.size(); ++i)
       if (auto it = byId.find(est[i].id); it != byId.end()) m.pairs.push_back({i, it->second});
-    m.alignment = align(m.pairs);
+    T = align(m.pairs, opt.withScale);
   } else {
-    Pose2 T;
     for (int it = 0; it < 50; ++it) {
-      auto pairs = mutualNearest(est, gt, T, opt.gate);
-      const Pose2 next = align(pairs);
+      auto pairs = mutualNearest(est, gt, T.rigid, opt.gate);
+      const Similarity2 next = align(pairs, false);
       const bool same = pairs == m.pairs;
       m.pairs = std::move(pairs);
       T = next;
       if (same) break;
     }
-    m.alignment = T;
-    m.pairs = mutualNearest(est, gt, T, opt.gate);
+    m.pairs = mutualNearest(est, gt, T.rigid, opt.gate);
   }
+  m.alignment = T.rigid;
+  m.scale = T.scale;
   m.matched = m.pairs.size();
   std::vector<uint8_t> hit(gt.size(), 0);
   size_t truthHit = 0;
@@ -78,9 +79,8 @@ LandmarkMetrics evaluateLandmarks(const std::vector<io::Landmark>& est, const st
   m.missing = gt.size() - truthHit;
   double s = 0;
   for (auto [i, j] : m.pairs) {
-    double x, y;
-    m.alignment.transformPoint(est[i].x, est[i].y, x, y);
-    const double d = std::hypot(x - gt[j].x, y - gt[j].y);
+    const Eigen::Vector2d p = T.apply(est[i].x, est[i].y);
+    const double d = std::hypot(p.x() - gt[j].x, p.y() - gt[j].y);
     s += d * d;
     m.mean += d;
     m.max = std::max(m.max, d);

@@ -13,12 +13,16 @@ struct LandmarkOptions {
   Alignment align = Alignment::SE2;
   bool useIds = true;   ///< false: associate by nearest neighbour
   double gate = 1.0;    ///< m, largest distance of a nearest-neighbour match
+  /// With align = SE2: also fit a scale (a similarity, umeyamaSim2), so that a map whose shape is right but whose
+  /// scale is off (a range scale error) is told apart from one whose shape is wrong. Known ids only.
+  bool withScale = false;
 };
 
 struct LandmarkMetrics {
   size_t matched = 0, missing = 0, spurious = 0;
   double rmse = 0, mean = 0, max = 0;
   Pose2 alignment;
+  double scale = 1;  ///< the similarity's scale (withScale), estimate to truth
   std::vector<std::pair<size_t, size_t>> pairs;  ///< (estimate index, truth index)
 };
 

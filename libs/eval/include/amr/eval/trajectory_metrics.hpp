@@ -17,6 +17,15 @@ Alignment parseAlignment(const std::string& s);  ///< "se2" | "none"; BadInput o
 /// sum |T(src_i) - dst_i|^2 (Umeyama, IEEE PAMI 13(4), 1991, restricted to 2-D, no scale).
 Pose2 umeyamaSE2(const std::vector<Eigen::Vector2d>& src, const std::vector<Eigen::Vector2d>& dst);
 
+/// A similarity transform: p -> rigid (scale p), i.e. scale R p + t.
+struct Similarity2 {
+  Pose2 rigid;
+  double scale = 1;
+  Eigen::Vector2d apply(double x, double y) const;
+};
+/// Least-squares similarity (rotation, translation and scale; Umeyama 1991, eq. 40-42).
+Similarity2 umeyamaSim2(const std::vector<Eigen::Vector2d>& src, const std::vector<Eigen::Vector2d>& dst);
+
 /// Pairs (estimate index, ground-truth index) whose stamps differ by at most maxDt, each estimate
 /// to its nearest ground-truth stamp, each ground-truth pose used once (greedy by |dt|).
 std::vector<std::pair<size_t, size_t>> associateByTime(const std::vector<StampedPose2>& est,
