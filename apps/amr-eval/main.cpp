@@ -7,6 +7,7 @@
 #include "amr/core/app.hpp"
 #include "amr/core/atomic_file.hpp"
 #include "amr/core/error.hpp"
+#include "amr/core/landmark.hpp"
 #include "amr/core/run_log.hpp"
 #include "amr/core/tum.hpp"
 #include "amr/core/csv.hpp"
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
   auto* lmk = app.add_subcommand("landmarks", "RMSE of a landmark map (CSV id,x,y) against the surveyed one");
   lmk->add_option("--est", est, "Estimated landmarks CSV")->required();
   lmk->add_option("--gt", gt, "Ground-truth landmarks CSV")->required();
-  lmk->add_option("--align", align, "se2 or none")->capture_default_str();
+  lmk->add_option("--align", align, "se2, sim2 (rigid and a scale, known ids: the map's shape without its scale) or none")
+      ->capture_default_str();
   lmk->add_option("--ids", ids, "auto | known | unknown (unknown: nearest neighbour after alignment)")
       ->capture_default_str();
   lmk->add_option("--gate", lo.gate, "Largest nearest-neighbour match distance (m)")->capture_default_str();
@@ -214,8 +216,11 @@ int main(int argc, char** argv) {
                   s.meanValue, s.bandLo, s.bandHi, s.samples, s.averageInside ? "consistent" : "INCONSISTENT",
                   100 * s.fractionInside, lo1, hi1);
     } else {
-      lo.align = eval::parseAlignment(align);
-      const auto E = io::readLandmarksCsv(est), G = io::readLandmarksCsv(gt);
+      if (align != "se2" && align != "sim2" && align != "none")
+        throw BadInput("--align: '" + align + "' is not one of se2, sim2, none");
+      lo.withScale = align == "sim2";
+      lo.align = lo.withScale ? eval::Alignment::SE2 : eval::parseAlignment(align);
+      const auto E = amr::readLandmarksCsv(est), G = amr::readLandmarksCsv(gt);
       if (ids == "known") {
         lo.useIds = true;
       } else if (ids == "unknown") {
@@ -229,10 +234,12 @@ int main(int argc, char** argv) {
       } else {
         throw BadInput("--ids: '" + ids + "' is not auto|known|unknown");
       }
+      if (lo.withScale && !lo.useIds) throw BadInput("--align sim2 needs landmark ids that the truth shares (--ids known)");
       const auto m = eval::evaluateLandmarks(E, G, lo);
       metrics = {{"rmse", m.rmse},       {"mean", m.mean},         {"max", m.max},
                  {"matched", m.matched}, {"missing", m.missing},   {"spurious", m.spurious},
-                 {"ids_used", lo.useIds}, {"alignment", {m.alignment.x, m.alignment.y, m.alignment.yaw}}};
+                 {"ids_used", lo.useIds}, {"alignment", {m.alignment.x, m.alignment.y, m.alignment.yaw}},
+                 {"scale", m.scale}};
       run.config() = {{"mode", "landmarks"}, {"align", align}, {"ids", ids}, {"gate", lo.gate}};
       std::printf("landmark RMSE %.4f m (mean %.4f, max %.4f)  matched %zu, missing %zu, spurious %zu%s\n", m.rmse,
                   m.mean, m.max, m.matched, m.missing, m.spurious, lo.useIds ? "" : " (nearest neighbour)");

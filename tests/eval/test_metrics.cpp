@@ -175,6 +175,20 @@ TEST(EvalApp, TrajMetricsJsonAndBadInput) {
   const auto lj = nlohmann::json::parse(lin);
   EXPECT_NEAR(lj["rmse"].get<double>(), 0, 1e-9);
   EXPECT_EQ(lj["matched"].get<int>(), 10);
+  // A map 2 % too small: --align sim2 finds the scale (1.02) and no shape error; unknown alignments exit 2.
+  auto small = lms;
+  for (auto& l : small) l.x /= 1.02, l.y /= 1.02;
+  io::writeLandmarksCsv(d / "s.csv", small);
+  ASSERT_EQ(runApp("landmarks --align sim2 --est " + (d / "s.csv").string() + " --gt " + (d / "g.csv").string() +
+                   " -o " + (d / "lms").string()),
+            0);
+  const auto sj = nlohmann::json::parse(std::ifstream(d / "lms" / "metrics.json"));
+  EXPECT_NEAR(sj["rmse"].get<double>(), 0, 1e-9);
+  EXPECT_NEAR(sj["scale"].get<double>(), 1.02, 1e-12);
+  EXPECT_EQ(runApp("landmarks --align affine --est " + (d / "s.csv").string() + " --gt " + (d / "g.csv").string() +
+                       " -o " + (d / "lmx").string(), &err),
+            2);
+  EXPECT_NE(err.find("sim2"), std::string::npos) << err;
 }
 
 TEST(EvalApp, NeesFromLoggedCovariances) {

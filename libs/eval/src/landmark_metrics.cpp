@@ -9,8 +9,8 @@
 namespace amr::eval {
 
 namespace {
-std::vector<std::pair<size_t, size_t>> mutualNearest(const std::vector<io::Landmark>& est,
-                                                     const std::vector<io::Landmark>& gt, const Pose2& T,
+std::vector<std::pair<size_t, size_t>> mutualNearest(const std::vector<Landmark>& est,
+                                                     const std::vector<Landmark>& gt, const Pose2& T,
                                                      double gate) {
   auto nearest = [](double x, double y, const std::vector<Eigen::Vector2d>& pts) {
     size_t best = 0;
@@ -39,7 +39,7 @@ std::vector<std::pair<size_t, size_t>> mutualNearest(const std::vector<io::Landm
 }
 }  // namespace
 
-LandmarkMetrics evaluateLandmarks(const std::vector<io::Landmark>& est, const std::vector<io::Landmark>& gt,
+LandmarkMetrics evaluateLandmarks(const std::vector<Landmark>& est, const std::vector<Landmark>& gt,
                                   const LandmarkOptions& opt) {
   LandmarkMetrics m;
   auto align = [&](const std::vector<std::pair<size_t, size_t>>& pairs, bool withScale) {

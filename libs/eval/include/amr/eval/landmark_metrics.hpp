@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "amr/eval/trajectory_metrics.hpp"
-#include "amr/io/simulator.hpp"
+#include "amr/core/landmark.hpp"
 
 namespace amr::eval {
 
@@ -26,7 +26,7 @@ struct LandmarkMetrics {
   std::vector<std::pair<size_t, size_t>> pairs;  ///< (estimate index, truth index)
 };
 
-LandmarkMetrics evaluateLandmarks(const std::vector<io::Landmark>& est, const std::vector<io::Landmark>& gt,
+LandmarkMetrics evaluateLandmarks(const std::vector<Landmark>& est, const std::vector<Landmark>& gt,
                                   const LandmarkOptions& opt = {});
 
 }  // namespace amr::eval
