@@ -93,7 +93,9 @@ int main(int argc, char** argv) {
   bool noRoughness = false;
   app.add_flag("--no-roughness", noRoughness,
                "Do not add the measured surface roughness at a beam (second difference of the scan) to its variance");
-  bool keepDepthEdges = false;
+  bool keepDepthEdges = false, keepBehindSurface = false;
+  app.add_flag("--keep-behind-surface", keepBehindSurface,
+               "Likelihood field: keep endpoints whose ray crossed an obstacle (rejected by default as behind_surface)");
   app.add_flag("--keep-depth-edges", keepDepthEdges,
                "Do not reject beams on a silhouette of the measured scan (a neighbour jumps by more than a surface allows)");
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
@@ -156,6 +158,7 @@ int main(int argc, char** argv) {
         throw BadInput("--odo-calibration-drift must be >= 0");
     }
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
+    cfg.scan.rejectBehindSurface = !keepBehindSurface;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
     cfg.landmarks.useObservationNoise = !lmIgnoreObsNoise;
@@ -191,6 +194,7 @@ int main(int argc, char** argv) {
     jc["position_search"] = cfg.scan.positionSearch;
     jc["search_inliers"] = cfg.scan.searchInlierFraction;
     jc["reject_depth_edges"] = cfg.scan.rejectDepthEdges;
+    jc["reject_behind_surface"] = cfg.scan.rejectBehindSurface;
     jc["roughness"] = cfg.scan.roughness;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
     jc["unknown_gap"] = unknownGap;

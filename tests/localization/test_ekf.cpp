@@ -8,6 +8,8 @@
 #include "amr/core/consistency.hpp"
 #include "amr/localization/adaptive_motion_noise.hpp"
 #include "amr/localization/ekf_localization.hpp"
+#include "amr/localization/likelihood_field.hpp"
+#include "amr/localization/localization_run.hpp"
 #include "synthetic.hpp"
 
 using namespace amr;
@@ -219,6 +221,46 @@ TEST(EkfLocalization, PriorInsideAWallIsPulledOut) {
   EXPECT_NEAR(ekf.pose().x, truth.x, 0.02);
   EXPECT_NEAR(ekf.pose().y, truth.y, 0.02);
   EXPECT_NEAR(ekf.pose().yaw, truth.yaw, 0.01);
+}
+
+TEST(LikelihoodFieldUpdate, EndpointsBehindAThickWallAreLeftOut) {
+  // A 0.5 m thick wall at x = 6 .. 6.5 in front of the robot at (4, 3). From a prior 0.45 m ahead of the truth the
+  // endpoints lie past the wall's middle: the field, which scores endpoints without their rays, draws them to the
+  // far face (x = 4.475, a perfect fit); the behind-surface check rejects every one of them and keeps the prior.
+  OccupancyGrid map(200, 120, 0.05, Pose2{0, 0, 0}, OccupancyGrid::kFree);
+  synth::fillRect(map, 6.0, 0, 6.5, 6, OccupancyGrid::kOccupied);
+  RayCaster rc(map);
+  const LikelihoodField field(map, 1.0);
+  std::mt19937 rng(3);
+  const Scan s = synth::simulateScan(rc, Pose2{4, 3, 0}, 61, kPi / 2, 10, 0.005, rng);
+  EkfConfig cfg = defaultEkfConfig();
+  cfg.scan.yawSearch = 0;
+  cfg.scan.learnFieldBias = false;
+  for (const bool reject : {false, true}) {
+    cfg.scan.rejectBehindSurface = reject;
+    EkfLocalizer ekf(cfg, &rc);
+    ekf.setLikelihoodField(&field);
+    ekf.reset(Pose2{4.45, 3, 0}, Eigen::Vector3d(0.04, 0.04, 1e-4).asDiagonal());
+    const UpdateStats st = ekf.updateScan(s);
+    const int behind = st.byStatus[size_t(BeamStatus::BehindSurface)];
+    if (reject) {
+      EXPECT_EQ(behind, 61);
+      EXPECT_FALSE(st.applied);
+      EXPECT_EQ(ekf.pose().x, 4.45);
+    } else {
+      EXPECT_EQ(behind, 0);
+      EXPECT_TRUE(st.applied);
+      EXPECT_NEAR(ekf.pose().x, 4.475, 0.015);  // the far face
+    }
+  }
+  // From the truth nothing is rejected: the endpoints lie on the near face, the field falls along the rays.
+  cfg.scan.rejectBehindSurface = true;
+  EkfLocalizer ekf(cfg, &rc);
+  ekf.setLikelihoodField(&field);
+  ekf.reset(Pose2{4.02, 3, 0}, Eigen::Vector3d(0.04, 0.04, 1e-4).asDiagonal());
+  const UpdateStats st = ekf.updateScan(s);
+  EXPECT_EQ(st.byStatus[size_t(BeamStatus::BehindSurface)], 0);
+  EXPECT_NEAR(ekf.pose().x, 4.0, 0.03);
 }
 
 TEST(ScanModel, BeamsOnASilhouetteAreRejectedAsDepthEdges) {

@@ -61,11 +61,15 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
   std::cout << P.image << " at " << P.resolution << " m: ATE " << ate << " m, mean NEES " << double(m["nees_mean"])
             << "\n";
   EXPECT_LT(ate, P.ateBound);
+  // Never over-confident on average: without the behind-surface check (BeamStatus::BehindSurface) the field fitted
+  // the far faces of the office's thick walls with a few-mm sigma (mean NEES 36.5 at 0.10 m, 2.65 at 0.05 m, 3.48 on
+  // polygons at 0.05 m: single steps of 400-6400); with it every map's mean lies below the band's upper end.
+  EXPECT_LT(double(m["nees_mean"]), double(m["nees_band95"][1]));
   fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
-                         ::testing::Values(MrptSim{"office.png", 0.05, 0.04}, MrptSim{"office.png", 0.10, 0.06},
+                         ::testing::Values(MrptSim{"office.png", 0.05, 0.025}, MrptSim{"office.png", 0.10, 0.04},
                                            MrptSim{"maze.png", 0.05, 0.03}, MrptSim{"maze.png", 0.10, 0.03},
                                            MrptSim{"polygons.png", 0.05, 0.03},
                                            MrptSim{"polygons.png", 0.10, 0.04}),

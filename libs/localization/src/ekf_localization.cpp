@@ -123,7 +123,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     }
   // Beam endpoints in the sensor frame (likelihood field). The beams' directions by rotating the first one by the
   // angle increment, beam after beam (the selected beams are in increasing order): one cos/sin pair per scan.
-  std::vector<Eigen::Vector2d> local(field ? beams.size() : 0);
+  std::vector<Eigen::Vector2d> local(field ? beams.size() : 0), dir(local.size());  // endpoints, ray directions
   double ca = std::cos(scan.sensorPose.yaw + scan.angleStart), sa = std::sin(scan.sensorPose.yaw + scan.angleStart);
   const double ci = std::cos(scan.angleIncrement), si = std::sin(scan.angleIncrement);
   for (size_t i = 0, k = 0; i < local.size(); ++i) {
@@ -134,6 +134,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     }
     const double z = scan.ranges[size_t(beams[i])];
     local[i] = {scan.sensorPose.x + z * ca, scan.sensorPose.y + z * sa};
+    dir[i] = {ca, sa};
   }
   double trigYaw = std::numeric_limits<double>::quiet_NaN(), cs = 1, sn = 0;  // cos/sin of the last pose's heading
   auto predict = [&](const Pose2& x, size_t i) {
@@ -163,6 +164,33 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     return a * (a * p00 + 2 * (b * p01 + g * p02)) + b * (b * p11 + 2 * g * p12) + g * g * p22;
   };
   const size_t msStride = size_t(std::max(1, c.searchBeamStride));
+  // Endpoints behind a surface as seen from the sensor, flagged at the iteration's start (after the multi-start):
+  // the field rises along the ray (the nearest free space is beyond the endpoint) and one cell back along the ray
+  // lies inside an obstacle (a negative sample of the field). The ray would have crossed that obstacle; Thrun's
+  // field, which scores endpoints without their rays (Probabilistic Robotics 6.4), fits the far face of a thick
+  // wall as well as the near one. Walls one or two cells thick (no negative sample) never reject a beam. Flagged
+  // beams are left out of the update and of the step control's cost; the multi-start's scores keep them (charging
+  // them the gate there made the real logs worse), and the endpoint offset's learning at the posterior, where the
+  // flags of the start no longer hold, takes every beam. `J`, the cost at x, loses the flagged beams' terms.
+  std::vector<uint8_t> behind(beams.size(), 0);
+  const auto flagBehind = [&](const Pose2& x, double& J) {
+    const bool useCache = cachedAt.x == x.x && cachedAt.y == x.y && cachedAt.yaw == x.yaw;
+    const double cx = std::cos(x.yaw), sx = std::sin(x.yaw), back = lf_->resolution();
+    for (size_t i = 0; i < beams.size(); ++i) {
+      if (meas[i] != BeamStatus::Used) continue;
+      if (!useCache) cached[i] = predict(x, i);
+      const BeamPrediction& bp = cached[i];
+      if (bp.status != BeamStatus::Used) continue;
+      const double ux = cx * dir[i].x() - sx * dir[i].y(), uy = sx * dir[i].x() + cx * dir[i].y();
+      if (!(bp.H(0) * ux + bp.H(1) * uy > 0)) continue;  // else the point one cell back along the ray:
+      const double px = x.x + cx * local[i].x() - sx * local[i].y() - back * ux;
+      if (!lf_->insideObstacle(px, x.y + sx * local[i].x() + cx * local[i].y() - back * uy)) continue;
+      behind[i] = 1;
+      const double e = zMeas[i] - bp.predicted;  // less the beam's term in the cost (as cost() takes it)
+      J -= std::min(e * e / (R0[i] + hph(bp.H)), gate);
+    }
+    cachedAt = x;
+  };
   int costBeams = 0, costInliers = 0;  // of the last cost evaluation: beams with a prediction, inside the gate
   // `strided`, when given with stride 1, receives the same cost over every msStride-th beam (what cost(x, msStride)
   // returns), from the same predictions.
@@ -172,7 +200,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     double J = d.dot(Pinv * d), Js = J;
     if (stride == 1) cachedAt = x;
     for (size_t i = 0; i < beams.size(); i += stride) {
-      if (meas[i] != BeamStatus::Used) continue;
+      if (meas[i] != BeamStatus::Used || behind[i]) continue;
       const BeamPrediction bp = predict(x, i);
       if (stride == 1) cached[i] = bp;
       // Beams without a prediction do not count, except when x puts the sensor inside an obstacle or off the map:
@@ -229,6 +257,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     if (msStride == 1) Ji = Jbest;
     else if (moved) Ji = cost(xi);
   }
+  if (field && c.rejectBehindSurface) flagBehind(xi, Ji);
   Eigen::Matrix3d A = Pinv;
   const int iters = std::max(1, c.iterations);
   std::array<int, size_t(BeamStatus::kCount)> counts{};
@@ -242,8 +271,8 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     const Eigen::Vector3d dPrior = poseError(xbar, xi);  // xbar - x_i
     const bool useCache = cachedAt.x == xi.x && cachedAt.y == xi.y && cachedAt.yaw == xi.yaw;
     for (size_t i = 0; i < beams.size(); ++i) {
-      if (meas[i] != BeamStatus::Used) {
-        ++counts[size_t(meas[i])];
+      if (meas[i] != BeamStatus::Used || behind[i]) {
+        ++counts[size_t(behind[i] ? BeamStatus::BehindSurface : meas[i])];
         continue;
       }
       const BeamPrediction bp = useCache ? cached[i] : predict(xi, i);

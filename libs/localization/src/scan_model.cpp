@@ -21,6 +21,7 @@ const char* beamStatusName(BeamStatus s) {
     case BeamStatus::PredictedMax: return "pred_max";
     case BeamStatus::Grazing: return "grazing";
     case BeamStatus::DepthEdge: return "depth_edge";
+    case BeamStatus::BehindSurface: return "behind_surface";
     case BeamStatus::Gated: return "gated";
     default: return "?";
   }

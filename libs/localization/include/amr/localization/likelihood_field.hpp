@@ -27,6 +27,9 @@ class LikelihoodField {
   inline double value(double x, double y, double* gx = nullptr, double* gy = nullptr) const;
   /// False when (x, y) lies outside the grid.
   bool inside(double x, double y) const;
+  /// True when the field's sample nearest to (x, y) is negative: the point lies inside an obstacle, at least one
+  /// cell from its free side (one read, no interpolation).
+  inline bool insideObstacle(double x, double y) const;
   double resolution() const { return res_; }
   double maxDistance() const { return maxD_; }
 
@@ -79,6 +82,13 @@ inline double LikelihoodField::value(double x, double y, double* gxOut, double* 
   if (gxOut) *gxOut = cy * du - sy * dv;
   if (gyOut) *gyOut = sy * du + cy * dv;
   return val;
+}
+
+inline bool LikelihoodField::insideObstacle(double x, double y) const {
+  const double dx = x - origin_.x, dy = y - origin_.y;
+  const double u = cosYaw_ * dx + sinYaw_ * dy + kPad, v = -sinYaw_ * dx + cosYaw_ * dy + kPad;  // + 0.5: rounding
+  const bool in = u >= 0 && v >= 0 && u < w_ && v < h_;
+  return in && f_[in ? size_t(int(v)) * size_t(w_) + size_t(int(u)) : 0] < 0;
 }
 
 }  // namespace amr::localization

@@ -35,6 +35,7 @@ struct ScanModelConfig {
   ScanMeasurement model = ScanMeasurement::RayCast;
   double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
   bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-half a cell)
+  bool rejectBehindSurface = true;  ///< likelihood field: reject endpoints whose ray crossed an obstacle (BehindSurface)
   int beamStep = 1;           ///< use every beamStep-th beam
   int maxBeams = 0;           ///< then at most this many, evenly spread (0 = no cap)
   double rangeStd = 0.05;     ///< sigma of one range (m)
@@ -71,6 +72,8 @@ enum class BeamStatus : uint8_t {
   Grazing,           ///< ray nearly parallel to the surface
   DepthEdge,         ///< a neighbouring measured beam jumps by more than a surface seen at the grazing limit
                      ///< allows: the beam lies on an object's silhouette, where the range is not differentiable
+  BehindSurface,     ///< likelihood field: the endpoint lies behind a surface seen from the sensor (the field rises
+                     ///< along the ray and one cell back along it is inside an obstacle: the ray crossed it)
   Gated,             ///< innovation fails the chi-square gate
   kCount
 };
