@@ -46,10 +46,7 @@ CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, in
 namespace {
 // The best `keep` candidates, sorted by score, none within `dT` (m) and `dR` (rad) of a better one.
 void keepTop(std::vector<CorrelativeMatch>& top, const CorrelativeMatch& c, double dT, double dR, size_t keep) {
-  const auto near = [&](const CorrelativeMatch& t) {
-    return std::hypot(t.pose.x - c.pose.x, t.pose.y - c.pose.y) < dT &&
-           std::abs(wrapAngle(t.pose.yaw - c.pose.yaw)) < dR;
-  };
+  const auto near = [&](const CorrelativeMatch& t) { return posesWithin(t.pose, c.pose, dT, dR); };
   for (const CorrelativeMatch& t : top)
     if (near(t) && t.score >= c.score) return;
   top.erase(std::remove_if(top.begin(), top.end(), near), top.end());  // every worse neighbour goes

@@ -290,9 +290,8 @@ GlobalInitialisation globalInitialisation(const EkfLocalizer& ekf, const Correla
   const double dT = 2 * std::sqrt(std::max(P0(0, 0), P0(1, 1))), dR = 2 * std::sqrt(P0(2, 2));
   std::vector<CorrelativeMatch> candidates;
   for (const CorrelativeMatch& c : matcher.globalCandidates(scanFromRawlog(first->scans.front()), 4 * hypotheses)) {
-    const bool same = std::any_of(candidates.begin(), candidates.end(), [&](const CorrelativeMatch& b) {
-      return std::hypot(b.pose.x - c.pose.x, b.pose.y - c.pose.y) < dT && std::abs(wrapAngle(b.pose.yaw - c.pose.yaw)) < dR;
-    });
+    const bool same = std::any_of(candidates.begin(), candidates.end(),
+                                  [&](const CorrelativeMatch& b) { return posesWithin(b.pose, c.pose, dT, dR); });
     if (!same) candidates.push_back(c);
     if (candidates.size() == hypotheses) break;
   }

@@ -40,6 +40,11 @@ struct Pose2 {
   }
 };
 
+/// True when b lies within `dT` (m, Euclidean) and `dR` (rad, wrapped) of a.
+inline bool posesWithin(const Pose2& a, const Pose2& b, double dT, double dR) {
+  return std::hypot(a.x - b.x, a.y - b.y) < dT && std::abs(wrapAngle(a.yaw - b.yaw)) < dR;
+}
+
 /// A pose with a timestamp (seconds).
 struct StampedPose2 {
   double t = 0;

@@ -87,8 +87,8 @@ inline double LikelihoodField::value(double x, double y, double* gxOut, double* 
 inline bool LikelihoodField::insideObstacle(double x, double y) const {
   const double dx = x - origin_.x, dy = y - origin_.y;
   const double u = cosYaw_ * dx + sinYaw_ * dy + kPad, v = -sinYaw_ * dx + cosYaw_ * dy + kPad;  // + 0.5: rounding
-  const bool in = u >= 0 && v >= 0 && u < w_ && v < h_;
-  return in && f_[in ? size_t(int(v)) * size_t(w_) + size_t(int(u)) : 0] < 0;
+  if (!(u >= 0 && v >= 0 && u < w_ && v < h_)) return false;
+  return f_[size_t(int(v)) * size_t(w_) + size_t(int(u))] < 0;
 }
 
 }  // namespace amr::localization
