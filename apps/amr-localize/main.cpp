@@ -98,6 +98,15 @@ int main(int argc, char** argv) {
                "Likelihood field: keep endpoints whose ray crossed an obstacle (rejected by default as behind_surface)");
   app.add_flag("--keep-depth-edges", keepDepthEdges,
                "Do not reject beams on a silhouette of the measured scan (a neighbour jumps by more than a surface allows)");
+  std::string scanInfo = "residuals";
+  app.add_option("--scan-information", scanInfo,
+                 "Likelihood field: a scan's information from --field-std (beams independent) or from its residuals "
+                 "and the map's resolution (residuals; split covariance intersection)")
+      ->check(CLI::IsMember({"field-std", "residuals"}))
+      ->capture_default_str();
+  app.add_option("--map-error-std", cfg.scan.mapErrorStd,
+                 "m: with --scan-information residuals, sigma of a surface's position in the map (< 0: cell / sqrt(12))")
+      ->capture_default_str();
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
   app.add_option("--gate", cfg.scan.gateProb, "Per-beam chi-square gate probability")->capture_default_str();
@@ -159,6 +168,8 @@ int main(int argc, char** argv) {
     }
     cfg.scan.rejectDepthEdges = !keepDepthEdges;
     cfg.scan.rejectBehindSurface = !keepBehindSurface;
+    cfg.scan.scanInformation =
+        scanInfo == "residuals" ? ScanInformationModel::Residuals : ScanInformationModel::FieldStd;
     cfg.scan.roughness = !noRoughness;
     cfg.landmarks.association = parseAssociation(association);
     cfg.landmarks.useObservationNoise = !lmIgnoreObsNoise;
@@ -195,6 +206,8 @@ int main(int argc, char** argv) {
     jc["search_inliers"] = cfg.scan.searchInlierFraction;
     jc["reject_depth_edges"] = cfg.scan.rejectDepthEdges;
     jc["reject_behind_surface"] = cfg.scan.rejectBehindSurface;
+    jc["scan_information"] = scanInfo;
+    jc["map_error_std"] = cfg.scan.mapErrorStd;
     jc["roughness"] = cfg.scan.roughness;
     jc["numeric_jacobian"] = cfg.scan.numericJacobianStep;
     jc["unknown_gap"] = unknownGap;

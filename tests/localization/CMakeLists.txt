@@ -1,6 +1,8 @@
 amr_add_test(test_localization_unicycle SOURCES test_unicycle.cpp DEPS amr::localization)
 amr_add_test(test_localization_ray_casting SOURCES test_ray_casting.cpp DEPS amr::localization)
 amr_add_test(test_localization_ekf SOURCES test_ekf.cpp DEPS amr::localization)
+amr_add_test(test_localization_split_covariance_intersection SOURCES test_split_covariance_intersection.cpp
+             DEPS amr::localization)
 amr_add_test(test_localization_landmarks SOURCES test_landmarks.cpp DEPS amr::localization)
 amr_add_test(test_localization_odometry_calibration SOURCES test_odometry_calibration.cpp DEPS amr::localization)
 amr_add_test(test_localization_app SOURCES test_app.cpp DEPS amr::localization amr::maps amr::core

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "amr/core/consistency.hpp"
@@ -261,6 +262,57 @@ TEST(LikelihoodFieldUpdate, EndpointsBehindAThickWallAreLeftOut) {
   const UpdateStats st = ekf.updateScan(s);
   EXPECT_EQ(st.byStatus[size_t(BeamStatus::BehindSurface)], 0);
   EXPECT_NEAR(ekf.pose().x, 4.0, 0.03);
+}
+
+TEST(LikelihoodFieldUpdate, TheScansInformationFollowsItsOwnNoise) {
+  // One update in the room from a broad prior, 50 noise draws at each of two range sigmas. With the scan's
+  // information from its residuals (and no map error), the posterior covariance scales with the noise's variance
+  // and matches the estimates' scatter; from the field's fixed sigma it is the same whatever the noise.
+  const OccupancyGrid map = synth::roomMap();
+  RayCaster rc(map);
+  const LikelihoodField field(map, 1.0);
+  const Pose2 truth{8, 6, 0.3};
+  for (const ScanInformationModel model : {ScanInformationModel::Residuals, ScanInformationModel::FieldStd}) {
+    EkfConfig cfg = defaultEkfConfig();
+    cfg.scan.yawSearch = 0;
+    cfg.scan.scanInformation = model;
+    cfg.scan.mapErrorStd = 0;
+    double meanTrace[2] = {0, 0}, scatterTrace[2] = {0, 0};
+    for (int level = 0; level < 2; ++level) {
+      const double sigma = level == 0 ? 0.005 : 0.03;
+      std::mt19937 rng(7);
+      std::vector<Eigen::Vector2d> est;
+      // Our caster's hits lie on the cells' faces, half a cell from the field's zero level: 40 updates learn that
+      // offset first (ScanModelConfig::learnFieldBias).
+      EkfLocalizer ekf(cfg, &rc);
+      ekf.setLikelihoodField(&field);
+      for (int k = 0; k < 40; ++k) {
+        ekf.reset(truth, Eigen::Vector3d(0.09, 0.09, 0.01).asDiagonal());
+        ekf.updateScan(synth::simulateScan(rc, truth, 181, kPi, 10, sigma, rng));
+      }
+      for (int draw = 0; draw < 50; ++draw) {
+        const Scan s = synth::simulateScan(rc, truth, 181, kPi, 10, sigma, rng);
+        ekf.reset(truth, Eigen::Vector3d(0.09, 0.09, 0.01).asDiagonal());
+        ASSERT_TRUE(ekf.updateScan(s).applied);
+        meanTrace[level] += (ekf.covariance()(0, 0) + ekf.covariance()(1, 1)) / 50;
+        est.emplace_back(ekf.pose().x, ekf.pose().y);
+      }
+      Eigen::Vector2d mu = Eigen::Vector2d::Zero();
+      for (const auto& e : est) mu += e / 50.0;
+      for (const auto& e : est) scatterTrace[level] += (e - mu).squaredNorm() / 49;
+    }
+    const double ratio = meanTrace[1] / meanTrace[0];
+    if (model == ScanInformationModel::Residuals) {
+      EXPECT_GT(ratio, 10) << "(0.03 / 0.005)^2 = 36, less the map's own residuals at the low noise";
+      std::cout << "covariance ratio " << ratio << ", covariance / scatter " << meanTrace[1] / scatterTrace[1] << "\n";
+      EXPECT_LT(ratio, 40);
+      EXPECT_GT(meanTrace[1] / scatterTrace[1], 0.5);
+      EXPECT_LT(meanTrace[1] / scatterTrace[1], 2.0);
+    } else {
+      EXPECT_NEAR(ratio, 1.0, 0.15);
+      EXPECT_GT(meanTrace[1] / scatterTrace[1], 5.0) << "0.1 m per beam overstates 0.03 m";
+    }
+  }
 }
 
 TEST(ScanModel, BeamsOnASilhouetteAreRejectedAsDepthEdges) {

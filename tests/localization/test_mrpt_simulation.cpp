@@ -61,18 +61,21 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
   std::cout << P.image << " at " << P.resolution << " m: ATE " << ate << " m, mean NEES " << double(m["nees_mean"])
             << "\n";
   EXPECT_LT(ate, P.ateBound);
-  // Never over-confident on average: without the behind-surface check (BeamStatus::BehindSurface) the field fitted
-  // the far faces of the office's thick walls with a few-mm sigma (mean NEES 36.5 at 0.10 m, 2.65 at 0.05 m, 3.48 on
-  // polygons at 0.05 m: single steps of 400-6400); with it every map's mean lies below the band's upper end.
+  // Never over-confident on average, and within a factor 3 of the band (the scan's information from its residuals
+  // and the map's resolution, fused by split covariance intersection: mean NEES 0.94-1.42 here; with every beam
+  // independent at the field's sigma it was 0.47-1.66). Without the behind-surface check
+  // (BeamStatus::BehindSurface) the field fitted the far faces of the office's thick walls with a few-mm sigma
+  // (single steps of NEES 400-6400).
   EXPECT_LT(double(m["nees_mean"]), double(m["nees_band95"][1]));
+  EXPECT_GT(double(m["nees_mean"]), double(m["nees_band95"][0]) / 3);
   fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
-                         ::testing::Values(MrptSim{"office.png", 0.05, 0.025}, MrptSim{"office.png", 0.10, 0.04},
-                                           MrptSim{"maze.png", 0.05, 0.03}, MrptSim{"maze.png", 0.10, 0.03},
-                                           MrptSim{"polygons.png", 0.05, 0.03},
-                                           MrptSim{"polygons.png", 0.10, 0.04}),
+                         ::testing::Values(MrptSim{"office.png", 0.05, 0.02}, MrptSim{"office.png", 0.10, 0.035},
+                                           MrptSim{"maze.png", 0.05, 0.012}, MrptSim{"maze.png", 0.10, 0.02},
+                                           MrptSim{"polygons.png", 0.05, 0.01},
+                                           MrptSim{"polygons.png", 0.10, 0.015}),
                          [](const ::testing::TestParamInfo<MrptSim>& i) {
                            return std::string(i.param.image).substr(0, std::string(i.param.image).find('.')) +
                                   (i.param.resolution < 0.07 ? "_5cm" : "_10cm");

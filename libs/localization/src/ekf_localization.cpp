@@ -17,6 +17,7 @@
 #include <limits>
 
 #include "amr/core/consistency.hpp"
+#include "amr/localization/split_covariance_intersection.hpp"
 
 namespace amr::localization {
 
@@ -34,6 +35,7 @@ void EkfLocalizer::reset(const Pose2& x, const Eigen::Matrix3d& P) {
   x_ = x;
   x_.yaw = wrapAngle(x_.yaw);
   P_ = 0.5 * (P + P.transpose());
+  Pdep_.setZero();
   aboveCount_ = 0;
   calib_.forgetCorrelation();
 }
@@ -45,16 +47,19 @@ void EkfLocalizer::predictOdometry(const Pose2& measured, const Eigen::Matrix3d*
   if (C && C->allFinite()) {  // the increment's own covariance: first order, P' = F P F^T + R C R^T
     const Eigen::Matrix3d Cs = motionScale_ * *C;  // scaled like the model noise (setMotionNoiseScale)
     if (cfg_.integration == Integration::Exact) {
+      Pdep_ = composeCovariance(x_, Pdep_, d, Eigen::Matrix3d::Zero().eval());
       P_ = composeCovariance(x_, P_, d, Cs);
       x_ = composePredict(x_, d);
     } else {
       const UnicycleControl u = controlFromOdometry(d);
+      Pdep_ = unicycleCovariance(x_, Pdep_, u, cfg_.integration, MotionNoise{0, 0, 0, 0, 0, 0});
       const Eigen::Matrix3d Pn = unicycleCovariance(x_, P_, u, cfg_.integration, MotionNoise{0, 0, 0, 0, 0, 0}) +
                                  robotToWorldCovariance(x_.yaw, Cs);
       P_ = 0.5 * (Pn + Pn.transpose());
       x_ = unicyclePredict(x_, u, cfg_.integration);
     }
   } else if (cfg_.integration == Integration::Exact) {  // exact: SE(2) composition (keeps a lateral component)
+    Pdep_ = composeCovariance(x_, Pdep_, d, MotionNoise{0, 0, 0, 0, 0, 0});
     P_ = composeCovariance(x_, P_, d, scaledMotion());
     x_ = composePredict(x_, d);
   } else {
@@ -65,6 +70,7 @@ void EkfLocalizer::predictOdometry(const Pose2& measured, const Eigen::Matrix3d*
 
 void EkfLocalizer::predict(const UnicycleControl& u) {
   if (!std::isfinite(u.ds) || !std::isfinite(u.dtheta)) return;
+  Pdep_ = unicycleCovariance(x_, Pdep_, u, cfg_.integration, MotionNoise{0, 0, 0, 0, 0, 0});
   P_ = unicycleCovariance(x_, P_, u, cfg_.integration, scaledMotion());
   x_ = unicyclePredict(x_, u, cfg_.integration);
 }
@@ -80,10 +86,19 @@ bool usable(const RangeBearingObs& o) {
 
 // Adopts the iterate and the covariance A^-1 of an information-form update (symmetrised and checked PSD by
 // the guard), when both are finite; otherwise keeps the prior (never a NaN pose).
-bool EkfLocalizer::adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A) {
+// The correlated part follows the linear fusion's error propagation, A^-1 Pbar^-1 Pdep Pbar^-1 A^-1, unless the
+// update gives its own (split covariance intersection).
+bool EkfLocalizer::adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A, const Eigen::Matrix3d* PdepPost) {
   if (!finitePose(xi)) return false;
   Eigen::Matrix3d Pn = A.inverse();
   if (!guard_.check(Pn, "EKF localization update")) return false;
+  if (PdepPost) {
+    Pdep_ = *PdepPost;
+  } else if (!Pdep_.isZero(0)) {
+    const Eigen::Matrix3d T = Pn * P_.inverse();
+    Pdep_ = T * Pdep_ * T.transpose();
+  }
+  Pdep_ = 0.5 * (Pdep_ + Pdep_.transpose());
   calib_.update(P_, poseError(xi, x_), Pn);
   x_ = xi;
   P_ = Pn;
@@ -151,10 +166,10 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   // MAP cost with a truncated quadratic per beam (a gated or lost beam costs the gate): the iterate is accepted
   // only if it lowers this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the
   // discontinuities of a ray-cast range.
-  // The predictions of the last pose whose cost was taken are kept: an accepted iterate is the next
-  // linearisation point, so its beams are not cast twice. stride > 1 (the multi-start's quick scores) takes every
-  // stride-th beam only and keeps nothing.
-  std::vector<BeamPrediction> cached(beams.size());
+  // The predictions of the current iterate are kept: an accepted iterate is the next linearisation point, so its
+  // beams are not cast twice; a step-halving trial's go to `trialPred` and become the cache when it is accepted.
+  // stride > 1 (the multi-start's quick scores) takes every stride-th beam only and keeps nothing.
+  std::vector<BeamPrediction> cached(beams.size()), trialPred(beams.size());
   Pose2 cachedAt{std::numeric_limits<double>::quiet_NaN(), 0, 0};
   // H Pbar H^T of a beam's row H, from the six distinct entries of the symmetric Pbar.
   const double p00 = Pbar(0, 0), p11 = Pbar(1, 1), p22 = Pbar(2, 2), p01 = 0.5 * (Pbar(0, 1) + Pbar(1, 0)),
@@ -194,15 +209,16 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   int costBeams = 0, costInliers = 0;  // of the last cost evaluation: beams with a prediction, inside the gate
   // `strided`, when given with stride 1, receives the same cost over every msStride-th beam (what cost(x, msStride)
   // returns), from the same predictions.
-  auto cost = [&](const Pose2& x, size_t stride = 1, double* strided = nullptr) {
+  auto cost = [&](const Pose2& x, size_t stride = 1, double* strided = nullptr, bool trial = false) {
     int nBeams = 0, nInliers = 0;  // in registers (the stores to `cached` may alias the captured counters)
     const Eigen::Vector3d d = poseError(x, xbar);
     double J = d.dot(Pinv * d), Js = J;
-    if (stride == 1) cachedAt = x;
+    if (stride == 1 && !trial) cachedAt = x;
+    std::vector<BeamPrediction>& keep = trial ? trialPred : cached;
     for (size_t i = 0; i < beams.size(); i += stride) {
       if (meas[i] != BeamStatus::Used || behind[i]) continue;
       const BeamPrediction bp = predict(x, i);
-      if (stride == 1) cached[i] = bp;
+      if (stride == 1) keep[i] = bp;
       // Beams without a prediction do not count, except when x puts the sensor inside an obstacle or off the map:
       // those cost the gate, so that such a pose (where no beam can be predicted) is never the cheapest.
       double term = bp.status == BeamStatus::PredictedOutside ? gate : 0.0;
@@ -219,6 +235,70 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     if (strided) *strided = Js;
     costBeams = nBeams, costInliers = nInliers;
     return J;
+  };
+
+  // The scan's information from its own residuals and the map's resolution, at the final iterate x (see
+  // ScanInformation): the score's variance sum (H_i^T e_i)(H_i^T e_i)^T from the residuals (White's
+  // heteroscedasticity-consistent estimator: what the residuals show, independent from scan to scan), and
+  // mapErrorStd^2 sum_w h_w h_w^T over the runs w of beams on one straight surface (h_w = sum of their H_i^T):
+  // where a map of cells of size r puts a surface is uncertain by r / sqrt(12), one offset per surface, which every
+  // scan of it repeats. Fused with the prior by split covariance intersection (the map's part correlated).
+  Eigen::Matrix3d PdepPost;
+  bool haveSplit = false;
+  const auto scanInformation = [&](Pose2& x, Eigen::Matrix3d& Aout) {
+    const bool useCache = cachedAt.x == x.x && cachedAt.y == x.y && cachedAt.yaw == x.yaw;
+    const double cx = std::cos(x.yaw), sx = std::sin(x.yaw), res = lf_->resolution();
+    const double mapStd = c.mapErrorStd >= 0 ? c.mapErrorStd : res / std::sqrt(12.0);
+    // Upper triangles as scalars (g: G, b: Bind, d: Bdep; 00 01 02 11 12 22), the score, the current run's sum.
+    double g[6] = {0, 0, 0, 0, 0, 0}, bi[6] = {0, 0, 0, 0, 0, 0}, bd[6] = {0, 0, 0, 0, 0, 0}, sc[3] = {0, 0, 0};
+    double w0 = 0, w1 = 0, w2 = 0, lx = 0, ly = 0, lnx = 0, lny = 0, ln2 = 0;  // run sum; last endpoint, normal
+    const auto addOuter = [](double* m, double a, double b, double cc, double f) {
+      m[0] += f * a * a, m[1] += f * a * b, m[2] += f * a * cc, m[3] += f * b * b, m[4] += f * b * cc, m[5] += f * cc * cc;
+    };
+    int n = 0;
+    for (size_t i = 0; i < beams.size(); ++i) {
+      if (meas[i] != BeamStatus::Used || behind[i]) continue;
+      const BeamPrediction bp = useCache ? cached[i] : predict(x, i);
+      if (bp.status != BeamStatus::Used) continue;
+      const double e = zMeas[i] - bp.predicted, S = hph(bp.H) + R0[i];
+      if (!std::isfinite(e) || e * e > gate * S) continue;
+      ++n;
+      const double h0 = bp.H(0), h1 = bp.H(1), h2 = bp.H(2);
+      addOuter(g, h0, h1, h2, 1.0);
+      addOuter(bi, h0, h1, h2, e * e);
+      sc[0] += h0 * e, sc[1] += h1 * e, sc[2] += h2 * e;
+      // A run of beams on one straight surface: the field's gradients (the normals) within 30 deg, each endpoint
+      // within two cells of the line through the previous one along the run's first normal.
+      const double px = x.x + cx * local[i].x() - sx * local[i].y(), py = x.y + sx * local[i].x() + cx * local[i].y();
+      const double dot = h0 * lnx + h1 * lny, n2 = h0 * h0 + h1 * h1;
+      const bool same = n > 1 && dot > 0 && dot * dot > 0.75 * n2 * ln2 &&
+                        std::abs(lnx * (px - lx) + lny * (py - ly)) < 2 * res * std::sqrt(ln2);
+      if (!same) {
+        addOuter(bd, w0, w1, w2, 1.0);
+        w0 = w1 = w2 = 0;
+        lnx = h0, lny = h1, ln2 = n2;
+      }
+      w0 += h0, w1 += h1, w2 += h2;
+      lx = px, ly = py;
+    }
+    addOuter(bd, w0, w1, w2, 1.0);
+    const auto full = [](const double* m) {
+      Eigen::Matrix3d M;
+      M << m[0], m[1], m[2], m[1], m[3], m[4], m[2], m[4], m[5];
+      return M;
+    };
+    ScanInformation si;
+    si.G = full(g), si.Bind = full(bi), si.Bdep = full(bd);
+    si.score = {sc[0], sc[1], sc[2]};
+    if (n < c.minBeams) return;
+    si.Bdep *= mapStd * mapStd;
+    si.Bind += c.residualStdFloor * c.residualStdFloor * si.G;
+    const SplitFusion f = splitCovarianceIntersection(P_ - Pdep_, Pdep_, poseError(xbar, x), si);
+    if (!f.ok) return;
+    x = boxPlus(x, f.dx);
+    Aout = f.P.inverse();
+    PdepPost = f.Pdep;
+    haveSplit = true;
   };
 
   Pose2 xi = xbar;
@@ -313,9 +393,11 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     const double stepNorm = step.norm();
     for (double f = 1.0; f >= 0.124 && (f == 1.0 || f * stepNorm >= convTol); f *= 0.5) {
       xn = boxPlus(xi, f * step);
-      const double Jn = cost(xn);
+      const double Jn = cost(xn, 1, nullptr, true);
       if (Jn <= Ji) {
         Ji = Jn;
+        cached.swap(trialPred);
+        cachedAt = xn;
         accepted = true;
         break;
       }
@@ -328,20 +410,25 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     xi = xn;
     if (change < convTol) break;
   }
+  const Pose2 xFit = xi;  // the scan's fit (the predictions of the cache)
+  if (field && st.applied && c.scanInformation == ScanInformationModel::Residuals && used >= c.minBeams)
+    scanInformation(xi, A);
   st.byStatus = counts;
   st.used = counts[size_t(BeamStatus::Used)];
   st.rejected = int(beams.size()) - st.used;
-  st.applied = st.applied && adoptPosterior(xi, A);
+  st.applied = st.applied && adoptPosterior(xi, A, haveSplit ? &PdepPost : nullptr);
   // Likelihood field: where the endpoints lie relative to the field's zero level (centres of the border cells) is
   // learnt from the data — maps from scans put them about there, exact simulators on the cell face half a cell
-  // out — as a slow average of the used beams' field values at the estimate, within +-half a cell.
+  // out — as a slow average of the used beams' field values at the estimate, within +-half a cell (from the
+  // predictions at the scan's fit, moved to first order by the split fusion's small step).
   if (field && st.applied && c.learnFieldBias && st.used >= c.minBeams) {
     double sum = 0;
     int n = 0;
-    const bool useCache = cachedAt.x == x_.x && cachedAt.y == x_.y && cachedAt.yaw == x_.yaw;
+    const bool useCache = cachedAt.x == xFit.x && cachedAt.y == xFit.y && cachedAt.yaw == xFit.yaw;
+    const Eigen::Vector3d dFit = poseError(x_, xFit);
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
-      const double f = useCache ? cached[i].predicted : predict(x_, i).predicted;
+      const double f = useCache && !behind[i] ? cached[i].predicted + cached[i].H.dot(dFit) : predict(x_, i).predicted;
       if (std::abs(f - fieldBias_) * std::abs(f - fieldBias_) <= gate * R0[i]) sum += f, ++n;
     }
     if (n >= c.minBeams) {

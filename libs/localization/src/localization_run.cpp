@@ -22,6 +22,7 @@ EkfConfig defaultEkfConfig() {
   c.scan.model = ScanMeasurement::LikelihoodField;
   c.scan.fieldStd = 0.1;
   c.scan.learnFieldBias = true;
+  c.scan.scanInformation = ScanInformationModel::Residuals;
   c.scan.maxBeams = 120;
   c.scan.rangeStd = 0.05;
   c.scan.iterations = 8;

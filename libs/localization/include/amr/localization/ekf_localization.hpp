@@ -62,6 +62,9 @@ class EkfLocalizer {
   void reset(const Pose2& x, const Eigen::Matrix3d& P);
   const Pose2& pose() const { return x_; }
   const Eigen::Matrix3d& covariance() const { return P_; }
+  /// The part of the covariance due to the map's own errors, which every scan of the same surfaces repeats
+  /// (ScanModelConfig::mapErrorStd); fused by split covariance intersection.
+  const Eigen::Matrix3d& correlatedCovariance() const { return Pdep_; }
   const EkfConfig& config() const { return cfg_; }
   /// The smooth field the LikelihoodField scan model uses (with or instead of the ray caster).
   void setLikelihoodField(const LikelihoodField* field) { lf_ = field; }
@@ -100,7 +103,7 @@ class EkfLocalizer {
 
  private:
   void watch(UpdateStats& s);
-  bool adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A);
+  bool adoptPosterior(const Pose2& xi, const Eigen::Matrix3d& A, const Eigen::Matrix3d* PdepPost = nullptr);
   EkfConfig cfg_;
   const RayCaster* rc_;
   const LandmarkMap* lm_;
@@ -108,6 +111,7 @@ class EkfLocalizer {
   double fieldBias_ = 0;  // learnt field value of a surface endpoint (m)
   Pose2 x_;
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d Pdep_ = Eigen::Matrix3d::Zero();  // the part of P_ from the map's errors (correlated from scan to scan)
   int aboveCount_ = 0;
   CovarianceGuard guard_;
   double motionScale_ = 1;  // setMotionNoiseScale

@@ -31,11 +31,19 @@ struct Scan {
 /// (bicubic) field (likelihood_field.hpp), or its range against the range ray-cast from the pose.
 enum class ScanMeasurement : uint8_t { LikelihoodField, RayCast };
 
+enum class ScanInformationModel : uint8_t { FieldStd, Residuals };
+
 struct ScanModelConfig {
   ScanMeasurement model = ScanMeasurement::RayCast;
   double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
   bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-half a cell)
   bool rejectBehindSurface = true;  ///< likelihood field: reject endpoints whose ray crossed an obstacle (BehindSurface)
+  /// Likelihood field: what a scan's beams say about the pose. FieldStd: every beam independent with sigma
+  /// fieldStd. Residuals: the scan's own residuals (independent part) and the map's resolution (mapErrorStd, one
+  /// offset per surface, repeated by every scan of it), fused by split covariance intersection.
+  ScanInformationModel scanInformation = ScanInformationModel::FieldStd;
+  double mapErrorStd = -1;         ///< m: sigma of a surface's position in the map (< 0: cell size / sqrt(12))
+  double residualStdFloor = 0.002;  ///< m: Residuals' per-beam residual sigma is at least this
   int beamStep = 1;           ///< use every beamStep-th beam
   int maxBeams = 0;           ///< then at most this many, evenly spread (0 = no cap)
   double rangeStd = 0.05;     ///< sigma of one range (m)
