@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
     if (!std::isfinite(fieldUnknown)) throw BadInput("--field-unknown must be a number");
     if (!(cfg.scan.convergence >= 0)) throw BadInput("--convergence must be >= 0");
     if (cfg.scan.searchBeamStride < 1) throw BadInput("--search-stride must be >= 1");
+    if (!std::isfinite(cfg.scan.mapErrorStd)) throw BadInput("--map-error-std must be a finite number");
     {
       const auto c = app::parseNumbers(calibStdText, 2, "--odo-calibration-std");
       if (!(c[0] > 0) || !(c[1] > 0)) throw BadInput("--odo-calibration-std: values must be > 0");

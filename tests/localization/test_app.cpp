@@ -67,6 +67,8 @@ TEST_F(AppFixture, SimulatedRunAndBadInputs) {
     EXPECT_LT(std::hypot(first.x - truth.x, first.y - truth.y), 0.1);
   }
   EXPECT_EQ(run(base + " --init 2,2,0 --integration rk4 -o " + (dir / "bad4").string()), 2);
+  EXPECT_EQ(run(base + " --init 2,2,0 --scan-information bogus -o " + (dir / "bad5").string()), 2);
+  EXPECT_EQ(run(base + " --init 2,2,0 --map-error-std nan -o " + (dir / "bad6").string()), 2);
 }
 
 TEST_F(AppFixture, MapButNoScansIsBadInput) {
@@ -114,10 +116,20 @@ TEST_F(AppFixture, BundledOfficeSimulationWithDefaults) {
   std::ifstream f(dir / "office" / "run.json");
   const auto m = nlohmann::json::parse(f)["metrics"];
   std::cout << "office defaults: ATE " << m["ate_rmse_m"] << " m, NEES " << m["nees_mean"] << "\n";
-  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.01);
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.007);
   EXPECT_EQ(m["recoveries_scan"].get<int>(), 0);
   EXPECT_GT(m["covariance_checks"].get<int>(), 500);  // every scan update's P checked, none indefinite
   EXPECT_EQ(m["covariance_repairs"].get<int>(), 0);
+  // Every beam independent at the field's sigma (the earlier model) weighs the odometry too much against these
+  // precise scans: 8.8 mm against 5.4 mm.
+  ASSERT_EQ(run(loc() + " --rawlog " + (src / "datasets/office_laser.rawlog").string() + " --map " +
+                (src / "maps/office.yaml").string() + " --gt " + (src / "datasets/office_laser.gt.tum").string() +
+                " --scan-information field-std -o " + (dir / "office_field_std").string()),
+            0);
+  std::ifstream g(dir / "office_field_std" / "run.json");
+  const auto jf = nlohmann::json::parse(g);
+  EXPECT_EQ(jf["config"]["scan_information"], "field-std");
+  EXPECT_GT(jf["metrics"]["ate_rmse_m"].get<double>(), 1.3 * m["ate_rmse_m"].get<double>());
 }
 
 // Issue 9, noise that fits the data: the motion noise scaled to the scan updates' corrections of the prior
