@@ -281,6 +281,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
       w0 += h0, w1 += h1, w2 += h2;
       lx = px, ly = py;
     }
+    if (n < c.minBeams) return;
     addOuter(bd, w0, w1, w2, 1.0);
     const auto full = [](const double* m) {
       Eigen::Matrix3d M;
@@ -290,7 +291,6 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     ScanInformation si;
     si.G = full(g), si.Bind = full(bi), si.Bdep = full(bd);
     si.score = {sc[0], sc[1], sc[2]};
-    if (n < c.minBeams) return;
     si.Bdep *= mapStd * mapStd;
     si.Bind += c.residualStdFloor * c.residualStdFloor * si.G;
     const SplitFusion f = splitCovarianceIntersection(P_ - Pdep_, Pdep_, poseError(xbar, x), si);
