@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"field-std", "residuals"}))
       ->capture_default_str();
   app.add_option("--map-error-std", cfg.scan.mapErrorStd,
-                 "m: with --scan-information residuals, sigma of a surface's position in the map (< 0: cell / sqrt(12))")
+                 "m: with --scan-information residuals, sigma of a surface's position in the map (< 0: learnt, from cell / sqrt(12))")
       ->capture_default_str();
   app.add_option("--beams", cfg.scan.maxBeams, "Beams used per scan (0 = all)")->capture_default_str();
   app.add_option("--beam-step", cfg.scan.beamStep, "Use every k-th beam before --beams")->capture_default_str();
@@ -361,6 +361,7 @@ int main(int argc, char** argv) {
     m["wide_prior_starts"] = sum.widePriorStarts;
     m["recoveries_landmarks"] = sum.landmarkRecoveries;
     m["motion_noise_scale"] = sum.motionNoiseScale;
+    if (std::isfinite(ekf.mapErrorStd())) m["map_error_std_m"] = ekf.mapErrorStd();  // learnt (--map-error-std < 0)
     m["odometry_scales"] = {sum.odometryScales(0), sum.odometryScales(1)};
     m["odometry_scales_std"] = {std::sqrt(sum.odometryScalesCov(0, 0)), std::sqrt(sum.odometryScalesCov(1, 1))};
     sum.covariance.report(run);

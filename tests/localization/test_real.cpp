@@ -66,11 +66,16 @@ TEST_P(RealCarmen, TracksWithinTenCentimetres) {
   std::cout << L.file << (L.defaults ? " (defaults)" : " (ray casting)") << ": ATE RMSE " << ate << " m over "
             << imp.steps.size() << " steps, " << sum.scanRecoveries << " recoveries\n";
   EXPECT_LT(ate, L.ateBound);
+  // A map built from scans places its surfaces worse than its cells allow (learnt 0.014-0.028 m on these six logs at
+  // 0.05 m cells, whose cell / sqrt(12) is 0.0144 m; 0.005-0.013 m on simulations cast on the map's own cells).
+  if (L.defaults) {
+    EXPECT_GT(ekf.mapErrorStd(), 0.9 * map.resolution() / std::sqrt(12.0));
+  }
 }
 
 // Ray casting, measured with the app (120 beams): Intel 0.053 m, ACES 0.073 m, FR079 0.064 m; ACES runs with 60
-// beams here (faster). Defaults (docs/localization.md): Intel 0.039, ACES 0.056, FR079 0.057, Seattle 0.023,
-// Belgioioso 0.035, Orebro 0.048 m (no odometry: a correlative search every step). FR079 runs once only (the
+// beams here (faster). Defaults (docs/localization.md): Intel 0.035, ACES 0.057-0.061, FR079 0.056, Seattle 0.022,
+// Belgioioso 0.035-0.036, Orebro 0.054 m (no odometry: a correlative search every step). FR079 runs once only (the
 // longest log), with the defaults.
 INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
                          ::testing::Values(RealLog{"intel-corrected.log.gz", 120, 0.10},

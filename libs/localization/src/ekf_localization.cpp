@@ -240,15 +240,15 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   // The scan's information from its own residuals and the map's resolution, at the final iterate x (see
   // ScanInformation): the score's variance sum (H_i^T e_i)(H_i^T e_i)^T from the residuals (White's
   // heteroscedasticity-consistent estimator: what the residuals show, independent from scan to scan), and
-  // mapErrorStd^2 sum_w h_w h_w^T over the runs w of beams on one straight surface (h_w = sum of their H_i^T):
-  // where a map of cells of size r puts a surface is uncertain by r / sqrt(12), one offset per surface, which every
-  // scan of it repeats. Fused with the prior by split covariance intersection (the map's part correlated).
+  // sigma_map^2 sum_w h_w h_w^T over the runs w of beams on one straight surface (h_w = sum of their H_i^T): one
+  // offset per surface, which every scan of it repeats (sigma_map learnt below, or mapErrorStd). Fused with the
+  // prior by split covariance intersection (the map's part correlated).
   Eigen::Matrix3d PdepPost;
   bool haveSplit = false;
   const auto scanInformation = [&](Pose2& x, Eigen::Matrix3d& Aout) {
     const bool useCache = cachedAt.x == x.x && cachedAt.y == x.y && cachedAt.yaw == x.yaw;
     const double cx = std::cos(x.yaw), sx = std::sin(x.yaw), res = lf_->resolution();
-    const double mapStd = c.mapErrorStd >= 0 ? c.mapErrorStd : res / std::sqrt(12.0);
+    const double mapStd0 = c.mapErrorStd >= 0 ? c.mapErrorStd : res / std::sqrt(12.0);
     // Upper triangles as scalars (g: G, b: Bind, d: Bdep; 00 01 02 11 12 22), the score, the current run's sum.
     double g[6] = {0, 0, 0, 0, 0, 0}, bi[6] = {0, 0, 0, 0, 0, 0}, bd[6] = {0, 0, 0, 0, 0, 0}, sc[3] = {0, 0, 0};
     double w0 = 0, w1 = 0, w2 = 0, lx = 0, ly = 0, lnx = 0, lny = 0, ln2 = 0;  // run sum; last endpoint, normal
@@ -256,6 +256,15 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
       m[0] += f * a * a, m[1] += f * a * b, m[2] += f * a * cc, m[3] += f * b * b, m[4] += f * b * cc, m[5] += f * cc * cc;
     };
     int n = 0;
+    // Per run: beams, sum of e, sum of e^2 (the one-way random-effects ANOVA below).
+    double rn = 0, rs = 0, rss = 0, ssw = 0, ssb = 0, sumE = 0, sumN2 = 0;
+    int runs = 0, dfw = 0;
+    const auto closeRun = [&] {
+      if (rn <= 0) return;
+      ssw += rss - rs * rs / rn, dfw += int(rn) - 1;
+      ssb += rs * rs / rn, sumN2 += rn * rn, ++runs;
+      rn = rs = rss = 0;
+    };
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used || behind[i]) continue;
       const BeamPrediction bp = useCache ? cached[i] : predict(x, i);
@@ -263,6 +272,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
       const double e = zMeas[i] - bp.predicted, S = hph(bp.H) + R0[i];
       if (!std::isfinite(e) || e * e > gate * S) continue;
       ++n;
+      sumE += e;
       const double h0 = bp.H(0), h1 = bp.H(1), h2 = bp.H(2);
       addOuter(g, h0, h1, h2, 1.0);
       addOuter(bi, h0, h1, h2, e * e);
@@ -277,12 +287,30 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
         addOuter(bd, w0, w1, w2, 1.0);
         w0 = w1 = w2 = 0;
         lnx = h0, lny = h1, ln2 = n2;
+        closeRun();
       }
       w0 += h0, w1 += h1, w2 += h2;
+      rn += 1, rs += e, rss += e * e;
       lx = px, ly = py;
     }
     if (n < c.minBeams) return;
     addOuter(bd, w0, w1, w2, 1.0);
+    closeRun();
+    // The surfaces' offsets learnt from the data: a one-way random-effects ANOVA over the runs (e = u_w + eps,
+    // u_w a run's offset; method of moments, E[MSB] = sigma_eps^2 + n0 sigma_u^2, Searle, Casella & McCulloch,
+    // "Variance Components", 1992, 3.5), what the runs' means scatter beyond their beams' own scatter, the pose
+    // having absorbed 3 of the runs' degrees of freedom; each scan's unbiased estimate (within +-4 cell^2 / 12)
+    // joins a slow average (0.9 / 0.1) that starts at cell^2 / 12 and is kept >= 0.
+    if (c.mapErrorStd < 0) {
+      const double N = n, cell2 = res * res / 12.0;
+      if (mapVar_ < 0) mapVar_ = cell2;
+      if (runs > 4 && dfw > 0) {
+        const double msw = ssw / dfw, msb = (ssb - sumE * sumE / N) / (runs - 4);
+        const double n0 = (N - sumN2 / N) / (runs - 1);
+        const double v = std::clamp((msb - msw) / n0, -4 * cell2, 4 * cell2);
+        mapVar_ = std::max(0.0, 0.9 * mapVar_ + 0.1 * v);
+      }
+    }
     const auto full = [](const double* m) {
       Eigen::Matrix3d M;
       M << m[0], m[1], m[2], m[1], m[3], m[4], m[2], m[4], m[5];
@@ -291,6 +319,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     ScanInformation si;
     si.G = full(g), si.Bind = full(bi), si.Bdep = full(bd);
     si.score = {sc[0], sc[1], sc[2]};
+    const double mapStd = (c.mapErrorStd < 0 && mapVar_ >= 0) ? std::sqrt(mapVar_) : mapStd0;
     si.Bdep *= mapStd * mapStd;
     si.Bind += c.residualStdFloor * c.residualStdFloor * si.G;
     const SplitFusion f = splitCovarianceIntersection(P_ - Pdep_, Pdep_, poseError(xbar, x), si);

@@ -4,6 +4,7 @@
 // range-bearing landmarks with known or estimated correspondences; NIS-based divergence watch.
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +70,8 @@ class EkfLocalizer {
   /// The smooth field the LikelihoodField scan model uses (with or instead of the ray caster).
   void setLikelihoodField(const LikelihoodField* field) { lf_ = field; }
   double fieldBias() const { return fieldBias_; }
+  /// The learnt sigma of a surface's offset in the map (ScanModelConfig::mapErrorStd < 0; NaN before any scan).
+  double mapErrorStd() const { return mapVar_ >= 0 ? std::sqrt(mapVar_) : std::nan(""); }
   bool hasMap() const { return rc_ != nullptr || lf_ != nullptr; }
   bool hasLandmarks() const { return lm_ != nullptr; }
 
@@ -109,6 +112,7 @@ class EkfLocalizer {
   const LandmarkMap* lm_;
   const LikelihoodField* lf_ = nullptr;
   double fieldBias_ = 0;  // learnt field value of a surface endpoint (m)
+  double mapVar_ = -1;    // learnt variance of a surface's offset in the map (m^2; < 0: not yet, cell^2 / 12)
   Pose2 x_;
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d Pdep_ = Eigen::Matrix3d::Zero();  // the part of P_ from the map's errors (correlated from scan to scan)
