@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   std::string scanInfo = "residuals";
   app.add_option("--scan-information", scanInfo,
                  "Likelihood field: a scan's information from --field-std (beams independent) or from its residuals "
-                 "and the map's resolution (residuals; split covariance intersection)")
+                 "and the surfaces' offsets in the map (residuals; split covariance intersection)")
       ->check(CLI::IsMember({"field-std", "residuals"}))
       ->capture_default_str();
   app.add_option("--map-error-std", cfg.scan.mapErrorStd,

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "amr/core/consistency.hpp"
 #include "amr/localization/split_covariance_intersection.hpp"
@@ -47,7 +48,7 @@ void EkfLocalizer::predictOdometry(const Pose2& measured, const Eigen::Matrix3d*
   if (C && C->allFinite()) {  // the increment's own covariance: first order, P' = F P F^T + R C R^T
     const Eigen::Matrix3d Cs = motionScale_ * *C;  // scaled like the model noise (setMotionNoiseScale)
     if (cfg_.integration == Integration::Exact) {
-      Pdep_ = composeCovariance(x_, Pdep_, d, Eigen::Matrix3d::Zero().eval());
+      Pdep_ = composeCovariance(x_, Pdep_, d, MotionNoise{0, 0, 0, 0, 0, 0});
       P_ = composeCovariance(x_, P_, d, Cs);
       x_ = composePredict(x_, d);
     } else {
@@ -171,6 +172,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   // stride > 1 (the multi-start's quick scores) takes every stride-th beam only and keeps nothing.
   std::vector<BeamPrediction> cached(beams.size()), trialPred(beams.size());
   Pose2 cachedAt{std::numeric_limits<double>::quiet_NaN(), 0, 0};
+  const auto cacheHolds = [&](const Pose2& x) { return cachedAt.x == x.x && cachedAt.y == x.y && cachedAt.yaw == x.yaw; };
   // H Pbar H^T of a beam's row H, from the six distinct entries of the symmetric Pbar.
   const double p00 = Pbar(0, 0), p11 = Pbar(1, 1), p22 = Pbar(2, 2), p01 = 0.5 * (Pbar(0, 1) + Pbar(1, 0)),
                p02 = 0.5 * (Pbar(0, 2) + Pbar(2, 0)), p12 = 0.5 * (Pbar(1, 2) + Pbar(2, 1));
@@ -189,7 +191,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   // flags of the start no longer hold, takes every beam. `J`, the cost at x, loses the flagged beams' terms.
   std::vector<uint8_t> behind(beams.size(), 0);
   const auto flagBehind = [&](const Pose2& x, double& J) {
-    const bool useCache = cachedAt.x == x.x && cachedAt.y == x.y && cachedAt.yaw == x.yaw;
+    const bool useCache = cacheHolds(x);
     const double cx = std::cos(x.yaw), sx = std::sin(x.yaw), back = lf_->resolution();
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
@@ -237,18 +239,16 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     return J;
   };
 
-  // The scan's information from its own residuals and the map's resolution, at the final iterate x (see
+  // The scan's information from its own residuals and the surfaces' offsets, at the final iterate x (see
   // ScanInformation): the score's variance sum (H_i^T e_i)(H_i^T e_i)^T from the residuals (White's
   // heteroscedasticity-consistent estimator: what the residuals show, independent from scan to scan), and
   // sigma_map^2 sum_w h_w h_w^T over the runs w of beams on one straight surface (h_w = sum of their H_i^T): one
   // offset per surface, which every scan of it repeats (sigma_map learnt below, or mapErrorStd). Fused with the
   // prior by split covariance intersection (the map's part correlated).
-  Eigen::Matrix3d PdepPost;
-  bool haveSplit = false;
+  std::optional<Eigen::Matrix3d> PdepPost;  // set when the split fusion gave the posterior
   const auto scanInformation = [&](Pose2& x, Eigen::Matrix3d& Aout) {
-    const bool useCache = cachedAt.x == x.x && cachedAt.y == x.y && cachedAt.yaw == x.yaw;
+    const bool useCache = cacheHolds(x);
     const double cx = std::cos(x.yaw), sx = std::sin(x.yaw), res = lf_->resolution();
-    const double mapStd0 = c.mapErrorStd >= 0 ? c.mapErrorStd : res / std::sqrt(12.0);
     // Upper triangles as scalars (g: G, b: Bind, d: Bdep; 00 01 02 11 12 22), the score, the current run's sum.
     double g[6] = {0, 0, 0, 0, 0, 0}, bi[6] = {0, 0, 0, 0, 0, 0}, bd[6] = {0, 0, 0, 0, 0, 0}, sc[3] = {0, 0, 0};
     double w0 = 0, w1 = 0, w2 = 0, lx = 0, ly = 0, lnx = 0, lny = 0, ln2 = 0;  // run sum; last endpoint, normal
@@ -319,7 +319,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     ScanInformation si;
     si.G = full(g), si.Bind = full(bi), si.Bdep = full(bd);
     si.score = {sc[0], sc[1], sc[2]};
-    const double mapStd = (c.mapErrorStd < 0 && mapVar_ >= 0) ? std::sqrt(mapVar_) : mapStd0;
+    const double mapStd = c.mapErrorStd >= 0 ? c.mapErrorStd : std::sqrt(mapVar_);
     si.Bdep *= mapStd * mapStd;
     si.Bind += c.residualStdFloor * c.residualStdFloor * si.G;
     const SplitFusion f = splitCovarianceIntersection(P_ - Pdep_, Pdep_, poseError(xbar, x), si);
@@ -327,7 +327,6 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     x = boxPlus(x, f.dx);
     Aout = f.P.inverse();
     PdepPost = f.Pdep;
-    haveSplit = true;
   };
 
   Pose2 xi = xbar;
@@ -378,7 +377,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     double nuRnu = 0;
     const Eigen::Vector3d dPrior = poseError(xbar, xi);  // xbar - x_i
-    const bool useCache = cachedAt.x == xi.x && cachedAt.y == xi.y && cachedAt.yaw == xi.yaw;
+    const bool useCache = cacheHolds(xi);
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used || behind[i]) {
         ++counts[size_t(behind[i] ? BeamStatus::BehindSurface : meas[i])];
@@ -445,7 +444,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   st.byStatus = counts;
   st.used = counts[size_t(BeamStatus::Used)];
   st.rejected = int(beams.size()) - st.used;
-  st.applied = st.applied && adoptPosterior(xi, A, haveSplit ? &PdepPost : nullptr);
+  st.applied = st.applied && adoptPosterior(xi, A, PdepPost ? &*PdepPost : nullptr);
   // Likelihood field: where the endpoints lie relative to the field's zero level (centres of the border cells) is
   // learnt from the data — maps from scans put them about there, exact simulators on the cell face half a cell
   // out — as a slow average of the used beams' field values at the estimate, within +-half a cell (from the
@@ -453,7 +452,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   if (field && st.applied && c.learnFieldBias && st.used >= c.minBeams) {
     double sum = 0;
     int n = 0;
-    const bool useCache = cachedAt.x == xFit.x && cachedAt.y == xFit.y && cachedAt.yaw == xFit.yaw;
+    const bool useCache = cacheHolds(xFit);
     const Eigen::Vector3d dFit = poseError(x_, xFit);
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;

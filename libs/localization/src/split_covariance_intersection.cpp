@@ -45,8 +45,7 @@ SplitFusion splitCovarianceIntersection(const Eigen::Matrix3d& Pind, const Eigen
       b = lo + kPhi * (hi - lo), tb = terms(Pind, Pdep, scan, b);
     }
   }
-  f.w = 0.5 * (lo + hi);
-  const Terms t = terms(Pind, Pdep, scan, f.w);
+  const Terms t = terms(Pind, Pdep, scan, 0.5 * (lo + hi));
   if (!t.ok) return f;
   f.P = t.Y.inverse();
   f.P = 0.5 * (f.P + f.P.transpose());

@@ -39,8 +39,8 @@ struct ScanModelConfig {
   bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-half a cell)
   bool rejectBehindSurface = true;  ///< likelihood field: reject endpoints whose ray crossed an obstacle (BehindSurface)
   /// Likelihood field: what a scan's beams say about the pose. FieldStd: every beam independent with sigma
-  /// fieldStd. Residuals: the scan's own residuals (independent part) and the map's resolution (mapErrorStd, one
-  /// offset per surface, repeated by every scan of it), fused by split covariance intersection.
+  /// fieldStd. Residuals: the scan's own residuals (independent part) and one offset per surface, repeated by every
+  /// scan of it (sigma mapErrorStd, or learnt), fused by split covariance intersection.
   ScanInformationModel scanInformation = ScanInformationModel::FieldStd;
   double mapErrorStd = -1;         ///< m: sigma of a surface's position in the map (< 0: learnt from the runs of
                                    ///< beams on one surface, starting at cell size / sqrt(12))

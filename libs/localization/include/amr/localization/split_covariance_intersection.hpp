@@ -26,7 +26,6 @@ struct SplitFusion {
   Eigen::Vector3d dx = Eigen::Vector3d::Zero();  ///< the fused estimate's offset from x
   Eigen::Matrix3d P = Eigen::Matrix3d::Zero();     ///< its covariance
   Eigen::Matrix3d Pdep = Eigen::Matrix3d::Zero();  ///< the correlated part of P
-  double w = 0;                                    ///< the prior's correlated part was inflated by 1 / w
 };
 
 /// Fuses the prior (covariance Pind + Pdep, mean x + dPrior) with the scan's information at x.
