@@ -75,6 +75,27 @@ TEST(CorrelativeSearch, BranchAndBoundFindsTheExhaustiveLatticesMatch) {
   EXPECT_LT(worst, 0.002);
 }
 
+// A corridor's end wall 0.3 m thick with free space beyond it: shifted by the wall's thickness toward it, the scan's
+// endpoints on that wall lie on its far face, and the table's unsigned distance scores them as surfaces (the side
+// walls do not tell along the corridor). The beams would have stopped at the near face: the ray-aware score
+// (endpoints past an obstacle's middle) ranks the true pose first, with the search's prior centred on the wrong one.
+TEST(CorrelativeSearch, AThickWallsFarFaceIsNoSurface) {
+  maps::OccupancyGrid map(800, 200, 0.05, Pose2{0, 0, 0}, maps::OccupancyGrid::kFree);
+  synth::fillRect(map, 0, 3.0, 40, 3.3, maps::OccupancyGrid::kOccupied);   // side walls, free on both sides
+  synth::fillRect(map, 0, 5.3, 40, 5.6, maps::OccupancyGrid::kOccupied);
+  synth::fillRect(map, 30, 3.3, 30.3, 5.3, maps::OccupancyGrid::kOccupied);  // the end wall, free beyond it
+  const RayCaster rc(map);
+  const LikelihoodField field(map, 1.0);
+  const CorrelativeMatcher matcher(field, map);
+  std::mt19937 rng(3);
+  const Pose2 truth{28.5, 4.3, 0.0}, farFace{28.8, 4.3, 0.0};
+  const Scan scan = synth::simulateScan(rc, truth, 181, kPi, 8.0, 0.005, rng);
+  EXPECT_GT(matcher.score(scan, truth), 0.9);
+  EXPECT_LT(matcher.score(scan, farFace), matcher.score(scan, truth) - 0.05);
+  const CorrelativeMatch m = matcher.search(scan, farFace, CorrelativeSearchOptions{0.75, 0.4, 90, 2});
+  EXPECT_LT(std::hypot(m.pose.x - truth.x, m.pose.y - truth.y), 0.06) << m.pose.x << " " << m.pose.y << " " << matcher.score(scan, truth) << " " << matcher.score(scan, farFace);
+}
+
 // occludedBeams: beams shortened by people the map does not hold are counted, beams on the map's walls are not
 // (the room's walls are > 0.3 m beyond every disc here).
 TEST(ScanModelOcclusion, CountsTheBeamsThatEndInFreeSpace) {

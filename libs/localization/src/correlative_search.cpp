@@ -11,9 +11,10 @@
 namespace amr::localization {
 
 CorrelativeMatcher::CorrelativeMatcher(const LikelihoodField& field, const maps::OccupancyGrid& map, double sigma)
-    : w_(map.width()), h_(map.height()), res_(map.resolution()), origin_(map.origin()) {
+    : w_(map.width()), h_(map.height()), res_(map.resolution()), sigma_(sigma), origin_(map.origin()) {
   score_.resize(size_t(w_) * size_t(h_));
   free_.resize(score_.size());
+  field_.resize(score_.size());
   const double c = std::cos(origin_.yaw), s = std::sin(origin_.yaw);
   for (int r = 0; r < h_; ++r)
     for (int q = 0; q < w_; ++q) {
@@ -22,6 +23,7 @@ CorrelativeMatcher::CorrelativeMatcher(const LikelihoodField& field, const maps:
       const size_t i = size_t(r) * size_t(w_) + size_t(q);
       score_[i] = float(std::exp(-0.5 * f * f / (sigma * sigma)));
       free_[i] = map.isFree(q, r);
+      field_[i] = float(f);  // the field's sample at the cell centre
     }
 }
 
@@ -39,6 +41,8 @@ CorrelativeMatcher::Endpoints CorrelativeMatcher::endpoints(const Scan& scan, in
     const double a = scan.sensorPose.yaw + scan.angleStart + k * scan.angleIncrement;
     e.x.push_back(scan.sensorPose.x + z * std::cos(a));
     e.y.push_back(scan.sensorPose.y + z * std::sin(a));
+    e.bx.push_back(scan.sensorPose.x + (z - res_) * std::cos(a));
+    e.by.push_back(scan.sensorPose.y + (z - res_) * std::sin(a));
   }
   return e;
 }
@@ -384,9 +388,41 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
   return best;
 }
 
+// The mean score of the endpoints at `pose`, as the table has it except for an endpoint behind a surface: the point
+// one cell back along its ray lies inside an obstacle and the field rises from there to the endpoint (it is past
+// the obstacle's middle, its nearest free side the far one; the test of the EKF's update, ekf_localization.cpp
+// flagBehind, on the cells' samples). The table's exp(-f^2 / 2 s^2) of the unsigned distance scores the far face
+// as a surface, but the beam would have stopped at the near one, at least the back point's depth and one cell
+// before the endpoint: that depth is scored instead (a start 0.28 m off on office's 0.2 m walls matched 0.15 m
+// off, 0.985 against 0.985 at the truth). Never above the table's score, so the lattices' bounds still hold.
+double CorrelativeMatcher::rayScore(const Endpoints& e, const Pose2& pose) const {
+  if (e.x.empty()) return 0;
+  const double c = std::cos(pose.yaw - origin_.yaw), s = std::sin(pose.yaw - origin_.yaw);
+  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
+  const double dx = pose.x - origin_.x, dy = pose.y - origin_.y;
+  const double cgx = (oc * dx + os * dy) / res_, cgy = (-os * dx + oc * dy) / res_;
+  const auto cell = [&](double x, double y) -> ptrdiff_t {  // the grid cell of a robot-frame point, -1 outside
+    const double u = cgx + (c * x - s * y) / res_, v = cgy + (s * x + c * y) / res_;
+    if (!(u >= 0 && v >= 0 && u < w_ && v < h_)) return -1;
+    return ptrdiff_t(int(v)) * w_ + int(u);
+  };
+  double sum = 0;
+  for (size_t b = 0; b < e.x.size(); ++b) {
+    const ptrdiff_t k = cell(e.x[b], e.y[b]);
+    if (k < 0) continue;
+    const ptrdiff_t kb = cell(e.bx[b], e.by[b]);
+    if (kb >= 0 && field_[size_t(kb)] < 0 && field_[size_t(k)] > field_[size_t(kb)]) {
+      const double d = res_ - field_[size_t(kb)];  // at least the back point's depth and the cell beyond it
+      sum += std::min(double(score_[size_t(k)]), std::exp(-0.5 * d * d / (sigma_ * sigma_)));
+    } else {
+      sum += score_[size_t(k)];
+    }
+  }
+  return sum / double(e.x.size());
+}
+
 double CorrelativeMatcher::score(const Scan& scan, const Pose2& pose, int maxBeams) const {
-  const auto m = grid(endpoints(scan, maxBeams), pose, 0, 1, 0, 1, nullptr, nullptr, 1, 1);
-  return std::max(0.0, m.score);
+  return rayScore(endpoints(scan, maxBeams), pose);
 }
 
 CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centre,
@@ -416,17 +452,34 @@ CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centr
     none.beams = int(e.x.size());
     return none;
   }
+  // The refined candidates compete by their ray-aware score (rayScore) times the prior's weight; a refinement
+  // whose table score (an upper bound of that) cannot beat the best so far is cut short.
+  const auto weighted = [&](const Pose2& p) {
+    const double dr = wrapAngle(p.yaw - centre.yaw), d2 = std::pow(p.x - centre.x, 2) + std::pow(p.y - centre.y, 2);
+    return rayScore(e, p) * std::exp(-0.5 * d2 / (sT * sT)) * std::exp(-0.5 * dr * dr / (sR * sR));
+  };
   CorrelativeMatch m;
-  m.score = -1;
+  double best = -1;
   for (const CorrelativeMatch& c : top) {
     // Fine: one cell and a quarter of the coarse heading step around the candidate.
+    const double fStep = std::max(0.0044, aStep / 4);
     const CorrelativeMatch f =
-        grid(e, c.pose, step, 1, aStep, std::max(0.0044, aStep / 4), nullptr, &centre, sT, sR, nullptr, nullptr, m.score);
-    if (f.score > m.score) m = f;
+        grid(e, c.pose, step, 1, aStep, fStep, nullptr, &centre, sT, sR, nullptr, nullptr, best);
+    if (!(f.score > best)) continue;
+    // The table's best pose and its 26 neighbours (a cell, a fine heading step) by the ray-aware score (CARMEN
+    // Orebro, a search every step: 0.054 m ATE at the table's best pose alone, 0.051 m with its neighbours).
+    for (int a = -1; a <= 1; ++a)
+      for (int j = -1; j <= 1; ++j)
+        for (int i = -1; i <= 1; ++i) {
+          const Pose2 p{f.pose.x + i * res_, f.pose.y + j * res_, wrapAngle(f.pose.yaw + a * fStep)};
+          const double w = weighted(p);
+          if (w > best) best = w, m = f, m.pose = p;
+        }
   }
   const CorrelativeMatch f = grid(e, m.pose, 1, 1, aStep / 4, std::max(0.0022, aStep / 16), nullptr, &centre, sT, sR);
-  if (f.score >= m.score) m = f;
-  m.score = grid(e, m.pose, 0, 1, 0, 1, nullptr, nullptr, 1, 1).score;  // the match itself, without the prior
+  if (f.score >= m.score && weighted(f.pose) >= best) m = f;
+  m.score = rayScore(e, m.pose);  // the match itself, without the prior
+  m.beams = int(e.x.size());
   return m;
 }
 

@@ -36,12 +36,13 @@ class CorrelativeMatcher {
   /// `sigma` (m): width of an endpoint's score around a surface.
   CorrelativeMatcher(const LikelihoodField& field, const maps::OccupancyGrid& map, double sigma = 0.1);
 
-  /// Score of one pose.
+  /// Score of one pose: the mean per-endpoint score, an endpoint past the middle of an obstacle (its ray would have
+  /// stopped at the near face) scored by its least depth behind that face, not by its distance to the far one.
   double score(const Scan& scan, const Pose2& pose, int maxBeams = 90) const;
   /// Best pose within the window around `centre`: a coarse lattice (about 12 steps each way, 30 in heading)
   /// scored on the max-filtered table (each point bounds the translations of its step) and searched by branch and
-  /// bound (opt.branchAndBound), its 4 best separate points refined to one cell and ~0.75 deg, the best of those
-  /// to ~0.2 deg; candidates are weighted by a
+  /// bound (opt.branchAndBound), its 4 best separate points refined to one cell and ~0.75 deg and compared by
+  /// score() (with their neighbours), the best to ~0.2 deg; candidates are weighted by a
   /// Gaussian prior on their displacement from the centre (sigma 3x the window), so that an ambiguous corridor
   /// keeps the nearest fit. The returned score is the match's own (no prior).
   CorrelativeMatch search(const Scan& scan, const Pose2& centre, const CorrelativeSearchOptions& opt) const;
@@ -59,7 +60,8 @@ class CorrelativeMatcher {
 
  private:
   struct Endpoints {
-    std::vector<double> x, y;  // in the robot frame
+    std::vector<double> x, y;    // in the robot frame
+    std::vector<double> bx, by;  // one cell back along each beam's ray
   };
   /// The endpoints rotated to one heading: their cells relative to the search centre (grid frame).
   struct Heading {
@@ -89,12 +91,14 @@ class CorrelativeMatcher {
                         std::vector<CorrelativeMatch>* top = nullptr, double floor = -1,
                         size_t keep = kRefined) const;
   const std::vector<float>& pooled(int h) const;
+  double rayScore(const Endpoints& e, const Pose2& pose) const;
   int coarseStep(const CorrelativeSearchOptions& opt) const;
   int w_ = 0, h_ = 0;
-  double res_ = 0;
+  double res_ = 0, sigma_ = 0.1;
   Pose2 origin_;
   std::vector<float> score_;    // per cell
   std::vector<uint8_t> free_;   // per cell: free (candidate robot position)
+  std::vector<float> field_;    // per cell: the signed distance field's sample
   mutable std::map<int, std::vector<float>> pooled_;  // score_ max-filtered over (2h+1)^2 cells, by h
   mutable std::map<int, Pyramid> pyramids_;            // by coarse step
 };
