@@ -3,7 +3,9 @@
 // at 0.10 m cells, 400 steps of amr-simulate's tour (as bench/localization/sim_mrpt.sh), start 0.28 m / 5 deg
 // off; pf-localization's ATE on the bench's runs is 0.064-0.100 m. On the 0.10-m maze the multi-start alone
 // converges 0.4 m along the corridor from this start (ATE 0.164 m): the correlative search over the wide prior
-// finds the true pose's basin.
+// finds the true pose's basin; on office's 0.2 m walls the search scores endpoints past a wall's middle by their depth
+// behind its near face (it had matched 0.15 m inside the wall from this start: ATE 0.014 / 0.027 m at 0.05 / 0.10 m,
+// now 0.008 / 0.014 m).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,7 +65,7 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
             << "\n";
   EXPECT_LT(ate, P.ateBound);
   // Mean NEES within a factor 2 of the band (the scan's information from its residuals, the surfaces' offsets
-  // learnt from the runs of beams on them, split covariance intersection: 2.05-3.68 here, office at 0.05 m inside
+  // learnt from the runs of beams on them, split covariance intersection: 2.05-3.68 here, office at 0.10 m inside
   // the band; with every beam independent at the field's sigma 0.47-1.66, with the offsets fixed at cell / sqrt(12)
   // 0.93-1.42). Without the behind-surface check (BeamStatus::BehindSurface) the field fitted the far faces of the
   // office's thick walls with a few-mm sigma (single steps of NEES 400-6400).
@@ -75,7 +77,7 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
-                         ::testing::Values(MrptSim{"office.png", 0.05, 0.02}, MrptSim{"office.png", 0.10, 0.035},
+                         ::testing::Values(MrptSim{"office.png", 0.05, 0.012}, MrptSim{"office.png", 0.10, 0.022},
                                            MrptSim{"maze.png", 0.05, 0.012}, MrptSim{"maze.png", 0.10, 0.02},
                                            MrptSim{"polygons.png", 0.05, 0.01},
                                            MrptSim{"polygons.png", 0.10, 0.015}),
