@@ -74,8 +74,8 @@ TEST_P(RealCarmen, TracksWithinTenCentimetres) {
 }
 
 // Ray casting, measured with the app (120 beams): Intel 0.053 m, ACES 0.073 m, FR079 0.064 m; ACES runs with 60
-// beams here (faster). Defaults (docs/localization.md): Intel 0.035, ACES 0.057-0.061, FR079 0.056, Seattle 0.022,
-// Belgioioso 0.035-0.036, Orebro 0.054 m (no odometry: a correlative search every step). FR079 runs once only (the
+// beams here (faster). Defaults (docs/localization.md): Intel 0.035, ACES 0.057-0.061, FR079 0.055, Seattle 0.022,
+// Belgioioso 0.035-0.036, Orebro 0.051 m (no odometry: a correlative search every step). FR079 runs once only (the
 // longest log), with the defaults.
 INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
                          ::testing::Values(RealLog{"intel-corrected.log.gz", 120, 0.10},
@@ -93,10 +93,10 @@ INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
 
 // MRCLAM Dataset 6 (issue 9), landmarks with known ids, amr-localize's defaults, from the first Vicon pose:
 // ATE against Vicon, and the longest stretch in which every observation was gated out although the truth was
-// within 3 sigma of the estimate (NEES < chi2_3(0.997) = 14.16). Measured: 0.171 / 0.190 / 0.211 / 0.251 /
-// 0.185 m (mean NEES 2.6-3.6, the motion noise scaled by the landmark innovations); the stretches 0-1.2 s.
-// Robot 4 (an 80-s stretch without landmarks, dead reckoning on velocity commands that over-state its turns) is
-// the one at the issue's 0.25 m.
+// within 3 sigma of the estimate (NEES < chi2_3(0.997) = 14.16). Measured: 0.176 / 0.193 / 0.228 / 0.225 /
+// 0.187 m (mean NEES 2.7-3.9, the motion noise scaled by the landmark innovations, the odometry scales learnt);
+// the stretches 0-1.2 s. Robot 4 (an 80-s stretch without landmarks, dead reckoning on velocity commands that
+// over-state its turns) was at the issue's 0.25 m without the odometry scales (0.251 m).
 class RealMrclam : public ::testing::TestWithParam<int> {};
 
 TEST_P(RealMrclam, KnownIdsTrackVicon) {
