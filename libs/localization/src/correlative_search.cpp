@@ -117,6 +117,13 @@ const std::vector<float>& CorrelativeMatcher::pooled(int h) const {
   return pooled_.emplace(h, boxMax(score_, w_, h_, h)).first->second;
 }
 
+// A pose's position in grid coordinates (cells from the map's origin, along its axes).
+void CorrelativeMatcher::gridCoords(const Pose2& p, double& gx, double& gy) const {
+  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
+  const double dx = p.x - origin_.x, dy = p.y - origin_.y;
+  gx = (oc * dx + os * dy) / res_, gy = (-os * dx + oc * dy) / res_;
+}
+
 // The endpoints' cells at heading `th` relative to the centre's cell (cgx, cgy) and their bounding box, into `hd`
 // (its buffers reused from heading to heading).
 void CorrelativeMatcher::rotate(const Endpoints& e, double cgx, double cgy, double th, Heading& hd) const {
@@ -233,8 +240,8 @@ void CorrelativeMatcher::branchAndBound(const Endpoints& e, const Pose2& centre,
   const std::vector<float>& cells = step > 1 ? pooled(step / 2) : score_;
   const Pyramid& pyr = pyramid(step);
   const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
-  const double cdx = centre.x - origin_.x, cdy = centre.y - origin_.y;
-  const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
+  double cgx, cgy;
+  gridCoords(centre, cgx, cgy);
   const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
   const int nT = halfCells / step, nSide = 2 * nT + 1;
   const size_t n = e.x.size();
@@ -343,9 +350,8 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
   best.beams = int(e.x.size());
   if (e.x.empty()) return best;
   const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
-  // The centre in grid coordinates (cells).
-  const double cdx = centre.x - origin_.x, cdy = centre.y - origin_.y;
-  const double cgx = (oc * cdx + os * cdy) / res_, cgy = (-os * cdx + oc * cdy) / res_;
+  double cgx, cgy;  // the centre in grid coordinates (cells)
+  gridCoords(centre, cgx, cgy);
   const int nA = std::max(0, int(std::floor(halfAngle / angleStep + 1e-9)));
   const int nT = halfCells / std::max(1, cellStep);
   const double inv = 1.0 / double(e.x.size());
@@ -398,9 +404,8 @@ CorrelativeMatch CorrelativeMatcher::grid(const Endpoints& e, const Pose2& centr
 double CorrelativeMatcher::rayScore(const Endpoints& e, const Pose2& pose) const {
   if (e.x.empty()) return 0;
   const double c = std::cos(pose.yaw - origin_.yaw), s = std::sin(pose.yaw - origin_.yaw);
-  const double oc = std::cos(origin_.yaw), os = std::sin(origin_.yaw);
-  const double dx = pose.x - origin_.x, dy = pose.y - origin_.y;
-  const double cgx = (oc * dx + os * dy) / res_, cgy = (-os * dx + oc * dy) / res_;
+  double cgx, cgy;
+  gridCoords(pose, cgx, cgy);
   const auto cell = [&](double x, double y) -> ptrdiff_t {  // the grid cell of a robot-frame point, -1 outside
     const double u = cgx + (c * x - s * y) / res_, v = cgy + (s * x + c * y) / res_;
     if (!(u >= 0 && v >= 0 && u < w_ && v < h_)) return -1;

@@ -92,6 +92,7 @@ class CorrelativeMatcher {
                         size_t keep = kRefined) const;
   const std::vector<float>& pooled(int h) const;
   double rayScore(const Endpoints& e, const Pose2& pose) const;
+  void gridCoords(const Pose2& p, double& gx, double& gy) const;
   int coarseStep(const CorrelativeSearchOptions& opt) const;
   int w_ = 0, h_ = 0;
   double res_ = 0, sigma_ = 0.1;
