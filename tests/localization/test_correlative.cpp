@@ -93,7 +93,7 @@ TEST(CorrelativeSearch, AThickWallsFarFaceIsNoSurface) {
   EXPECT_GT(matcher.score(scan, truth), 0.9);
   EXPECT_LT(matcher.score(scan, farFace), matcher.score(scan, truth) - 0.05);
   const CorrelativeMatch m = matcher.search(scan, farFace, CorrelativeSearchOptions{0.75, 0.4, 90, 2});
-  EXPECT_LT(std::hypot(m.pose.x - truth.x, m.pose.y - truth.y), 0.06) << m.pose.x << " " << m.pose.y << " " << matcher.score(scan, truth) << " " << matcher.score(scan, farFace);
+  EXPECT_LT(std::hypot(m.pose.x - truth.x, m.pose.y - truth.y), 0.06) << "found " << m.pose.x << " " << m.pose.y;
 }
 
 // occludedBeams: beams shortened by people the map does not hold are counted, beams on the map's walls are not
