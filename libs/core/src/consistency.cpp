@@ -3,14 +3,33 @@
 #include "amr/core/consistency.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace amr {
 
 double chi2Quantile(double p, double dof) {
   if (!(dof > 0) || !(p > 0 && p < 1)) throw std::invalid_argument("chi2Quantile: need dof > 0 and 0 < p < 1");
-  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dof), p);
+  const auto compute = [&] { return boost::math::quantile(boost::math::chi_squared_distribution<double>(dof), p); };
+  // Memoised for whole dof up to 4096 and a few probabilities: the filters ask for the same quantiles at every
+  // update (a scan's gate and NIS bound), and Boost's inverse incomplete gamma costs microseconds.
+  constexpr double kMaxDof = 4096;
+  if (dof != std::floor(dof) || dof > kMaxDof) return compute();
+  thread_local std::vector<std::pair<double, std::vector<double>>> cache;  // by p: quantile by dof (NaN: not yet)
+  auto it = std::find_if(cache.begin(), cache.end(), [&](const auto& c) { return c.first == p; });
+  if (it == cache.end()) {
+    if (cache.size() >= 8) return compute();
+    cache.emplace_back(p, std::vector<double>(size_t(kMaxDof) + 1, std::numeric_limits<double>::quiet_NaN()));
+    it = cache.end() - 1;
+  }
+  double& q = it->second[size_t(dof)];
+  if (std::isnan(q)) q = compute();
+  return q;
 }
 
 std::pair<double, double> chi2Interval(double dof, double alpha) {

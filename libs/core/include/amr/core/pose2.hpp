@@ -42,7 +42,8 @@ struct Pose2 {
 
 /// True when b lies within `dT` (m, Euclidean) and `dR` (rad, wrapped) of a.
 inline bool posesWithin(const Pose2& a, const Pose2& b, double dT, double dR) {
-  return std::hypot(a.x - b.x, a.y - b.y) < dT && std::abs(wrapAngle(a.yaw - b.yaw)) < dR;
+  const double dx = a.x - b.x, dy = a.y - b.y;  // squared: std::hypot is a library call (the searches' hot loop)
+  return dx * dx + dy * dy < dT * dT && std::abs(wrapAngle(a.yaw - b.yaw)) < dR;
 }
 
 /// A pose with a timestamp (seconds).
