@@ -8,6 +8,7 @@
 // now 0.008 / 0.014 m).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -85,3 +86,40 @@ INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
                            return std::string(i.param.image).substr(0, std::string(i.param.image).find('.')) +
                                   (i.param.resolution < 0.07 ? "_5cm" : "_10cm");
                          });
+
+// MRPT puts a grid's origin on a multiple of its resolution (-15.1 -> -15.09 for warehouse's 0.03 m): the
+// resimulation moves the robot with the map, so that MRPT casts from the same cells whatever the origin (before,
+// from a pose up to half a cell off: warehouse's ATE against the truth 0.0179 m, now 0.0085 m). The two ray casters
+// differ by a fraction of a cell on the same grid (MRPT marches its rays): the test compares that difference at an
+// origin on the lattice and at one off it.
+double medianMrptMinusOurs(const Pose2& origin) {
+  maps::MapLoadOptions lo;
+  lo.resolution = 0.05;
+  lo.origin = origin;
+  const maps::OccupancyGrid map = maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / "office.png", lo);
+  io::LaserSimOptions so;
+  so.steps = 40;
+  so.seed = 3;
+  so.rangeStd = 0;
+  io::SimulatedLog sim = io::simulateLaser(map, so);
+  const std::vector<io::RawlogStep> ours = sim.steps;
+  std::vector<std::optional<Pose2>> truth;
+  for (const auto& t : sim.truth) truth.emplace_back(t.pose);
+  EXPECT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, 0.0, 3), sim.steps.size());
+  std::vector<double> diff;
+  for (size_t k = 0; k < ours.size(); ++k) {
+    const auto &a = ours[k].scans.front(), &b = sim.steps[k].scans.front();
+    for (size_t i = 0; i < a.ranges.size() && i < b.ranges.size(); ++i)
+      if (a.valid[i] && b.valid[i]) diff.push_back(double(b.ranges[i]) - double(a.ranges[i]));
+  }
+  EXPECT_GT(diff.size(), 1000u);
+  std::nth_element(diff.begin(), diff.begin() + long(diff.size() / 2), diff.end());
+  return diff[diff.size() / 2];
+}
+
+TEST(MrptResimulation, FollowsTheGridOriginMrptSnapsTo) {
+  const double onLattice = medianMrptMinusOurs({0.0, 0.0, 0.0}), off = medianMrptMinusOurs({-0.03, 0.02, 0.0});
+  std::cout << "median MRPT - ours: origin on the lattice " << onLattice << " m, off it " << off << " m\n";
+  EXPECT_LT(std::abs(onLattice), 0.05);  // under a cell
+  EXPECT_NEAR(off, onLattice, 0.002);
+}

@@ -14,6 +14,9 @@ size_t resimulateScansWithMrpt(std::vector<RawlogStep>& steps, const std::vector
                                const maps::OccupancyGrid& map, double rangeStd, uint32_t seed) {
   mrpt::maps::COccupancyGridMap2D m;
   maps::toMrpt(map, m);
+  // MRPT puts a grid's origin on a multiple of its resolution (toMrpt warns): the robot is moved with it, so that it
+  // sees the same cells.
+  const double shiftX = m.getXMin() - map.origin().x, shiftY = m.getYMin() - map.origin().y;
   // MRPT draws its range noise from its process-wide generator, and re-seeding it did not make a run repeat
   // (the same case gave other scans after another simulation in the same process): MRPT casts the rays
   // noise-free and the noise is ours, seeded.
@@ -31,7 +34,7 @@ size_t resimulateScansWithMrpt(std::vector<RawlogStep>& steps, const std::vector
       // MRPT's beams are symmetric about the sensor axis: rotate the sensor to where ours start.
       const double yaw = s.sensorPose.yaw + s.angleStart + 0.5 * obs.aperture;
       obs.sensorPose = mrpt::poses::CPose3D(s.sensorPose.x, s.sensorPose.y, 0, yaw, 0, 0);
-      m.laserScanSimulator(obs, mrpt::poses::CPose2D(truth[k]->x, truth[k]->y, truth[k]->yaw), 0.5f, n, 0.0f, 1, 0.0);
+      m.laserScanSimulator(obs, mrpt::poses::CPose2D(truth[k]->x + shiftX, truth[k]->y + shiftY, truth[k]->yaw), 0.5f, n, 0.0f, 1, 0.0);
       s.sensorPose.yaw = yaw;
       s.angleStart = -0.5 * obs.aperture;
       for (size_t b = 0; b < n; ++b) {
