@@ -87,6 +87,55 @@ INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
                                   (i.param.resolution < 0.07 ? "_5cm" : "_10cm");
                          });
 
+// Maps drawn elsewhere (../shared/datasets/ros-occupancy-maps, skipped when absent): the ROS navigation sample maps
+// depot (0.05 m) and warehouse (0.03 m, its origin off MRPT's cell lattice), made by SLAM with ragged walls and
+// sparse clutter, scans from MRPT's ray caster as above. The truncated least-squares step control lets the
+// iteration converge where the prior-weighted one stopped 0.4 deg off (depot: ATE 0.0131 -> 0.0113 m, mean NEES
+// 122 -> 69); the NEES stays far above the band on these maps (multiple near-equal fits of a ragged wall).
+struct RosMap {
+  const char* name;
+  double ateBound, neesBound;
+};
+void PrintTo(const RosMap& m, std::ostream* os) { *os << m.name; }
+
+class MrptSimulationRosMaps : public ::testing::TestWithParam<RosMap> {};
+
+TEST_P(MrptSimulationRosMaps, DefaultsTrackScansFromMrptsRayCaster) {
+  const RosMap& P = GetParam();
+  const fs::path yaml = fs::path(AMR_SHARED_DATASETS) / "ros-occupancy-maps" / (std::string(P.name) + ".yaml");
+  if (!fs::exists(yaml)) GTEST_SKIP() << "dataset ros-occupancy-maps not found at " << yaml;
+  const fs::path dir = test::tempDir(std::string("mrpt_sim_ros_") + P.name);
+  const maps::OccupancyGrid map = maps::loadMap(yaml);
+  io::LaserSimOptions so;
+  so.steps = 400;
+  so.seed = 3;
+  io::SimulatedLog sim = io::simulateLaser(map, so);
+  std::vector<std::optional<Pose2>> truth;
+  for (const auto& t : sim.truth) truth.emplace_back(t.pose);
+  ASSERT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, 0.01, 3), sim.steps.size());
+  {
+    io::RawlogWriter w(dir / "sim.rawlog");
+    for (const auto& s : sim.steps) w.write(s);
+    w.commit();
+  }
+  writeTum(dir / "gt.tum", sim.truth);
+  const test::AppResult r = test::runApp("amr-localize", "--rawlog " + (dir / "sim.rawlog").string() + " --map " +
+                                                            yaml.string() + " --gt " + (dir / "gt.tum").string() +
+                                                            " -o " + (dir / "out").string() +
+                                                            " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream f(dir / "out" / "run.json");
+  const auto m = nlohmann::json::parse(f)["metrics"];
+  std::cout << P.name << ": ATE " << double(m["ate_rmse_m"]) << " m, mean NEES " << double(m["nees_mean"]) << "\n";
+  EXPECT_LT(double(m["ate_rmse_m"]), P.ateBound);
+  EXPECT_LT(double(m["nees_mean"]), P.neesBound);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulationRosMaps,
+                         ::testing::Values(RosMap{"depot", 0.013, 90}, RosMap{"warehouse", 0.011, 200}),
+                         [](const ::testing::TestParamInfo<RosMap>& i) { return std::string(i.param.name); });
+
 // MRPT puts a grid's origin on a multiple of its resolution (-15.1 -> -15.09 for warehouse's 0.03 m): the
 // resimulation moves the robot with the map, so that MRPT casts from the same cells whatever the origin (before,
 // from a pose up to half a cell off: warehouse's ATE against the truth 0.0179 m, now 0.0085 m). The two ray casters

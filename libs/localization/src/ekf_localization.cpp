@@ -164,9 +164,13 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     return bp;
   };
 
-  // MAP cost with a truncated quadratic per beam (a gated or lost beam costs the gate): the iterate is accepted
-  // only if it lowers this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the
-  // discontinuities of a ray-cast range.
+  // MAP cost with a truncated quadratic per beam, (x - xbar)^T Pbar^-1 (x - xbar) + sum_i min(e_i^2 / R_i, g), e_i
+  // the residual at x and g the gate (truncated least squares, the robust cost whose inliers' Gauss-Newton steps
+  // the iteration takes: Bell & Cathey 1993 for the IEKF as Gauss-Newton): the iterate is accepted only if it lowers
+  // this cost (step halving otherwise), so Gauss-Newton cannot oscillate between the discontinuities of a ray-cast
+  // range. (Weighting each residual by 1 / (R_i + H_i Pbar H_i^T) instead, the prior counted again in every beam,
+  // left the far beams nearly free and the step control refused good steps: on the ROS depot map, scans from MRPT's
+  // ray caster, fits stopped 0.4 deg off, mean NEES 122 against 69 now; CARMEN Orebro 0.051 against 0.043 m.)
   // The predictions of the current iterate are kept: an accepted iterate is the next linearisation point, so its
   // beams are not cast twice; a step-halving trial's go to `trialPred` and become the cache when it is accepted.
   // stride > 1 (the multi-start's quick scores) takes every stride-th beam only and keeps nothing.
@@ -204,7 +208,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
       if (!lf_->insideObstacle(px, x.y + sx * local[i].x() + cx * local[i].y() - back * uy)) continue;
       behind[i] = 1;
       const double e = zMeas[i] - bp.predicted;  // less the beam's term in the cost (as cost() takes it)
-      J -= std::min(e * e / (R0[i] + hph(bp.H)), gate);
+      J -= std::min(e * e / R0[i], gate);
     }
     cachedAt = x;
   };
@@ -226,10 +230,9 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
       double term = bp.status == BeamStatus::PredictedOutside ? gate : 0.0;
       if (bp.status == BeamStatus::Used) {
         const double e = zMeas[i] - bp.predicted;
-        const double q = e * e / (R0[i] + hph(bp.H));
-        term = std::min(q, gate);
+        term = std::min(e * e / R0[i], gate);
         ++nBeams;
-        nInliers += q < gate;
+        nInliers += e * e < gate * (R0[i] + hph(bp.H));  // inside the innovation gate
       }
       J += term;
       if (strided && i % msStride == 0) Js += term;
