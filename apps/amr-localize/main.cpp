@@ -126,6 +126,12 @@ int main(int argc, char** argv) {
                  "Landmark range sigma grows by this fraction of the range (added in quadrature to the declared sigma; "
                  "measurements with their own covariance keep it)")
       ->capture_default_str();
+  double basinCheck = LocalizationRunOptions{}.basinCheckFactor;
+  app.add_option("--basin-check", basinCheck,
+                 "Redo a scan update from a correlative search within 2.5 sigma of the prior when its fit costs more per "
+                 "beam than this many times the run's usual (a wrong local minimum; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   bool noAdaptiveMotion = false;
   app.add_flag("--no-adaptive-motion", noAdaptiveMotion,
                "Keep the motion noise as given instead of scaling it to the updates (scan corrections, known-id landmark NIS)");
@@ -193,6 +199,7 @@ int main(int argc, char** argv) {
     jc["field_unknown_cells"] = fieldUnknown;
     jc["recovery"] = !noRecovery;
     jc["adaptive_motion"] = !noAdaptiveMotion;
+    jc["basin_check"] = noRecovery ? 0.0 : basinCheck;
     jc["learn_field_bias"] = cfg.scan.learnFieldBias;
     jc["association"] = association;
     jc["range_std"] = cfg.scan.rangeStd;
@@ -281,6 +288,7 @@ int main(int argc, char** argv) {
     if (matcher && !noRecovery) ro.matcher = &*matcher;
     if (noRecovery) ro.landmarkRegateSteps = 0;
     ro.adaptiveMotionNoise = !noAdaptiveMotion;
+    ro.basinCheckFactor = basinCheck;
     if (globalInit) {
       if (Progress::enabled()) std::cerr << "amr-localize: no --init: searching the map for the first scan's pose\n";
       const GlobalInitialisation g = globalInitialisation(ekf, *matcher, steps, P0, ro);
@@ -359,6 +367,8 @@ int main(int argc, char** argv) {
     m["recovery_searches"] = sum.recoveryTries;
     m["wide_prior_searches"] = sum.widePriorSearches;
     m["wide_prior_starts"] = sum.widePriorStarts;
+    m["basin_checks"] = sum.basinChecks;
+    m["basin_moves"] = sum.basinMoves;
     m["recoveries_landmarks"] = sum.landmarkRecoveries;
     m["motion_noise_scale"] = sum.motionNoiseScale;
     if (std::isfinite(ekf.mapErrorStd())) m["map_error_std_m"] = ekf.mapErrorStd();  // learnt (--map-error-std < 0)

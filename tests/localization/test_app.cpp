@@ -134,8 +134,9 @@ TEST_F(AppFixture, BundledOfficeSimulationWithDefaults) {
 
 // Issue 9, noise that fits the data: the motion noise scaled to the scan updates' corrections of the prior
 // (adaptive_motion_noise.hpp, correctionNis) grows on odometry far noisier than the default model (0.15 m / 10 deg
-// a step against its 0.05 m / 3 deg floor) and tracks it better than the fixed model; on near-perfect odometry it
-// shrinks to its lower bound and tracks as well as the fixed one.
+// a step against its 0.05 m / 3 deg floor) and tracks it better than the fixed model (0.021 against 0.022 m; the
+// basin check rescues most of the fixed model's bad fits, before it 0.032 against 0.038 m); on near-perfect
+// odometry it shrinks to its lower bound and tracks as well as the fixed one.
 TEST_F(AppFixture, MotionNoiseFitsTheOdometry) {
   const fs::path src = AMR_SOURCE_DIR;
   const std::string office = (src / "maps/office.yaml").string();
@@ -161,10 +162,36 @@ TEST_F(AppFixture, MotionNoiseFitsTheOdometry) {
             << quietFit["motion_noise_scale"] << "), fixed " << quietFixed["ate_rmse_m"] << " m\n";
   EXPECT_GT(noisyFit["motion_noise_scale"].get<double>(), 1.3);
   EXPECT_EQ(noisyFixed["motion_noise_scale"].get<double>(), 1.0);
-  EXPECT_LT(noisyFit["ate_rmse_m"].get<double>(), 0.9 * noisyFixed["ate_rmse_m"].get<double>());
+  EXPECT_LT(noisyFit["ate_rmse_m"].get<double>(), 0.025);
+  EXPECT_LT(noisyFit["ate_rmse_m"].get<double>(), noisyFixed["ate_rmse_m"].get<double>());
   EXPECT_LT(quietFit["motion_noise_scale"].get<double>(), 0.2);
   EXPECT_LT(quietFit["ate_rmse_m"].get<double>(), 0.01);
   EXPECT_LT(quietFit["ate_rmse_m"].get<double>(), quietFixed["ate_rmse_m"].get<double>() + 0.002);
+}
+
+// The basin check (LocalizationRunOptions::basinCheckFactor): on u_trap, 0.28 m / 5 deg off with the default 0.1 m
+// / 5 deg sigma, the first fits match the far faces of the trap's thick walls (a third of the beams behind a
+// surface, the rest fitting well) and the filter stays there for 5 steps; the fit costs more than 8 times the usual
+// per beam, the correlative search within 2.5 sigma finds the near faces (ATE 0.0052 against 0.0296 m without).
+TEST_F(AppFixture, BasinCheckLeavesAWrongBasin) {
+  const fs::path src = AMR_SOURCE_DIR;
+  const std::string map = (src / "maps/u_trap.yaml").string(), rawlog = (dir / "u_trap.rawlog").string();
+  ASSERT_EQ(run((bin / "amr-simulate").string() + " laser --map " + map + " --steps 400 --seed 3 -o " + rawlog), 0);
+  const auto metrics = [&](const std::string& name, const std::string& flags) {
+    EXPECT_EQ(run(loc() + " --rawlog " + rawlog + " --map " + map + " --gt " + (dir / "u_trap.gt.tum").string() +
+                  " --init-offset 0.28,0,5 -o " + (dir / name).string() + " " + flags),
+              0);
+    std::ifstream f(dir / name / "run.json");
+    return nlohmann::json::parse(f)["metrics"];
+  };
+  const auto with = metrics("with", ""), without = metrics("without", "--basin-check 0");
+  std::cout << "u_trap from 0.28 m / 5 deg off: ATE " << with["ate_rmse_m"] << " m (" << with["basin_checks"]
+            << " basin checks, " << with["basin_moves"] << " moved), without " << without["ate_rmse_m"] << " m\n";
+  EXPECT_LT(with["ate_rmse_m"].get<double>(), 0.008);
+  EXPECT_GT(without["ate_rmse_m"].get<double>(), 2 * with["ate_rmse_m"].get<double>());
+  EXPECT_GE(with["basin_moves"].get<int>(), 1);
+  EXPECT_LE(with["basin_checks"].get<int>(), 10);  // on demand: a few of the 400 steps
+  EXPECT_EQ(without["basin_checks"].get<int>(), 0);
 }
 
 // Issue 9, a global initialisation that the EKF then tracks: in the office (rooms that one scan fits alike) the

@@ -433,10 +433,11 @@ double CorrelativeMatcher::score(const Scan& scan, const Pose2& pose, int maxBea
 CorrelativeMatch CorrelativeMatcher::search(const Scan& scan, const Pose2& centre,
                                             const CorrelativeSearchOptions& opt) const {
   const Endpoints e = endpoints(scan, opt.maxBeams);
-  // Coarse: about 12 steps each way in translation and 30 in heading (never finer than a cell / 0.5 deg).
+  // Coarse: about 12 steps each way in translation and opt.angularSteps in heading (never finer than a cell / 0.5
+  // deg).
   const int half = std::max(1, int(std::ceil(opt.linearWindow / res_)));
   const int step = coarseStep(opt);
-  const double aStep = std::max(0.0087, opt.angularWindow / 30);
+  const double aStep = std::max(0.0087, opt.angularWindow / std::max(1, opt.angularSteps));
   const double sT = 3 * opt.linearWindow, sR = 3 * opt.angularWindow;
   // The coarse lattice scores every coarseStride-th endpoint.
   Endpoints ec;

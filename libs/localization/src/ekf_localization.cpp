@@ -112,7 +112,7 @@ void EkfLocalizer::watch(UpdateStats& s) {
   aboveCount_ = s.nisAboveBound ? aboveCount_ + 1 : 0;
 }
 
-UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) {
+UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, bool onlyExtraStart) {
   UpdateStats st;
   const ScanModelConfig& c = cfg_.scan;
   const bool field = c.model == ScanMeasurement::LikelihoodField && lf_;
@@ -335,11 +335,15 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
   Pose2 xi = xbar;
   double Ji = std::numeric_limits<double>::quiet_NaN(), JbarStrided = Ji;
   const double convTol = c.convergence;
+  if (extraStart && onlyExtraStart) {
+    xi = *extraStart;
+    st.startedAtExtra = true;
+  }
   if (c.yawSearch > 0 || extraStart) Ji = cost(xi, 1, &JbarStrided);
   // Multi-start in heading (and position): keep the start with the lowest cost — only when the prior fits
   // poorly (fewer than searchInlierFraction of the predicted beams inside the gate), or an extra start is given.
-  if (extraStart || (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 ||
-                                         costInliers < c.searchInlierFraction * costBeams))) {
+  if (!onlyExtraStart && (extraStart || (c.yawSearch > 0 && (c.searchInlierFraction > 1 || costBeams == 0 ||
+                                         costInliers < c.searchInlierFraction * costBeams)))) {
     // The starts span the unscaled motion noise's sigmas when an adaptive scale below 1 has narrowed the prior:
     // the scale fits the prior to the odometry's usual error, the starts are there for its rare large ones.
     const double spread = 1 / std::sqrt(std::min(1.0, motionScale_));
@@ -440,6 +444,27 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart) 
     const double change = poseError(xn, xi).norm();
     xi = xn;
     if (change < convTol) break;
+  }
+  if (st.applied && std::isfinite(Ji)) {
+    // The fit's cost without its prior term (Ji: the cost at xi), each beam flagged behind a surface charged its
+    // depth behind the near face as its residual, as the correlative search scores it (CorrelativeMatcher::rayScore):
+    // such an endpoint contradicts the pose (a fit to the far faces of thick walls flags a third of the beams and
+    // costs little on the rest).
+    const Eigen::Vector3d d = poseError(xi, xbar);
+    st.fitCost = Ji - d.dot(Pinv * d);
+    st.fitBeams = used;
+    const double cx = std::cos(xi.yaw), sx = std::sin(xi.yaw), back = lf_ ? lf_->resolution() : 0.0;
+    for (size_t i = 0; i < beams.size(); ++i) {
+      if (!behind[i]) continue;
+      const BeamPrediction bp = predict(xi, i);
+      if (bp.status != BeamStatus::Used) continue;
+      const double ux = cx * dir[i].x() - sx * dir[i].y(), uy = sx * dir[i].x() + cx * dir[i].y();
+      const double px = xi.x + cx * local[i].x() - sx * local[i].y() - back * ux;
+      const double py = xi.y + sx * local[i].x() + cx * local[i].y() - back * uy;
+      const double depth = back - std::min(0.0, lf_->value(px, py));
+      st.fitCost += std::min(depth * depth / R0[i], gate);
+      ++st.fitBeams;
+    }
   }
   const Pose2 xFit = xi;  // the scan's fit (the predictions of the cache)
   if (field && st.applied && c.scanInformation == ScanInformationModel::Residuals && used >= c.minBeams)

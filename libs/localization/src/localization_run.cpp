@@ -105,6 +105,26 @@ std::optional<Pose2> widePriorSearch(const CorrelativeMatcher& matcher, const Sc
   if (m.beams == 0) return std::nullopt;
   return m.pose;
 }
+
+// The usual cost per beam of the scan fits (UpdateStats::fitCost / fitBeams): a slow geometric mean (0.9 / 0.1, in
+// logs: the cost spans decades between maps and sensors), each fit counted at most `factor` times the mean so that
+// the poor fits the basin check is for do not raise it. Learnt, so that one factor serves simulated scans (1 cm
+// residuals) and real maps built from scans alike; it starts at 1/9, residuals a third of the beams' sigma (a first
+// fit in a wrong basin must not set the usual).
+class FitCostMonitor {
+ public:
+  explicit FitCostMonitor(double factor) : logFactor_(std::log(factor)) {}
+  /// True when `perBeam` is more than `factor` times the usual cost.
+  bool poor(double perBeam) const { return std::log(perBeam) > logMean_ + logFactor_; }
+  void add(double perBeam) { logMean_ = 0.9 * logMean_ + 0.1 * std::min(std::log(perBeam), logMean_ + logFactor_); }
+
+ private:
+  double logFactor_, logMean_ = std::log(1.0 / 9.0);
+};
+
+double fitCostPerBeam(const UpdateStats& u) {
+  return u.applied && u.fitBeams > 0 && std::isfinite(u.fitCost) ? std::max(u.fitCost, 1e-12) / u.fitBeams : -1;
+}
 }  // namespace
 
 LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::RawlogStep>& steps,
@@ -114,6 +134,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   LocalizationRunSummary sum;
   sum.steps = steps.size();
   bool wasDiverging = false;
+  const bool basinCheck = opt.matcher && opt.basinCheckFactor > 0;
+  FitCostMonitor fitCosts(std::max(1.0, opt.basinCheckFactor));
   int nisSearchedAt = 0;      // the NIS streak's length at its last recovery search (0: none in this streak)
   int lmStarved = 0;          // consecutive landmark steps with every observation gated out
   std::set<int> starvedIds;   // the landmarks observed (and all rejected) in those steps
@@ -128,6 +150,11 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         opt.matcher->prepare(opt.unknownMotionWindow);
         break;
       }
+    if (basinCheck) {  // its windows are a few cells: a coarse step of one cell
+      CorrelativeSearchOptions w = opt.recoveryWindow;
+      w.linearWindow = 1e-3;
+      opt.matcher->prepare(w);
+    }
     for (double lw = kWidePriorLinearStep; lw < opt.recoveryWindow.linearWindow; lw += kWidePriorLinearStep) {
       // widePriorSearch's windows
       CorrelativeSearchOptions w = opt.recoveryWindow;
@@ -165,9 +192,37 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         }
         std::optional<Pose2> wideStart;
         if (i == 0 && opt.matcher && !r.recovered) wideStart = widePriorSearch(*opt.matcher, scan, ekf, opt);
+        std::optional<EkfLocalizer> beforeUpdate;  // for the basin check's second try
+        if (i == 0 && basinCheck) beforeUpdate = ekf;
         UpdateStats u = ekf.updateScan(scan, wideStart ? &*wideStart : nullptr);
         sum.widePriorSearches += wideStart.has_value();
         sum.widePriorStarts += u.startedAtExtra;
+        if (i == 0 && basinCheck && fitCostPerBeam(u) > 0) {
+          double perBeam = fitCostPerBeam(u);
+          if (fitCosts.poor(perBeam)) {
+            // Within 2.5 sigma of the prior (at least a cell and 1.1 deg), 45 endpoints and 10 coarse heading steps
+            // each way (the recovery's 90 and 30 cost twice as much): the scan update from its pose refines it.
+            CorrelativeSearchOptions w = opt.recoveryWindow;
+            w.linearWindow = 2.5 * std::sqrt(std::max({PPrior(0, 0), PPrior(1, 1), 0.0}));
+            w.angularWindow = std::max(0.02, 2.5 * std::sqrt(std::max(PPrior(2, 2), 0.0)));
+            w.maxBeams = 45;
+            w.angularSteps = 10;
+            ++sum.basinChecks;
+            const CorrelativeMatch m = opt.matcher->search(scan, xPrior, w);
+            if (m.beams > 0) {
+              EkfLocalizer second = *beforeUpdate;
+              const UpdateStats u2 = second.updateScan(scan, &m.pose, true);
+              if (fitCostPerBeam(u2) > 0 && fitCostPerBeam(u2) < perBeam) {
+                ekf = second;
+                u = u2;
+                perBeam = fitCostPerBeam(u2);
+                r.basinMoved = true;
+                ++sum.basinMoves;
+              }
+            }
+          }
+          fitCosts.add(perBeam);
+        }
         if (i == 0 && opt.matcher) {
           const int measured = u.used + u.rejected - u.byStatus[size_t(BeamStatus::Invalid)] -
                                u.byStatus[size_t(BeamStatus::NoReturn)];

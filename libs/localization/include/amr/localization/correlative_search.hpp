@@ -23,6 +23,7 @@ struct CorrelativeSearchOptions {
   /// The coarse lattice by branch and bound over translation (Hess et al. 2016) instead of scoring every point:
   /// the same best points, fewer scored (false: exhaustive, kept as the reference the tests compare with).
   bool branchAndBound = true;
+  int angularSteps = 30;  ///< coarse heading steps each way across angularWindow (never finer than 0.5 deg)
 };
 
 struct CorrelativeMatch {
@@ -39,10 +40,10 @@ class CorrelativeMatcher {
   /// Score of one pose: the mean per-endpoint score, an endpoint past the middle of an obstacle (its ray would have
   /// stopped at the near face) scored by its least depth behind that face, not by its distance to the far one.
   double score(const Scan& scan, const Pose2& pose, int maxBeams = 90) const;
-  /// Best pose within the window around `centre`: a coarse lattice (about 12 steps each way, 30 in heading)
-  /// scored on the max-filtered table (each point bounds the translations of its step) and searched by branch and
-  /// bound (opt.branchAndBound), its 4 best separate points refined to one cell and ~0.75 deg and compared by
-  /// score() (with their neighbours), the best to ~0.2 deg; candidates are weighted by a
+  /// Best pose within the window around `centre`: a coarse lattice (about 12 steps each way, opt.angularSteps in
+  /// heading) scored on the max-filtered table (each point bounds the translations of its step) and searched by
+  /// branch and bound (opt.branchAndBound), its 4 best separate points refined to one cell and a quarter heading
+  /// step and compared by score() (with their neighbours), the best to a sixteenth; candidates are weighted by a
   /// Gaussian prior on their displacement from the centre (sigma 3x the window), so that an ambiguous corridor
   /// keeps the nearest fit. The returned score is the match's own (no prior).
   CorrelativeMatch search(const Scan& scan, const Pose2& centre, const CorrelativeSearchOptions& opt) const;

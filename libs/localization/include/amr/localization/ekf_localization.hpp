@@ -54,6 +54,11 @@ struct UpdateStats {
   int iterations = 0;
   bool nisAboveBound = false;
   bool startedAtExtra = false;  ///< the iteration started from updateScan's extraStart
+  /// Scans: the fit's cost over its beams (sum of min(e^2 / R, gate) at the iteration's end, a beam behind a
+  /// surface charged its depth behind the near face as e; NaN if none) and those beams; fitCost / fitBeams is how
+  /// well the scan fits where the iteration stopped.
+  double fitCost = std::numeric_limits<double>::quiet_NaN();
+  int fitBeams = 0;
 };
 
 class EkfLocalizer {
@@ -87,8 +92,8 @@ class EkfLocalizer {
 
   /// Scan update; beams failing the gates are rejected and counted, never applied. `extraStart` (e.g. a
   /// correlative search's match over a wide prior) joins the multi-start's candidates: the iteration starts from
-  /// whichever has the lowest MAP cost (prior term included).
-  UpdateStats updateScan(const Scan& scan, const Pose2* extraStart = nullptr);
+  /// whichever has the lowest MAP cost (prior term included); with `onlyExtraStart`, from extraStart alone.
+  UpdateStats updateScan(const Scan& scan, const Pose2* extraStart = nullptr, bool onlyExtraStart = false);
   /// Landmark update with the configured association; `sensorStd` (range, bearing) overrides when > 0.
   UpdateStats updateLandmarks(const std::vector<RangeBearingObs>& obs, const Pose2& sensorPose,
                               double rangeStd = 0, double bearingStd = 0, std::vector<int>* association = nullptr);

@@ -64,6 +64,12 @@ struct LocalizationRunOptions {
   /// minima that the multi-start's axis-aligned candidates miss: a correlative search within 2 sigma (at most the
   /// recovery window) gives the scan update one more start, kept if its MAP cost is lower (0 = off).
   double widePriorStd = 0.2, widePriorYawStd = 0.15;
+  /// Basin check (needs `matcher`): when a scan's fit costs more per beam (UpdateStats::fitCost / fitBeams) than
+  /// `basinCheckFactor` times its usual value (a slow geometric mean over the run's fits), the iteration may have
+  /// stopped in a wrong local minimum of a ragged map: a correlative search within 2.5 sigma of the prior (as
+  /// Cartographer's real-time correlative matcher before its Ceres refinement, here only on demand) starts the
+  /// scan update once more, and the cheaper fit per beam is kept (0 = off).
+  double basinCheckFactor = 8;
   /// Landmarks: after this many consecutive steps whose observations, of two landmarks or more, were all gated
   /// out, the observations are re-gated against the prior inflated x4, x16, x64, x256; the prior is kept when
   /// none admits one (0 = off).
@@ -83,6 +89,7 @@ struct StepRecord {
   UpdateStats scan, landmarks;  ///< beams summed over the step's scans; NIS of the last applied update
   bool diverging = false, divergenceStarted = false, odometryCovariance = false;
   bool recovered = false;       ///< a recovery (correlative search or covariance inflation) changed the estimate
+  bool basinMoved = false;      ///< a basin check's fit replaced the scan update's
   double gtErr, nees, ms = 0;   ///< NaN without ground truth
 };
 
@@ -90,6 +97,7 @@ struct LocalizationRunSummary {
   size_t steps = 0, scans = 0, scansUpdated = 0, beamsUsed = 0, beamsRejected = 0;
   size_t divergenceEpisodes = 0, odometryCovarianceSteps = 0;
   size_t scanRecoveries = 0, landmarkRecoveries = 0, recoveryTries = 0;
+  size_t basinChecks = 0, basinMoves = 0;  ///< basin checks' searches; the fits they replaced
   size_t widePriorSearches = 0, widePriorStarts = 0;  ///< searches over a wide prior; the updates that started there
   CovarianceGuard covariance;  ///< the filter's checks after each measurement update
   double motionNoiseScale = 1;  ///< the adaptive motion-noise scale at the end
