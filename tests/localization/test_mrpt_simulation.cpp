@@ -30,6 +30,31 @@ struct MrptSim {
 };
 void PrintTo(const MrptSim& m, std::ostream* os) { *os << m.image << "@" << m.resolution; }
 
+// amr-localize's run.json metrics on 400 steps of amr-simulate's tour of `map` whose scans MRPT's ray caster made
+// (in `dir`), started 0.28 m / 5 deg off with sigma 0.3 m / 10 deg.
+nlohmann::json localizeOnMrptScans(const maps::OccupancyGrid& map, const fs::path& mapFile, const fs::path& dir) {
+  io::LaserSimOptions so;
+  so.steps = 400;
+  so.seed = 3;
+  io::SimulatedLog sim = io::simulateLaser(map, so);
+  std::vector<std::optional<Pose2>> truth;
+  for (const auto& t : sim.truth) truth.emplace_back(t.pose);
+  EXPECT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, 0.01, 3), sim.steps.size());
+  {
+    io::RawlogWriter w(dir / "sim.rawlog");
+    for (const auto& s : sim.steps) w.write(s);
+    w.commit();
+  }
+  writeTum(dir / "gt.tum", sim.truth);
+  const test::AppResult r = test::runApp("amr-localize", "--rawlog " + (dir / "sim.rawlog").string() + " --map " +
+                                                            mapFile.string() + " --gt " + (dir / "gt.tum").string() +
+                                                            " -o " + (dir / "out").string() +
+                                                            " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10");
+  EXPECT_EQ(r.code, 0) << r.output;
+  std::ifstream f(dir / "out" / "run.json");
+  return nlohmann::json::parse(f)["metrics"];
+}
+
 class MrptSimulation : public ::testing::TestWithParam<MrptSim> {};
 
 TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
@@ -41,26 +66,7 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
   lo.resolution = P.resolution;
   const maps::OccupancyGrid map = maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / P.image, lo);
   maps::saveMap(map, dir / "map.yaml");
-  io::LaserSimOptions so;
-  so.steps = 400;
-  so.seed = 3;
-  io::SimulatedLog sim = io::simulateLaser(map, so);
-  std::vector<std::optional<Pose2>> truth;
-  for (const auto& t : sim.truth) truth.emplace_back(t.pose);
-  ASSERT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, 0.01, 3), sim.steps.size());
-  {
-    io::RawlogWriter w(dir / "sim.rawlog");
-    for (const auto& s : sim.steps) w.write(s);
-    w.commit();
-  }
-  writeTum(dir / "gt.tum", sim.truth);
-  const test::AppResult r = test::runApp("amr-localize", "--rawlog " + (dir / "sim.rawlog").string() + " --map " +
-                                                            (dir / "map.yaml").string() + " --gt " +
-                                                            (dir / "gt.tum").string() + " -o " + (dir / "out").string() +
-                                                            " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10");
-  ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream f(dir / "out" / "run.json");
-  const auto m = nlohmann::json::parse(f)["metrics"];
+  const auto m = localizeOnMrptScans(map, dir / "map.yaml", dir);
   const double ate = m["ate_rmse_m"];
   std::cout << P.image << " at " << P.resolution << " m: ATE " << ate << " m, mean NEES " << double(m["nees_mean"])
             << "\n";
@@ -105,27 +111,7 @@ TEST_P(MrptSimulationRosMaps, DefaultsTrackScansFromMrptsRayCaster) {
   const fs::path yaml = fs::path(AMR_SHARED_DATASETS) / "ros-occupancy-maps" / (std::string(P.name) + ".yaml");
   if (!fs::exists(yaml)) GTEST_SKIP() << "dataset ros-occupancy-maps not found at " << yaml;
   const fs::path dir = test::tempDir(std::string("mrpt_sim_ros_") + P.name);
-  const maps::OccupancyGrid map = maps::loadMap(yaml);
-  io::LaserSimOptions so;
-  so.steps = 400;
-  so.seed = 3;
-  io::SimulatedLog sim = io::simulateLaser(map, so);
-  std::vector<std::optional<Pose2>> truth;
-  for (const auto& t : sim.truth) truth.emplace_back(t.pose);
-  ASSERT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, 0.01, 3), sim.steps.size());
-  {
-    io::RawlogWriter w(dir / "sim.rawlog");
-    for (const auto& s : sim.steps) w.write(s);
-    w.commit();
-  }
-  writeTum(dir / "gt.tum", sim.truth);
-  const test::AppResult r = test::runApp("amr-localize", "--rawlog " + (dir / "sim.rawlog").string() + " --map " +
-                                                            yaml.string() + " --gt " + (dir / "gt.tum").string() +
-                                                            " -o " + (dir / "out").string() +
-                                                            " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10");
-  ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream f(dir / "out" / "run.json");
-  const auto m = nlohmann::json::parse(f)["metrics"];
+  const auto m = localizeOnMrptScans(maps::loadMap(yaml), yaml, dir);
   std::cout << P.name << ": ATE " << double(m["ate_rmse_m"]) << " m, mean NEES " << double(m["nees_mean"]) << "\n";
   EXPECT_LT(double(m["ate_rmse_m"]), P.ateBound);
   EXPECT_LT(double(m["nees_mean"]), P.neesBound);
