@@ -54,9 +54,10 @@ struct UpdateStats {
   int iterations = 0;
   bool nisAboveBound = false;
   bool startedAtExtra = false;  ///< the iteration started from updateScan's extraStart
-  /// Scans: the fit's cost over its beams (sum of min(e^2 / R, gate) at the iteration's end, a beam behind a
-  /// surface charged its depth behind the near face as e; NaN if none) and those beams; fitCost / fitBeams is how
-  /// well the scan fits where the iteration stopped.
+  /// Scans: the fit's cost without its prior term (the sum of min(e^2 / R, gate) over the predicted beams at the
+  /// iteration's end, a beam behind a surface charged its depth behind the near face as e; NaN if none) and the
+  /// beams of the last iteration plus those behind a surface; fitCost / fitBeams is how poorly the scan fits where
+  /// the iteration stopped.
   double fitCost = std::numeric_limits<double>::quiet_NaN();
   int fitBeams = 0;
 };
