@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -131,7 +132,13 @@ int main(int argc, char** argv) {
                  "Redo a scan update from a correlative search within 2.5 sigma of the prior when its fit costs more per "
                  "beam than this many times the run's usual (a wrong local minimum; 0 = off)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            char* end = nullptr;
+            const double f = std::strtod(v.c_str(), &end);
+            return end != v.c_str() && *end == '\0' && f >= 0 ? std::string() : "'" + v + "' is not a number >= 0";
+          },
+          ""));
   bool noAdaptiveMotion = false;
   app.add_flag("--no-adaptive-motion", noAdaptiveMotion,
                "Keep the motion noise as given instead of scaling it to the updates (scan corrections, known-id landmark NIS)");

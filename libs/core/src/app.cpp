@@ -14,7 +14,8 @@ namespace amr::app {
 
 void setupApp(CLI::App& app) {
   app.set_version_flag("--version", std::string(app.get_name()) + " (amr) " + version());
-  app.set_config("--config", "", "INI configuration file ([section] keys name the options)");
+  app.set_config("--config", "", "INI configuration file: one 'option = value' line per long option, without its --; "
+                                  "a subcommand's under [subcommand] (given before the subcommand)");
   app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
   app.get_formatter()->column_width(36);
 }
