@@ -194,18 +194,28 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
   // them the gate there made the real logs worse), and the endpoint offset's learning at the posterior, where the
   // flags of the start no longer hold, takes every beam. `J`, the cost at x, loses the flagged beams' terms.
   std::vector<uint8_t> behind(beams.size(), 0);
+  // Beam i's ray direction (ux, uy) in the world at pose x (cx, sx: cos and sin of its heading) and the point
+  // (px, py) one cell back from the endpoint along it.
+  struct RayBack {
+    double ux, uy, px, py;
+  };
+  const auto rayBack = [&](const Pose2& x, double cx, double sx, size_t i) {
+    const double back = lf_->resolution();
+    const double ux = cx * dir[i].x() - sx * dir[i].y(), uy = sx * dir[i].x() + cx * dir[i].y();
+    return RayBack{ux, uy, x.x + cx * local[i].x() - sx * local[i].y() - back * ux,
+                   x.y + sx * local[i].x() + cx * local[i].y() - back * uy};
+  };
   const auto flagBehind = [&](const Pose2& x, double& J) {
     const bool useCache = cacheHolds(x);
-    const double cx = std::cos(x.yaw), sx = std::sin(x.yaw), back = lf_->resolution();
+    const double cx = std::cos(x.yaw), sx = std::sin(x.yaw);
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
       if (!useCache) cached[i] = predict(x, i);
       const BeamPrediction& bp = cached[i];
       if (bp.status != BeamStatus::Used) continue;
-      const double ux = cx * dir[i].x() - sx * dir[i].y(), uy = sx * dir[i].x() + cx * dir[i].y();
-      if (!(bp.H(0) * ux + bp.H(1) * uy > 0)) continue;  // else the point one cell back along the ray:
-      const double px = x.x + cx * local[i].x() - sx * local[i].y() - back * ux;
-      if (!lf_->insideObstacle(px, x.y + sx * local[i].x() + cx * local[i].y() - back * uy)) continue;
+      const RayBack r = rayBack(x, cx, sx, i);
+      if (!(bp.H(0) * r.ux + bp.H(1) * r.uy > 0)) continue;  // else the point one cell back along the ray:
+      if (!lf_->insideObstacle(r.px, r.py)) continue;
       behind[i] = 1;
       const double e = zMeas[i] - bp.predicted;  // less the beam's term in the cost (as cost() takes it)
       J -= std::min(e * e / R0[i], gate);
@@ -453,15 +463,11 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
     const Eigen::Vector3d d = poseError(xi, xbar);
     st.fitCost = Ji - d.dot(Pinv * d);
     st.fitBeams = used;
-    const double cx = std::cos(xi.yaw), sx = std::sin(xi.yaw), back = lf_ ? lf_->resolution() : 0.0;
+    const double cx = std::cos(xi.yaw), sx = std::sin(xi.yaw);
     for (size_t i = 0; i < beams.size(); ++i) {
-      if (!behind[i]) continue;
-      const BeamPrediction bp = predict(xi, i);
-      if (bp.status != BeamStatus::Used) continue;
-      const double ux = cx * dir[i].x() - sx * dir[i].y(), uy = sx * dir[i].x() + cx * dir[i].y();
-      const double px = xi.x + cx * local[i].x() - sx * local[i].y() - back * ux;
-      const double py = xi.y + sx * local[i].x() + cx * local[i].y() - back * uy;
-      const double depth = back - std::min(0.0, lf_->value(px, py));
+      if (!behind[i]) continue;  // (only the likelihood field flags beams; its predictions are always usable)
+      const RayBack r = rayBack(xi, cx, sx, i);
+      const double depth = lf_->resolution() - std::min(0.0, lf_->value(r.px, r.py));
       st.fitCost += std::min(depth * depth / R0[i], gate);
       ++st.fitBeams;
     }

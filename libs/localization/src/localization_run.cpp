@@ -197,8 +197,8 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
         UpdateStats u = ekf.updateScan(scan, wideStart ? &*wideStart : nullptr);
         sum.widePriorSearches += wideStart.has_value();
         sum.widePriorStarts += u.startedAtExtra;
-        if (i == 0 && basinCheck && fitCostPerBeam(u) > 0) {
-          double perBeam = fitCostPerBeam(u);
+        double perBeam = i == 0 && basinCheck ? fitCostPerBeam(u) : -1;
+        if (perBeam > 0) {
           if (fitCosts.poor(perBeam)) {
             // Within 2.5 sigma of the prior (at least a cell and 1.1 deg), 45 endpoints and 10 coarse heading steps
             // each way (the recovery's 90 and 30 cost twice as much): the scan update from its pose refines it.
@@ -212,10 +212,11 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
             if (m.beams > 0) {
               EkfLocalizer second = *beforeUpdate;
               const UpdateStats u2 = second.updateScan(scan, &m.pose, true);
-              if (fitCostPerBeam(u2) > 0 && fitCostPerBeam(u2) < perBeam) {
+              const double perBeam2 = fitCostPerBeam(u2);
+              if (perBeam2 > 0 && perBeam2 < perBeam) {
                 ekf = second;
                 u = u2;
-                perBeam = fitCostPerBeam(u2);
+                perBeam = perBeam2;
                 r.basinMoved = true;
                 ++sum.basinMoves;
               }
