@@ -227,3 +227,33 @@ TEST(RayCasting, SpecklesAndUnknownGapsFromScanMaps) {
   EXPECT_EQ(clean.stateAt(2.02, 1.02), 0);
   EXPECT_EQ(clean.stateAt(4.1, 1.0), 1);  // the wall stays
 }
+
+// The beam model (Probabilistic Robotics Table 6.1) that recovery trials compare hypotheses with: a crowd that
+// shortens most of the beams leaves the true pose the likeliest, and a beam ending 1 m short of the wall it should
+// reach (an object the map lacks) costs far less than one ending 1 m behind it (through a mapped surface).
+TEST(ScanModel, BeamModelKeepsACrowdedTruthAboveWrongPoses) {
+  const OccupancyGrid g = synth::roomMap();
+  const RayCaster rc(g);
+  std::mt19937 rng(3);
+  const Pose2 truth{9.0, 6.5, 0.4};
+  Scan s = synth::simulateScan(rc, truth, 181, kPi, 30.0, 0.02, rng);
+  const int shortened = synth::occludeByDiscs(
+      s, truth, {{9.8, 6.9, 0.3}, {9.2, 7.6, 0.3}, {8.3, 7.0, 0.3}, {9.9, 5.9, 0.25}, {8.6, 7.9, 0.3}});
+  ASSERT_GT(shortened, 90);  // most of the scan hits the crowd
+  const ScanModelConfig c;
+  const double atTruth = beamModelLogLikelihood(rc, truth, s, c);
+  for (const Pose2& wrong : {Pose2{9.5, 6.5, 0.4}, Pose2{10.0, 6.0, 0.9}, Pose2{10.5, 7.5, 1.8}})
+    EXPECT_GT(atTruth, beamModelLogLikelihood(rc, wrong, s, c) + 10) << wrong.x << " " << wrong.y;
+
+  Scan one;
+  one.angleStart = 0, one.angleIncrement = 0.01, one.maxRange = 30;
+  const Pose2 x{5, 7, 0};  // facing the wall at x = 20, 15 m away
+  one.ranges = {14.0f};
+  const double shortBy1 = beamModelLogLikelihood(rc, x, one, c);
+  one.ranges = {16.0f};
+  const double longBy1 = beamModelLogLikelihood(rc, x, one, c);
+  one.ranges = {15.0f};
+  const double hit = beamModelLogLikelihood(rc, x, one, c);
+  EXPECT_GT(hit, shortBy1);
+  EXPECT_GT(shortBy1, longBy1 + 0.5);  // -5.3 against -6.4: the short return ~3x likelier
+}

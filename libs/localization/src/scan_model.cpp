@@ -109,6 +109,26 @@ int occludedBeams(const RayCaster& rc, const Pose2& x, const Scan& scan, const S
   return n;
 }
 
+double beamModelLogLikelihood(const RayCaster& rc, const Pose2& x, const Scan& scan, const ScanModelConfig& cfg) {
+  constexpr double zHit = 0.95, zShort = 0.1, zMax = 0.05, zRand = 0.05, sigmaHit = 0.2, lambdaShort = 0.1;
+  const double maxR = scan.maxRange > 0 ? scan.maxRange : 80.0;
+  double sum = 0;
+  for (int k : selectBeams(scan, cfg)) {
+    const BeamStatus m = measuredStatus(scan, k, cfg);
+    if (m == BeamStatus::Invalid) continue;
+    const double z = m == BeamStatus::NoReturn ? maxR : scan.ranges[size_t(k)];
+    const RayHit h = castBeam(rc, x, scan, k);
+    double p = zRand / maxR + (z >= maxR ? zMax : 0.0);
+    if (h.result == RayResult::Hit || h.result == RayResult::MaxRange) {
+      const double d = (z - h.range) / sigmaHit;
+      p += zHit * std::exp(-0.5 * d * d) / (sigmaHit * std::sqrt(2 * kPi));
+    }
+    if (z < h.range) p += zShort * lambdaShort * std::exp(-lambdaShort * z) / (1 - std::exp(-lambdaShort * h.range));
+    sum += std::log(p);
+  }
+  return sum;
+}
+
 BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan, int k, const ScanModelConfig& cfg) {
   BeamPrediction p;
   double sx, sy, phi;

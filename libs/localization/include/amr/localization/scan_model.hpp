@@ -106,6 +106,12 @@ BeamPrediction predictBeam(const RayCaster& rc, const Pose2& x, const Scan& scan
 /// the map does not have (a person, a door moved), which the beam model's "short" component explains
 /// (Probabilistic Robotics 6.3.1, p_short), not a pose error.
 int occludedBeams(const RayCaster& rc, const Pose2& x, const Scan& scan, const ScanModelConfig& cfg, double margin);
+/// The log-likelihood of the scan at pose x under the beam model (Probabilistic Robotics 6.3, Table 6.1): each
+/// beam's range a mixture of a hit (Gaussian around the ray-cast range), a short return (exponential, an object the
+/// map does not have), a max-range reading and a uniform one, with ROS AMCL's default weights (0.95 / 0.1 / 0.05 /
+/// 0.05, sigma_hit 0.2 m, lambda_short 0.1 / m). Unlike the likelihood field it charges a beam that passes through a
+/// mapped surface, so it can tell a pose that a crowd has made look poor from one that is wrong.
+double beamModelLogLikelihood(const RayCaster& rc, const Pose2& x, const Scan& scan, const ScanModelConfig& cfg);
 /// The same by central finite differences of the ray cast (for tests).
 Eigen::RowVector3d numericBeamJacobian(const RayCaster& rc, const Pose2& x, const Scan& scan, int k,
                                        const ScanModelConfig& cfg, double h = 1e-3);
