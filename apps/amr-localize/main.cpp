@@ -127,6 +127,12 @@ int main(int argc, char** argv) {
                  "Landmark range sigma grows by this fraction of the range (added in quadrature to the declared sigma; "
                  "measurements with their own covariance keep it)")
       ->capture_default_str();
+  int recoveryTrial = LocalizationRunOptions{}.recoveryTrialScans;
+  app.add_option("--recovery-trial", recoveryTrial,
+                 "Keep the estimate a scan recovery replaced running beside it for this many scans, and bring it back "
+                 "if it explains them better (0 = a recovery is final)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   double basinCheck = LocalizationRunOptions{}.basinCheckFactor;
   app.add_option("--basin-check", basinCheck,
                  "Redo a scan update from a correlative search within 2.5 sigma of the prior when its fit costs more per "
@@ -296,6 +302,7 @@ int main(int argc, char** argv) {
     if (noRecovery) ro.landmarkRegateSteps = 0;
     ro.adaptiveMotionNoise = !noAdaptiveMotion;
     ro.basinCheckFactor = basinCheck;
+    ro.recoveryTrialScans = recoveryTrial;
     if (globalInit) {
       if (Progress::enabled()) std::cerr << "amr-localize: no --init: searching the map for the first scan's pose\n";
       const GlobalInitialisation g = globalInitialisation(ekf, *matcher, steps, P0, ro);
@@ -372,6 +379,7 @@ int main(int argc, char** argv) {
     m["divergence_episodes"] = sum.divergenceEpisodes;
     m["recoveries_scan"] = sum.scanRecoveries;
     m["recovery_searches"] = sum.recoveryTries;
+    m["recoveries_reverted"] = sum.recoveriesReverted;
     m["wide_prior_searches"] = sum.widePriorSearches;
     m["wide_prior_starts"] = sum.widePriorStarts;
     m["basin_checks"] = sum.basinChecks;

@@ -171,3 +171,63 @@ TEST(Recovery, ACrowdAroundTheRobotIsNotALostTrack) {
   EXPECT_EQ(sum.recoveryTries, 0u);  // with the occluded beams counted as missing: 25 searches (none adopted)
   EXPECT_EQ(sum.scanRecoveries, 0u);
 }
+
+// A recovery on trial that was right: the robot is carried 0.9 m off (no odometry of it), the filter loses the
+// scans, a search finds the robot; the estimate it replaced keeps running beside it for five scans, explains them
+// worse by the beam model (ScanModel.BeamModelKeepsACrowdedTruthAboveWrongPoses) and stays replaced. (The trial's
+// other outcome, a wrong recovery undone, is CARMEN FHW's: docs/localization.md.)
+TEST(Recovery, ARightRecoveryPassesItsTrial) {
+  const maps::OccupancyGrid map = synth::roomMap();
+  const RayCaster rc(map);
+  const LikelihoodField field(map, 1.0);
+  const CorrelativeMatcher matcher(field, map);
+  const EkfConfig cfg = defaultEkfConfig();
+  std::mt19937 rng(17);
+  std::normal_distribution<double> N(0, 1);
+  std::vector<io::RawlogStep> steps;
+  std::vector<std::optional<Pose2>> gt;
+  Pose2 truth{6, 4, 0.3};
+  for (int k = 0; k < 80; ++k) {
+    const Pose2 inc = k == 0 ? Pose2{} : Pose2{0.08, 0.0, 0.01};
+    truth = truth.compose(inc);
+    if (k == 40) truth = truth.compose({0.7, -0.55, 0.25});  // carried off between two scans
+    io::RawlogStep s;
+    s.t = k;
+    if (k > 0) {
+      s.odometry.emplace();
+      s.odometry->delta = {inc.x + 0.003 * N(rng), inc.y + 0.003 * N(rng), inc.yaw + 0.002 * N(rng)};
+    }
+    const Scan scan = synth::simulateScan(rc, truth, 181, kPi, 30.0, 0.01, rng);
+    io::RangeScan rs;
+    rs.t = s.t;
+    rs.angleStart = scan.angleStart;
+    rs.angleIncrement = scan.angleIncrement;
+    rs.maxRange = float(scan.maxRange);
+    rs.ranges = scan.ranges;
+    s.scans.push_back(std::move(rs));
+    steps.push_back(std::move(s));
+    gt.push_back(truth);
+  }
+  for (int trialScans : {0, 5}) {
+    EkfLocalizer ekf(cfg, &rc);
+    ekf.setLikelihoodField(&field);
+    ekf.reset(*gt[0], Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
+    LocalizationRunOptions ro;
+    ro.matcher = &matcher;
+    ro.recoveryTrialScans = trialScans;
+    double maxErrAfter = 0;
+    std::vector<Pose2> path;
+    const auto sum = runLocalization(ekf, steps, gt, ro, [&](size_t k, const StepRecord& r) {
+      EXPECT_EQ(k, path.size());  // every step's record, in order, held back or not
+      path.push_back(r.x);
+      if (k >= 42) maxErrAfter = std::max(maxErrAfter, std::hypot(r.x.x - gt[k]->x, r.x.y - gt[k]->y));
+    });
+    std::cout << "trial " << trialScans << ": max error from step 42 " << maxErrAfter << " m, ATE "
+              << sum.error.ateRmse() << " m, " << sum.recoveryTries << " searches, " << sum.scanRecoveries
+              << " adopted, " << sum.recoveriesReverted << " reverted\n";
+    EXPECT_EQ(path.size(), steps.size());
+    EXPECT_GE(sum.scanRecoveries, 1u);
+    EXPECT_EQ(sum.recoveriesReverted, 0u);
+    EXPECT_LT(maxErrAfter, 0.05);
+  }
+}

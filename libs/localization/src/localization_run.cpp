@@ -122,6 +122,25 @@ class FitCostMonitor {
   double logFactor_, logMean_ = std::log(1.0 / 9.0);
 };
 
+// A recovery on trial (LocalizationRunOptions::recoveryTrialScans): the estimate the search replaced keeps running
+// beside the adopted one, its scans scored at both, the steps' records held back until one is chosen.
+struct RecoveryTrial {
+  EkfLocalizer replaced;
+  int scans = 0;
+  double adoptedScore = 0, replacedScore = 0;
+  std::vector<std::pair<size_t, StepRecord>> pending;     // the records since the recovery, of the adopted estimate
+  std::vector<std::pair<Pose2, Eigen::Matrix3d>> states;  // the replaced estimate at those steps
+};
+
+// How well a recovery trial's hypothesis explains a scan: the beam model's log-likelihood (beamModelLogLikelihood:
+// a beam through a mapped surface costs, a short one from a crowd little), which the correlative score cannot tell
+// apart (on CARMEN Freiburg campus it favoured a pose 8.8 m off over five scans); the correlative score where the
+// filter has no ray caster.
+double trialScore(const EkfLocalizer& ekf, const Scan& scan, const CorrelativeMatcher& matcher, int maxBeams) {
+  if (ekf.rayCaster()) return beamModelLogLikelihood(*ekf.rayCaster(), ekf.pose(), scan, ekf.config().scan);
+  return matcher.score(scan, ekf.pose(), maxBeams);
+}
+
 double fitCostPerBeam(const UpdateStats& u) {
   return u.applied && u.fitBeams > 0 && std::isfinite(u.fitCost) ? std::max(u.fitCost, 1e-12) / u.fitBeams : -1;
 }
@@ -162,6 +181,28 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
       opt.matcher->prepare(w);
     }
   }
+  // A step's record, its pose's error against the ground truth and the summary's sums, handed to onStep.
+  const auto emit = [&](size_t k, StepRecord& r) {
+    r.gtErr = r.nees = std::nan("");
+    if (k < gt.size() && gt[k]) r.gtErr = sum.error.add(r.x, *gt[k], r.P, &r.nees);
+    if (onStep) onStep(k, r);
+  };
+  std::optional<RecoveryTrial> trial;
+  // The trial's end: the replaced estimate comes back if it explained the scans since better; the held records
+  // are then its poses. Either way they are emitted.
+  const auto endTrial = [&] {
+    const bool revert = trial->scans > 0 && trial->replacedScore > trial->adoptedScore;
+    if (revert) {
+      ekf = trial->replaced;
+      ++sum.recoveriesReverted;
+      for (size_t i = 0; i < trial->pending.size(); ++i) {
+        trial->pending[i].second.x = trial->states[i].first;
+        trial->pending[i].second.P = trial->states[i].second;
+      }
+    }
+    for (auto& [k, r] : trial->pending) emit(k, r);
+    trial.reset();
+  };
   for (size_t k = 0; k < steps.size(); ++k) {
     const io::RawlogStep& s = steps[k];
     StepRecord r;
@@ -174,6 +215,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
       }
       r.odometryCovariance = C != nullptr;
       ekf.predictOdometry(s.odometry->delta, C);
+      if (trial) trial->replaced.predictOdometry(s.odometry->delta, C);
     }
     const Pose2 xPrior = ekf.pose();
     const Eigen::Matrix3d PPrior = ekf.covariance();
@@ -252,12 +294,21 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
               // Adopted only if the scan update from there keeps more beams than the one that was lost.
               const Pose2 keepX = ekf.pose();
               const Eigen::Matrix3d keepP = ekf.covariance();
+              std::optional<EkfLocalizer> replaced;  // for a trial
+              if (opt.recoveryTrialScans > 0 && !trial) replaced = ekf;
               ekf.reset(m.pose, opt.recoveryStd.cwiseAbs2().asDiagonal());
               const UpdateStats u2 = ekf.updateScan(scan);
               if (u2.used > u.used) {
                 u = u2;
                 r.recovered = true;
                 ++sum.scanRecoveries;
+                if (replaced) {
+                  trial.emplace(RecoveryTrial{std::move(*replaced)});
+                  trial->states.emplace_back(keepX, keepP);  // this step's record if the trial reverts
+                  // The two hypotheses compete with one prior width: the replaced one's own covariance, often the
+                  // over-confident one that lost the scans, would keep it from fitting them.
+                  trial->replaced.reset(keepX, opt.recoveryStd.cwiseAbs2().asDiagonal());
+                }
               } else {
                 ekf.reset(keepX, keepP);
               }
@@ -310,6 +361,15 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     // robustness setting, so their NIS says little about the motion noise.
     if (adapt && r.landmarks.applied)  // (an update without dof or with a NaN NIS leaves the scale as it is)
       ekf.setMotionNoiseScale(adaptive.update(r.landmarks.nis, r.landmarks.dof));
+    // A trial's replaced estimate: its own scan update from the step after the recovery's on, and each scan scored
+    // at both (landmarks are not tried: a trial follows a scan recovery).
+    if (trial && trial->states.size() == trial->pending.size() && ekf.hasMap() && !s.scans.empty()) {
+      const Scan scan = scanFromRawlog(s.scans.front());
+      trial->replaced.updateScan(scan);
+      trial->adoptedScore += trialScore(ekf, scan, *opt.matcher, opt.recoveryWindow.maxBeams);
+      trial->replacedScore += trialScore(trial->replaced, scan, *opt.matcher, opt.recoveryWindow.maxBeams);
+      ++trial->scans;
+    }
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     r.t = s.t;
     r.x = ekf.pose();
@@ -317,8 +377,6 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     r.diverging = ekf.diverging();
     r.divergenceStarted = r.diverging && !wasDiverging;
     wasDiverging = r.diverging;
-    r.gtErr = r.nees = std::nan("");
-    if (k < gt.size() && gt[k]) r.gtErr = sum.error.add(r.x, *gt[k], r.P, &r.nees);
     sum.scans += s.scans.size();
     sum.sumMs += r.ms;
     sum.maxMs = std::max(sum.maxMs, r.ms);
@@ -326,8 +384,16 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
     sum.beamsRejected += size_t(r.scan.rejected);
     sum.divergenceEpisodes += r.divergenceStarted;
     sum.odometryCovarianceSteps += r.odometryCovariance;
-    if (onStep) onStep(k, r);
+    if (!trial) {
+      emit(k, r);
+      continue;
+    }
+    if (trial->states.size() == trial->pending.size())  // a step after the recovery's: the replaced one's state
+      trial->states.emplace_back(trial->replaced.pose(), trial->replaced.covariance());
+    trial->pending.emplace_back(k, r);
+    if (trial->scans >= opt.recoveryTrialScans) endTrial();
   }
+  if (trial) endTrial();
   sum.covariance = ekf.covarianceGuard();
   sum.motionNoiseScale = ekf.motionNoiseScale();
   sum.odometryScales = ekf.odometryCalibration().scales();

@@ -56,6 +56,11 @@ struct LocalizationRunOptions {
   double recoveryMargin = 0.05;
   CorrelativeSearchOptions recoveryWindow{1.5, 1.6, 90, 2};
   Eigen::Vector3d recoveryStd{0.1, 0.1, 0.0873};  ///< m, m, rad
+  /// A recovery is on trial for this many scans: the estimate it replaced keeps running beside it (its own
+  /// odometry predictions and scan updates), and if that one's mean correlative score over those scans is higher
+  /// it comes back, with the records of those steps (a crowd hiding the walls makes a wrong pose look better for
+  /// a scan or two: CARMEN FHW jumped 2.1 m and 80 deg and was lost). 0 = a recovery is final.
+  int recoveryTrialScans = 5;
   /// A step after the first whose odometry increment is missing or exactly zero (a log without odometry between
   /// those scans: CARMEN Orebro, parts of Seattle) is searched within this window before its scan update.
   CorrelativeSearchOptions unknownMotionWindow{3.5, 1.6, 90, 2};
@@ -97,6 +102,7 @@ struct LocalizationRunSummary {
   size_t steps = 0, scans = 0, scansUpdated = 0, beamsUsed = 0, beamsRejected = 0;
   size_t divergenceEpisodes = 0, odometryCovarianceSteps = 0;
   size_t scanRecoveries = 0, landmarkRecoveries = 0, recoveryTries = 0;
+  size_t recoveriesReverted = 0;  ///< scan recoveries undone by their trial (LocalizationRunOptions::recoveryTrialScans)
   size_t basinChecks = 0, basinMoves = 0;  ///< basin checks' searches; the fits they replaced
   size_t widePriorSearches = 0, widePriorStarts = 0;  ///< searches over a wide prior; the updates that started there
   CovarianceGuard covariance;  ///< the filter's checks after each measurement update
