@@ -139,6 +139,9 @@ int main(int argc, char** argv) {
                  "Readings over which the adaptive motion noise averages NIS/dof")->capture_default_str();
   app.add_option("--adaptive-motion-min", cfg.adaptiveMotionMin, "Lower bound of the adaptive motion-noise scale")
       ->capture_default_str();
+  app.add_option("--range-bias-std", cfg.rangeBiasStd,
+                 "Range-bias self-calibration: prior sigma (m) of a constant range bias in the state (0 = off)")
+      ->capture_default_str();
   app.add_flag("--joseph", cfg.josephUpdate,
                "Covariance update in the Joseph form for any gain (rank 4, twice the cost) instead of P - L L^T");
   app.add_option("--truth-gate", truthGate,
@@ -169,6 +172,7 @@ int main(int argc, char** argv) {
     if (cfg.rangeStd <= 0 || cfg.bearingStdDeg <= 0) throw BadInput("--range-std and --bearing-std-deg must be > 0");
     if (!(cfg.rangeStdRel >= 0) || !std::isfinite(cfg.rangeStdRel)) throw BadInput("--range-std-rel must be >= 0");
     if (cfg.da.jcbbMaxObs < 1) throw BadInput("--jcbb-max-obs must be >= 1");
+    if (!(cfg.rangeBiasStd >= 0) || !std::isfinite(cfg.rangeBiasStd)) throw BadInput("--range-bias-std must be >= 0");
     run.config() = {{"rawlog", rawlog},
                     {"association", association},
                     {"robot", robot},
@@ -193,7 +197,8 @@ int main(int argc, char** argv) {
                     {"iterations", cfg.iterations},
                     {"adaptive_motion", cfg.adaptiveMotionNoise},
                     {"adaptive_motion_memory", cfg.adaptiveMotionMemory},
-                    {"adaptive_motion_min", cfg.adaptiveMotionMin}};
+                    {"adaptive_motion_min", cfg.adaptiveMotionMin},
+                    {"range_bias_std", cfg.rangeBiasStd}};
 
     bool gtByIndex = false;
     std::vector<StampedPose2> gt;
@@ -360,6 +365,8 @@ int main(int argc, char** argv) {
     m["jcbb_node_limit_steps"] = nodeLimitSteps;
     m["unhealthy_steps"] = nonFinite;
     m["motion_noise_scale"] = slam.motionNoiseScale();
+    m["range_bias_m"] = slam.rangeBias();
+    m["range_bias_std_m"] = std::sqrt(slam.rangeBiasVariance());
     m["step_ms_mean"] = msSum / double(steps.size());
     m["step_ms_max"] = msMax;
     m["final_pose"] = {traj.back().pose.x, traj.back().pose.y, traj.back().pose.yaw};

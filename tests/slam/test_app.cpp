@@ -90,6 +90,10 @@ TEST(SlamApp, BadInputIsCountedOrRefused) {
   EXPECT_NE(laser.output.find("no range-bearing observations"), std::string::npos) << laser.output;
   EXPECT_EQ(test::runApp("amr-slam", "--rawlog " + (d / "bad.rawlog").string() + " -o " + (d / "o4").string() +
                                          " --association foo").code, 2);
+  const auto bias = test::runApp("amr-slam", "--rawlog " + (d / "bad.rawlog").string() + " -o " + (d / "o5").string() +
+                                                 " --range-bias-std -0.01");
+  EXPECT_EQ(bias.code, 2);
+  EXPECT_NE(bias.output.find("--range-bias-std"), std::string::npos) << bias.output;
 }
 
 namespace {

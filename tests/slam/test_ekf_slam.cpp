@@ -18,7 +18,7 @@ using localization::RangeBearingObs;
 namespace {
 
 struct RunResult {
-  double lmRmse = 0, ateRmse = 0, meanNees = 0, minEig = 1;
+  double lmRmse = 0, ateRmse = 0, meanNees = 0, minEig = 1, rangeBias = 0, rangeBiasStd = 0;
   AssociationScore score;
   size_t mapSize = 0;
   bool healthy = true;
@@ -61,13 +61,13 @@ Log bundledUnknown() {
   return {io::readRawlog(d + ".rawlog"), readTum(d + ".gt.tum"), readLandmarksCsv(d + ".landmarks.csv")};
 }
 
-RunResult runLog(const Log& log, Association assoc, RobotModel robot = RobotModel::Unicycle) {
+RunResult runLog(const Log& log, Association assoc, RobotModel robot = RobotModel::Unicycle,
+                 EkfSlamConfig cfg = EkfSlamConfig{}) {
   const auto& truth = log.landmarks;
   bool knownIds = false;
   for (const auto& s : log.steps)
     for (const auto& sc : s.landmarks)
       for (const auto& it : sc.items) knownIds = knownIds || it.id >= 0;
-  EkfSlamConfig cfg;
   cfg.robot = robot;
   cfg.association = assoc;
   EkfSlam slam(cfg);
@@ -108,6 +108,8 @@ RunResult runLog(const Log& log, Association assoc, RobotModel robot = RobotMode
   r.lmRmse = eval::evaluateLandmarks(est, truth, lo).rmse;
   r.score = scoreAssociation(recs);
   r.mapSize = est.size();
+  r.rangeBias = slam.rangeBias();
+  r.rangeBiasStd = std::sqrt(slam.rangeBiasVariance());
   const Eigen::MatrixXd P = slam.covariance();
   r.minEig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues().minCoeff();
   return r;
@@ -167,18 +169,19 @@ TEST(LandmarkModel, InverseModelAndJacobiansMatchNumeric) {
 }
 
 namespace {
-// One dense textbook EKF update (I-KH) P (I-KH)^T + K R K^T with the full H, linearised at x (robot pose then
-// landmarks at rows 3 + 2 l).
+// One dense textbook EKF update (I-KH) P (I-KH)^T + K R K^T with the full H, linearised at x (robot pose, the
+// range bias b at row 3 when `bias`, then landmarks at rows lo + 2 l): h = (r + b, bearing).
 void denseUpdate(Eigen::VectorXd& x, Eigen::MatrixXd& P, const RangeBearingObs& z, int l, const Pose2& sensor,
-                 const Eigen::Matrix2d& R) {
-  const int n = int(x.size());
+                 const Eigen::Matrix2d& R, bool bias = false) {
+  const int n = int(x.size()), lo = bias ? 4 : 3;
   Eigen::Matrix<double, 2, 3> Hr;
   Eigen::Matrix2d Hl;
-  const Eigen::Vector2d zp =
-      localization::predictRangeBearing({x(0), x(1), x(2)}, sensor, x(3 + 2 * l), x(4 + 2 * l), &Hr, &Hl);
+  Eigen::Vector2d zp =
+      localization::predictRangeBearing({x(0), x(1), x(2)}, sensor, x(lo + 2 * l), x(lo + 1 + 2 * l), &Hr, &Hl);
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, n);
   H.leftCols(3) = Hr;
-  H.block(0, 3 + 2 * l, 2, 2) = Hl;
+  if (bias) zp(0) += x(3), H(0, 3) = 1;
+  H.block(0, lo + 2 * l, 2, 2) = Hl;
   const Eigen::MatrixXd S = H * P * H.transpose() + R;
   const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
   const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(n, n) - K * H;
@@ -189,13 +192,17 @@ void denseUpdate(Eigen::VectorXd& x, Eigen::MatrixXd& P, const RangeBearingObs& 
 
 TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
   // Two landmarks in the map; then readings with re-observations: the O(n^2) update (rank-2 and rank-4 Joseph
-  // forms, the terms of one reading deferred) equals the dense textbook EKF update with the full 7-column H,
-  // applied observation by observation, each linearised at the state the previous one left.
-  for (const bool joseph : {false, true}) {
+  // forms, the terms of one reading deferred) equals the dense textbook EKF update with the full 7-column H
+  // (8 with the range bias in the state), applied observation by observation, each linearised at the state the
+  // previous one left.
+  for (const int variant : {0, 1, 2, 3}) {
+    const bool joseph = variant & 1, bias = variant & 2;
+    const int lo = bias ? 4 : 3;
     EkfSlamConfig cfg;
     cfg.josephUpdate = joseph;
     cfg.huberThreshold = 0;  // the plain EKF update (Huber weights only change R; EkfSlam.HuberUpdate...)
     cfg.iterations = 1;      // one linearisation (EkfSlam.IteratedUpdateReachesTheMapOptimum)
+    cfg.rangeBiasStd = bias ? 0.03 : 0;
     EkfSlam slam(cfg);
     slam.reset({0, 0, 0.1}, Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal());
     const Pose2 sensor{0.2, 0, 0};
@@ -206,28 +213,36 @@ TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
     Eigen::MatrixXd P = slam.covariance();
     const auto lm = slam.landmarks();
     ASSERT_EQ(lm.size(), 2u);
-    Eigen::VectorXd x(7);
-    x << slam.pose().x, slam.pose().y, slam.pose().yaw, lm[0].m, lm[1].m;
+    Eigen::VectorXd x(lo + 4);
+    x.head(3) << slam.pose().x, slam.pose().y, slam.pose().yaw;
+    if (bias) x(3) = slam.rangeBias();
+    x.tail(4) << lm[0].m, lm[1].m;
     const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.02 * 0.02).asDiagonal();
     const RangeBearingObs z{5, 2.6, 0.35};
-    denseUpdate(x, P, z, 0, sensor, R);
+    denseUpdate(x, P, z, 0, sensor, R, bias);
     slam.update({z}, sensor, 0.05, 0.02);
-    EXPECT_LT((slam.covariance() - P).cwiseAbs().maxCoeff(), 1e-12) << joseph;
+    EXPECT_LT((slam.covariance() - P).cwiseAbs().maxCoeff(), 1e-12) << variant;
     EXPECT_NEAR(slam.pose().x, x(0), 1e-12);
     EXPECT_NEAR(slam.pose().yaw, x(2), 1e-12);
-    EXPECT_NEAR(slam.landmarks()[1].m(1), x(6), 1e-12);
+    EXPECT_NEAR(slam.landmarks()[1].m(1), x(lo + 3), 1e-12);
     // Three observations in one reading (the first landmark twice).
     const std::vector<RangeBearingObs> zs = {{9, 3.5, -0.55}, {5, 2.62, 0.33}, {5, 2.59, 0.36}};
-    for (const auto& o : zs) denseUpdate(x, P, o, o.id == 5 ? 0 : 1, sensor, R);
+    for (const auto& o : zs) denseUpdate(x, P, o, o.id == 5 ? 0 : 1, sensor, R, bias);
     slam.update(zs, sensor, 0.05, 0.02);
-    EXPECT_LT((slam.covariance() - P).cwiseAbs().maxCoeff(), 1e-12) << joseph;
+    EXPECT_LT((slam.covariance() - P).cwiseAbs().maxCoeff(), 1e-12) << variant;
     EXPECT_EQ(slam.covariance(), slam.covariance().transpose());
     EXPECT_NEAR(slam.pose().x, x(0), 1e-12);
     EXPECT_NEAR(slam.pose().y, x(1), 1e-12);
     EXPECT_NEAR(slam.pose().yaw, x(2), 1e-12);
-    EXPECT_NEAR(slam.landmarks()[0].m(0), x(3), 1e-12);
-    EXPECT_NEAR(slam.landmarks()[1].m(1), x(6), 1e-12);
-    // Initialisation: the new landmark's covariance is Gx P_rr Gx^T + Gz R Gz^T.
+    EXPECT_NEAR(slam.landmarks()[0].m(0), x(lo), 1e-12);
+    EXPECT_NEAR(slam.landmarks()[1].m(1), x(lo + 3), 1e-12);
+    if (bias) {
+      EXPECT_NEAR(slam.rangeBias(), x(3), 1e-12);
+      EXPECT_GT(std::abs(slam.rangeBias()), 1e-4);  // the re-observations moved it
+      EXPECT_LT(slam.rangeBiasVariance(), 0.03 * 0.03);
+    }
+    // Initialisation: the new landmark's covariance is Gy P_yy Gy^T + Gz R Gz^T, y the pose (and the range bias
+    // b, the landmark at g(x, z - b): dg/db = -dg/dz_range).
     EkfSlam s2(cfg);
     const Eigen::Matrix3d P3 = Eigen::Vector3d(0.01, 0.02, 0.003).asDiagonal();
     s2.reset({1, 2, 0.3}, P3);
@@ -235,8 +250,13 @@ TEST(EkfSlam, SparseJosephUpdateEqualsDenseFormula) {
     Eigen::Matrix<double, 2, 3> Gx;
     Eigen::Matrix2d Gz;
     localization::inverseRangeBearing({1, 2, 0.3}, sensor, 2.0, 0.5, &Gx, &Gz);
-    EXPECT_LT((s2.landmarks()[0].P - (Gx * P3 * Gx.transpose() + Gz * R * Gz.transpose())).cwiseAbs().maxCoeff(), 1e-15);
-    EXPECT_LT((s2.covariance().block(3, 0, 2, 3) - Gx * P3).cwiseAbs().maxCoeff(), 1e-15);
+    Eigen::Matrix2d Pmm = Gx * P3 * Gx.transpose() + Gz * R * Gz.transpose();
+    if (bias) Pmm += 0.03 * 0.03 * Gz.col(0) * Gz.col(0).transpose();
+    EXPECT_LT((s2.landmarks()[0].P - Pmm).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((s2.covariance().block(lo, 0, 2, 3) - Gx * P3).cwiseAbs().maxCoeff(), 1e-15);
+    if (bias) {
+      EXPECT_LT((s2.covariance().block<2, 1>(lo, 3) + 0.03 * 0.03 * Gz.col(0)).cwiseAbs().maxCoeff(), 1e-15);
+    }
   }
 }
 
@@ -244,51 +264,62 @@ TEST(EkfSlam, IteratedUpdateReachesTheMapOptimum) {
   // A landmark mapped, then a turn with a wide heading uncertainty and a re-observation: the iterated update's
   // mean is the maximum a posteriori state of prior + observation (the gradient of
   //   (x - xbar)^T Pbar^-1 (x - xbar) + nu(x)^T R^-1 nu(x)
-  // vanishes), its covariance the EKF's at that point; the plain EKF's (one linearisation) mean is not.
-  auto run = [](int iterations, Eigen::VectorXd* xbar, Eigen::MatrixXd* Pbar) {
-    EkfSlamConfig cfg;
-    cfg.huberThreshold = 0;
-    cfg.iterations = iterations;
-    EkfSlam slam(cfg);
-    slam.reset({0, 0, 0}, Eigen::Vector3d(0.01, 0.01, 1e-3).asDiagonal());
-    slam.update({{4, 3.0, 0.2}}, Pose2{}, 0.05, 0.01);
-    const Pose2 d{0.5, 0, 0.4};
-    const Eigen::Matrix3d C = Eigen::Vector3d(0.01, 0.01, 0.09).asDiagonal();  // 17 deg
-    slam.predict(&d, &C);
-    *Pbar = slam.covariance();
-    *xbar = Eigen::VectorXd(5);
-    *xbar << slam.pose().x, slam.pose().y, slam.pose().yaw, slam.landmarks()[0].m;
-    slam.update({{4, 2.4, -0.55}}, Pose2{}, 0.05, 0.01);
-    Eigen::VectorXd x(5);
-    x << slam.pose().x, slam.pose().y, slam.pose().yaw, slam.landmarks()[0].m;
-    return std::pair<Eigen::VectorXd, Eigen::MatrixXd>{x, slam.covariance()};
-  };
-  const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.01 * 0.01).asDiagonal();
-  const RangeBearingObs z{4, 2.4, -0.55};
-  auto gradient = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& xbar, const Eigen::MatrixXd& Pbar) {
-    Eigen::Matrix<double, 2, 3> Hr;
-    Eigen::Matrix2d Hl;
-    const Eigen::Vector2d zp = localization::predictRangeBearing({x(0), x(1), x(2)}, Pose2{}, x(3), x(4), &Hr, &Hl);
-    Eigen::Matrix<double, 2, 5> H;
-    H << Hr, Hl;
-    Eigen::VectorXd dx = x - xbar;
-    dx(2) = wrapAngle(dx(2));
-    const Eigen::VectorXd g =
-        Pbar.ldlt().solve(dx) - H.transpose() * R.inverse() * localization::rangeBearingInnovation(z, zp);
-    return std::pair<double, Eigen::Matrix<double, 2, 5>>{g.norm(), H};
-  };
-  Eigen::VectorXd xbar;
-  Eigen::MatrixXd Pbar;
-  const auto plain = run(1, &xbar, &Pbar);
-  const auto iterated = run(10, &xbar, &Pbar);
-  const auto [gPlain, H0] = gradient(plain.first, xbar, Pbar);
-  const auto [gIter, H] = gradient(iterated.first, xbar, Pbar);
-  EXPECT_GT(gPlain, 1.0);
-  EXPECT_LT(gIter, 1e-6 * gPlain);
-  const Eigen::MatrixXd S = H * Pbar * H.transpose() + R;
-  const Eigen::MatrixXd P = Pbar - Pbar * H.transpose() * S.inverse() * H * Pbar;
-  EXPECT_LT((iterated.second - P).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_GT((plain.first - iterated.first).norm(), 1e-4);
+  // vanishes), its covariance the EKF's at that point; the plain EKF's (one linearisation) mean is not. With and
+  // without the range bias b in the state (h = (r + b, bearing)).
+  for (const bool bias : {false, true}) {
+    const int d = bias ? 6 : 5, lo = bias ? 4 : 3;
+    auto state = [&](const EkfSlam& slam) {
+      Eigen::VectorXd x(d);
+      x.head(3) << slam.pose().x, slam.pose().y, slam.pose().yaw;
+      if (bias) x(3) = slam.rangeBias();
+      x.tail(2) = slam.landmarks()[0].m;
+      return x;
+    };
+    auto run = [&](int iterations, Eigen::VectorXd* xbar, Eigen::MatrixXd* Pbar) {
+      EkfSlamConfig cfg;
+      cfg.huberThreshold = 0;
+      cfg.iterations = iterations;
+      cfg.rangeBiasStd = bias ? 0.05 : 0;
+      EkfSlam slam(cfg);
+      slam.reset({0, 0, 0}, Eigen::Vector3d(0.01, 0.01, 1e-3).asDiagonal());
+      slam.update({{4, 3.0, 0.2}}, Pose2{}, 0.05, 0.01);
+      const Pose2 dlt{0.5, 0, 0.4};
+      const Eigen::Matrix3d C = Eigen::Vector3d(0.01, 0.01, 0.09).asDiagonal();  // 17 deg
+      slam.predict(&dlt, &C);
+      *Pbar = slam.covariance();
+      *xbar = state(slam);
+      slam.update({{4, 2.4, -0.55}}, Pose2{}, 0.05, 0.01);
+      return std::pair<Eigen::VectorXd, Eigen::MatrixXd>{state(slam), slam.covariance()};
+    };
+    const Eigen::Matrix2d R = Eigen::Vector2d(0.05 * 0.05, 0.01 * 0.01).asDiagonal();
+    const RangeBearingObs z{4, 2.4, -0.55};
+    auto gradient = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& xbar, const Eigen::MatrixXd& Pbar) {
+      Eigen::Matrix<double, 2, 3> Hr;
+      Eigen::Matrix2d Hl;
+      Eigen::Vector2d zp = localization::predictRangeBearing({x(0), x(1), x(2)}, Pose2{}, x(lo), x(lo + 1), &Hr, &Hl);
+      Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, d);
+      H.leftCols(3) = Hr;
+      if (bias) zp(0) += x(3), H(0, 3) = 1;
+      H.rightCols(2) = Hl;
+      Eigen::VectorXd dx = x - xbar;
+      dx(2) = wrapAngle(dx(2));
+      const Eigen::VectorXd g =
+          Pbar.ldlt().solve(dx) - H.transpose() * R.inverse() * localization::rangeBearingInnovation(z, zp);
+      return std::pair<double, Eigen::MatrixXd>{g.norm(), H};
+    };
+    Eigen::VectorXd xbar;
+    Eigen::MatrixXd Pbar;
+    const auto plain = run(1, &xbar, &Pbar);
+    const auto iterated = run(10, &xbar, &Pbar);
+    const auto [gPlain, H0] = gradient(plain.first, xbar, Pbar);
+    const auto [gIter, H] = gradient(iterated.first, xbar, Pbar);
+    EXPECT_GT(gPlain, 1.0) << bias;
+    EXPECT_LT(gIter, 1e-6 * gPlain) << bias;
+    const Eigen::MatrixXd S = H * Pbar * H.transpose() + R;
+    const Eigen::MatrixXd P = Pbar - Pbar * H.transpose() * S.inverse() * H * Pbar;
+    EXPECT_LT((iterated.second - P).cwiseAbs().maxCoeff(), 1e-12) << bias;
+    EXPECT_GT((plain.first - iterated.first).norm(), 1e-4) << bias;
+  }
 }
 
 TEST(EkfSlam, KnownIdsMapsTheSimulatedWorld) {
@@ -329,6 +360,38 @@ TEST(EkfSlam, UnknownIdsNearestNeighbourAndJcbb) {
     EXPECT_GE(r.score.precision, 0.99);
     EXPECT_GE(r.score.recall, 0.99);
   }
+}
+
+TEST(EkfSlam, RangeBiasIsEstimated) {
+  // The simulated world with every range 10 cm long (the simulator's range sigma is 5 cm): with the range bias in
+  // the state (prior sigma 1 cm) the filter finds 0.092 +- 0.002 m of it, the landmark RMSE falls 0.165 -> 0.081 m
+  // and the ATE 0.117 -> 0.074 m; on the unbiased log the estimate stays at -0.2 mm, landmarks 0.0897 m either way,
+  // ATE 0.0800 -> 0.0776 m.
+  Log biased = simLog(true);
+  for (auto& s : biased.steps)
+    for (auto& sc : s.landmarks)
+      for (auto& it : sc.items) it.range += 0.1;
+  EkfSlamConfig off, on;
+  off.rangeBiasStd = 0;
+  on.rangeBiasStd = 0.01;
+  const RunResult b0 = runLog(biased, Association::Known, RobotModel::Unicycle, off);
+  const RunResult b1 = runLog(biased, Association::Known, RobotModel::Unicycle, on);
+  const RunResult u0 = runLog(simLog(true), Association::Known, RobotModel::Unicycle, off);
+  const RunResult u1 = runLog(simLog(true), Association::Known, RobotModel::Unicycle, on);
+  std::cout << "biased log: landmark RMSE " << b0.lmRmse << " -> " << b1.lmRmse << ", ATE " << b0.ateRmse << " -> "
+            << b1.ateRmse << ", bias " << b1.rangeBias << " +- " << b1.rangeBiasStd << "; unbiased: landmark RMSE "
+            << u0.lmRmse << " -> " << u1.lmRmse << ", ATE " << u0.ateRmse << " -> " << u1.ateRmse << ", bias "
+            << u1.rangeBias << " +- " << u1.rangeBiasStd << "\n";
+  EXPECT_TRUE(b1.healthy && u1.healthy);
+  EXPECT_NEAR(b1.rangeBias, 0.1, 0.015);
+  EXPECT_LT(b1.rangeBiasStd, 0.005);
+  EXPECT_LT(b1.lmRmse, 0.6 * b0.lmRmse);
+  EXPECT_LT(b1.ateRmse, 0.8 * b0.ateRmse);
+  EXPECT_LT(std::abs(u1.rangeBias), 0.002);
+  EXPECT_LT(u1.lmRmse, u0.lmRmse + 1e-3);
+  EXPECT_LT(u1.ateRmse, u0.ateRmse + 1e-3);
+  EXPECT_EQ(b0.rangeBias, 0.0);
+  EXPECT_EQ(b0.rangeBiasStd, 0.0);
 }
 
 TEST(EkfSlam, PointRobotTracks) {

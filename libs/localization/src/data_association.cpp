@@ -47,6 +47,19 @@ Eigen::Matrix2d AssociationCovariance::cross(const Pairing& a, const Pairing& b)
     if (b.landmarkCol >= 0)
       out.noalias() += a.Hl * M.block<2, 2>(a.landmarkCol, b.landmarkCol) * b.Hl.transpose();
   }
+  if (a.extraCol >= 0) {  // the extra state's terms: a.He P_e. H_b^T and H_a P_.e b.He^T
+    const int e = a.extraCol;
+    Eigen::RowVector2d row = M.block(e, 0, 1, rd) * b.Hr.leftCols(rd).transpose();
+    if (b.landmarkCol >= 0) row.noalias() += M.block<1, 2>(e, b.landmarkCol) * b.Hl.transpose();
+    if (b.extraCol >= 0) row += M(e, b.extraCol) * b.He.transpose();
+    out.noalias() += a.He * row;
+  }
+  if (b.extraCol >= 0) {
+    const int e = b.extraCol;
+    Eigen::Vector2d col = a.Hr.leftCols(rd) * M.block(0, e, rd, 1);
+    if (a.landmarkCol >= 0) col.noalias() += a.Hl * M.block<2, 1>(a.landmarkCol, e);
+    out.noalias() += col * b.He.transpose();
+  }
   return out;
 }
 

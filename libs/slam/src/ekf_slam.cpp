@@ -21,6 +21,12 @@
 // threshold c its measurement variance is divided by the Huber weight c / r_i (one re-weighting, the state of
 // the update being the prediction). An outlier moves the state by O(c sigma) instead of its full size, and is
 // never rejected (a gate with known ids loses track after a long drift).
+// Range-bias self-calibration (EkfSlamConfig::rangeBiasStd): the state is augmented by a constant range bias b,
+// h = (r + b, bearing), with the prior N(0, rangeBiasStd^2) and no process noise (B. Friedland, "Treatment of bias
+// in recursive filtering", IEEE Trans. Automatic Control 14(4), 1969: bias as an augmented state; sensor
+// parameters in the SLAM state: E. Foxlin, "Generalized architecture for simultaneous localization,
+// auto-calibration, and map-building", IROS 2002). State [robot, b, landmarks]; every observation's H has
+// dh/db = (1, 0), a new landmark is g(x, z_range - b) with dg/db = -dg/dz_range.
 #include "amr/slam/ekf_slam.hpp"
 
 #include <Eigen/Dense>
@@ -51,6 +57,14 @@ AssociationOptions withNewLandmarks(AssociationOptions o) {
 // and the transposing walks (mirroring the lower triangle) would miss the cache at every element.
 constexpr int kPad = 8;
 bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+// h = (r + b, bearing) with the range bias b (0 when it is not estimated), Hr, Hl and Hb = dh/db.
+Eigen::Vector2d biasedRangeBearing(const Pose2& x, const Pose2& sensor, double b, double mx, double my,
+                                   Eigen::Matrix<double, 2, 3>& Hr, Eigen::Matrix2d& Hl, Eigen::Vector2d& Hb) {
+  Eigen::Vector2d z = predictRangeBearing(x, sensor, mx, my, &Hr, &Hl);
+  z(0) += b;
+  Hb << 1, 0;
+  return z;
+}
 }  // namespace
 
 EkfSlam::EkfSlam(EkfSlamConfig cfg)
@@ -63,6 +77,13 @@ void EkfSlam::reset(const Pose2& x, const Eigen::Matrix3d& P0) {
   n_ = rd_;
   x_ = Eigen::VectorXd::Zero(64);
   P_ = Eigen::MatrixXd::Zero(64 + kPad, 64);
+  bc_ = -1;
+  if (cfg_.rangeBiasStd > 0) {  // the range bias, b ~ N(0, rangeBiasStd^2), uncorrelated with the start pose
+    bc_ = rd_;
+    P_(bc_, bc_) = cfg_.rangeBiasStd * cfg_.rangeBiasStd;
+    ++n_;
+  }
+  lo_ = n_;
   x_(0) = x.x;
   x_(1) = x.y;
   if (rd_ == 3) x_(2) = wrapAngle(x.yaw);
@@ -99,7 +120,7 @@ Eigen::Matrix3d EkfSlam::poseCovariance() const {
 std::vector<EkfSlam::MapLandmark> EkfSlam::landmarks() const {
   std::vector<MapLandmark> out;
   for (size_t i = 0; i < ids_.size(); ++i) {
-    const int c = rd_ + 2 * int(i);
+    const int c = lo_ + 2 * int(i);
     out.push_back({ids_[i], x_.segment<2>(c), P_.block<2, 2>(c, c)});
   }
   return out;
@@ -161,13 +182,15 @@ bool EkfSlam::predict(const Pose2* delta, const Eigen::Matrix3d* C) {
 }
 
 void EkfSlam::predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2d& R, Predicted& p) const {
-  const int c = rd_ + 2 * idx;
+  const int c = lo_ + 2 * idx;
   p.idx = idx;
-  p.z = predictRangeBearing(robotPose(), sensor, x_(c), x_(c + 1), &p.Hr, &p.Hl);
+  p.z = biasedRangeBearing(robotPose(), sensor, rangeBias(), x_(c), x_(c + 1), p.Hr, p.Hl, p.Hb);
   Pairing q;
   q.Hr = p.Hr;
   q.Hl = p.Hl;
   q.landmarkCol = c;
+  q.He = p.Hb;
+  q.extraCol = bc_;
   AssociationCovariance cov;
   const Eigen::MatrixXd& P = P_;
   cov.P = &P;
@@ -179,14 +202,15 @@ void EkfSlam::predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2
 bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R, double* nis) {
   const bool joseph = cfg_.josephUpdate;
   const int w = joseph ? 4 : 2;  // columns of U per update
-  const int c = rd_ + 2 * idx, n = n_, rd = rd_, q = w * pending_;
+  const int c = lo_ + 2 * idx, n = n_, rd = rd_, q = w * pending_, bc = bc_;
   Eigen::Matrix<double, 2, 3> Hr;
   Eigen::Matrix2d Hl;
-  const Eigen::Vector2d zp = predictRangeBearing(robotPose(), sensor, x_(c), x_(c + 1), &Hr, &Hl);
+  Eigen::Vector2d Hb;
+  const Eigen::Vector2d zp = biasedRangeBearing(robotPose(), sensor, rangeBias(), x_(c), x_(c + 1), Hr, Hl, Hb);
   Eigen::Vector2d nu = rangeBearingInnovation(z, zp);
   Eigen::Matrix2d Reff = R;
   double nisPrior = 0;
-  if (cfg_.iterations > 1 && !iterate(idx, z, sensor, R, Hr, Hl, nu, Reff, nisPrior)) return false;
+  if (cfg_.iterations > 1 && !iterate(idx, z, sensor, R, Hr, Hl, Hb, nu, Reff, nisPrior)) return false;
   if (U_.rows() < x_.size() || U_.cols() < q + w) {  // grows rarely: capacity doubles
     const Eigen::Index cols = std::max<Eigen::Index>(std::max<Eigen::Index>(U_.cols(), 32), 2 * (q + w));
     U_.conservativeResize(x_.size(), cols);
@@ -201,14 +225,17 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
   auto A = U_.block(0, q + w - 2, n, 2);
   A.noalias() = Pn.leftCols(rd) * Hr.leftCols(rd).transpose();
   A.noalias() += Pn.middleCols(c, 2) * Hl.transpose();
+  if (bc >= 0) A.noalias() += Pn.col(bc) * Hb.transpose();
   if (q > 0) {
     auto HV = HV_.leftCols(q);
     HV.noalias() = Hr.leftCols(rd) * V.block(0, 0, rd, q);
     HV.noalias() += Hl * V.block(c, 0, 2, q);
+    if (bc >= 0) HV.noalias() += Hb * V.block(bc, 0, 1, q);
     // Matrix-vector products (a 2-column GEMM would repack U).
     for (int k = 0; k < 2; ++k) A.col(k).noalias() -= U_.block(0, 0, n, q) * HV.row(k).transpose();
   }
   Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2);
+  if (bc >= 0) S.noalias() += Hb * A.row(bc);
   if (cfg_.iterations > 1) S += Reff;  // the Huber weights were taken at the prior by iterate()
   else S += huberNoise(S, nu, R);
   Eigen::LLT<Eigen::Matrix2d> llt(S);
@@ -247,13 +274,16 @@ Eigen::Matrix2d EkfSlam::huberNoise(const Eigen::Matrix2d& HPH, const Eigen::Vec
 }
 
 bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R,
-                      Eigen::Matrix<double, 2, 3>& Hr, Eigen::Matrix2d& Hl, Eigen::Vector2d& nu,
-                      Eigen::Matrix2d& Reff, double& nisPrior) const {
-  const int c = rd_ + 2 * idx, rd = rd_, d = rd + 2, q = (cfg_.josephUpdate ? 4 : 2) * pending_;
-  // Prior block of the robot and the landmark, with the pending covariance terms: P = P0 - U V^T.
-  int rows[5] = {0, 1, 2, 0, 0};
-  rows[rd] = c, rows[rd + 1] = c + 1;
-  Eigen::Matrix<double, 5, 5> Pyy = Eigen::Matrix<double, 5, 5>::Zero();
+                      Eigen::Matrix<double, 2, 3>& Hr, Eigen::Matrix2d& Hl, Eigen::Vector2d& Hb,
+                      Eigen::Vector2d& nu, Eigen::Matrix2d& Reff, double& nisPrior) const {
+  // y = [robot, range bias (when estimated), landmark]: rd + e + 2 <= 6 rows of the state.
+  const int c = lo_ + 2 * idx, rd = rd_, e = bc_ >= 0 ? 1 : 0, l = rd + e, d = l + 2,
+            q = (cfg_.josephUpdate ? 4 : 2) * pending_;
+  // Prior block of the robot, the range bias and the landmark, with the pending covariance terms: P = P0 - U V^T.
+  int rows[6] = {0, 1, 2, 0, 0, 0};
+  if (e) rows[rd] = bc_;
+  rows[l] = c, rows[l + 1] = c + 1;
+  Eigen::Matrix<double, 6, 6> Pyy = Eigen::Matrix<double, 6, 6>::Zero();
   for (int a = 0; a < d; ++a)
     for (int b = 0; b < d; ++b) Pyy(a, b) = P_(rows[a], rows[b]);
   if (q > 0) {  // the pending terms' rows of the block, gathered once
@@ -263,18 +293,20 @@ bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, co
     for (int a = 0; a < d; ++a) Uy_.row(a) = U_.row(rows[a]).head(q), Vy_.row(a) = V.row(rows[a]).head(q);
     Pyy.topLeftCorner(d, d).noalias() -= Uy_ * Vy_.transpose();
   }
-  const auto Hy = [&](const Eigen::Matrix<double, 2, 3>& hr, const Eigen::Matrix2d& hl) {
-    Eigen::Matrix<double, 2, 5> H = Eigen::Matrix<double, 2, 5>::Zero();
+  const auto Hy = [&](const Eigen::Matrix<double, 2, 3>& hr, const Eigen::Matrix2d& hl, const Eigen::Vector2d& hb) {
+    Eigen::Matrix<double, 2, 6> H = Eigen::Matrix<double, 2, 6>::Zero();
     H.leftCols(rd) = hr.leftCols(rd);
-    H.block<2, 2>(0, rd) = hl;
+    if (e) H.col(rd) = hb;
+    H.block<2, 2>(0, l) = hl;
     return H;
   };
   const auto P5 = Pyy.topLeftCorner(d, d);
-  Eigen::Matrix<double, 2, 5> H = Hy(Hr, Hl);
+  Eigen::Matrix<double, 2, 6> H = Hy(Hr, Hl, Hb);
   Reff = huberNoise(H.leftCols(d) * P5 * H.leftCols(d).transpose(), nu, R);
   const Pose2 x0 = robotPose();
   const Eigen::Vector2d m0(x_(c), x_(c + 1));
-  Eigen::Matrix<double, 5, 1> dy = Eigen::Matrix<double, 5, 1>::Zero();  // y_i - ybar
+  const double b0 = rangeBias();
+  Eigen::Matrix<double, 6, 1> dy = Eigen::Matrix<double, 6, 1>::Zero();  // y_i - ybar
   Eigen::Vector2d nuEff = nu;  // z - h(y_i) - H_i (ybar - y_i)
   for (int it = 1; it < cfg_.iterations; ++it) {
     const auto Hd = H.leftCols(d);
@@ -282,14 +314,15 @@ bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, co
     Eigen::LLT<Eigen::Matrix2d> llt(S);
     if (llt.info() != Eigen::Success) return false;
     if (it == 1) nisPrior = nu.dot(llt.solve(nu));
-    Eigen::Matrix<double, 5, 1> next = Eigen::Matrix<double, 5, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> next = Eigen::Matrix<double, 6, 1>::Zero();
     next.head(d) = P5 * Hd.transpose() * llt.solve(nuEff);
     if (!next.allFinite()) return false;
     const double change = (next - dy).norm();
     dy = next;
     const Pose2 xi{x0.x + dy(0), x0.y + dy(1), rd == 3 ? wrapAngle(x0.yaw + dy(2)) : x0.yaw};
-    const Eigen::Vector2d zp = predictRangeBearing(xi, sensor, m0(0) + dy(rd), m0(1) + dy(rd + 1), &Hr, &Hl);
-    H = Hy(Hr, Hl);
+    const Eigen::Vector2d zp =
+        biasedRangeBearing(xi, sensor, e ? b0 + dy(rd) : 0.0, m0(0) + dy(l), m0(1) + dy(l + 1), Hr, Hl, Hb);
+    H = Hy(Hr, Hl, Hb);
     nuEff = rangeBearingInnovation(z, zp) + H.leftCols(d) * dy.head(d);
     if (change < 1e-9) break;
   }
@@ -312,15 +345,19 @@ void EkfSlam::flushUpdates() {
 void EkfSlam::addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R) {
   Eigen::Matrix<double, 2, 3> Gx;
   Eigen::Matrix2d Gz;
-  const Eigen::Vector2d m = inverseRangeBearing(robotPose(), sensor, z.range, z.bearing, &Gx, &Gz);
+  // With the range bias b the landmark is at the range z - b: dg/db = -dg/dz_range.
+  const double r = z.range - rangeBias();
+  const Eigen::Vector2d m = inverseRangeBearing(robotPose(), sensor, r, z.bearing, &Gx, &Gz);
   if (!m.allFinite()) return;
   flushUpdates();  // the new rows are built from the updated P
-  const int n = n_, rd = rd_;
+  const int n = n_, rd = rd_, g = lo_;  // g: the robot's and the range bias' columns
   reserve(n + 2);
-  const Eigen::Matrix<double, 2, Eigen::Dynamic> Gr = Gx.leftCols(rd);
-  const Eigen::Matrix2d Pmm = Gr * P_.topLeftCorner(rd, rd) * Gr.transpose() + Gz * R * Gz.transpose();
+  Eigen::Matrix<double, 2, Eigen::Dynamic> Gr(2, g);
+  Gr.leftCols(rd) = Gx.leftCols(rd);
+  if (bc_ >= 0) Gr.col(bc_) = -Gz.col(0);
+  const Eigen::Matrix2d Pmm = Gr * P_.topLeftCorner(g, g) * Gr.transpose() + Gz * R * Gz.transpose();
   x_.segment<2>(n) = m;
-  P_.block(n, 0, 2, n).noalias() = Gr * P_.topRows(rd).leftCols(n);  // P_mx, 2 x n
+  P_.block(n, 0, 2, n).noalias() = Gr * P_.topRows(g).leftCols(n);  // P_mx, 2 x n
   P_.block(0, n, n, 2) = P_.block(n, 0, 2, n).transpose();
   P_.block<2, 2>(n, n) = 0.5 * (Pmm + Pmm.transpose());
   n_ = n + 2;
@@ -407,7 +444,9 @@ SlamStepStats EkfSlam::update(const std::vector<RangeBearingObs>& obsIn, const P
         q.nu = rangeBearingInnovation(o, p.z);
         q.Hr = p.Hr;
         q.Hl = p.Hl;
-        q.landmarkCol = rd_ + 2 * p.idx;
+        q.landmarkCol = lo_ + 2 * p.idx;
+        q.He = p.Hb;
+        q.extraCol = bc_;
         q.d2 = q.nu.dot(p.Sinv * q.nu);
         if (!std::isfinite(q.d2)) q.d2 = std::numeric_limits<double>::infinity();
         cand[j].push_back(q);

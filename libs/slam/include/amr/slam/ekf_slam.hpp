@@ -75,6 +75,10 @@ struct EkfSlamConfig {
   /// inflation only) it does not help MRCLAM.
   bool adaptiveMotionNoise = false;
   double adaptiveMotionMemory = 40, adaptiveMotionMin = 0.1, adaptiveMotionMax = 10;
+  /// Range-bias self-calibration (0 = off): the measured range is the true one plus a constant bias b, an extra
+  /// state after the robot's with the prior N(0, rangeBiasStd^2) (augmented-state bias estimation, Friedland 1969;
+  /// sensor auto-calibration in SLAM, Foxlin 2002).
+  double rangeBiasStd = 0;
 };
 
 struct SlamStepStats {
@@ -128,6 +132,9 @@ class EkfSlam {
   const CovarianceGuard& covarianceGuard() const { return guard_; }
   /// The motion-noise scale of the adaptive motion noise (1 when off or with unknown ids).
   double motionNoiseScale() const { return adaptive_.scale(); }
+  /// The estimated range bias b (measured = true + b; 0 when EkfSlamConfig::rangeBiasStd is 0) and its variance.
+  double rangeBias() const { return bc_ >= 0 ? x_(bc_) : 0.0; }
+  double rangeBiasVariance() const { return bc_ >= 0 ? P_(bc_, bc_) : 0.0; }
 
  private:
   struct Predicted {  // h, Jacobians and S of one landmark from the current state
@@ -135,6 +142,7 @@ class EkfSlam {
     Eigen::Vector2d z;
     Eigen::Matrix<double, 2, 3> Hr;
     Eigen::Matrix2d Hl, Sinv;
+    Eigen::Vector2d Hb;  // d h / d range bias
   };
   Pose2 robotPose() const;
   void predictLandmark(int idx, const Pose2& sensor, const Eigen::Matrix2d& R, Predicted& p) const;
@@ -145,8 +153,8 @@ class EkfSlam {
   /// Jacobians and the effective innovation z - h(y) - H (ybar - y) at the last iterate y, Reff the weighted noise,
   /// nisPrior the NIS at the prior.
   bool iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R,
-               Eigen::Matrix<double, 2, 3>& Hr, Eigen::Matrix2d& Hl, Eigen::Vector2d& nu, Eigen::Matrix2d& Reff,
-               double& nisPrior) const;
+               Eigen::Matrix<double, 2, 3>& Hr, Eigen::Matrix2d& Hl, Eigen::Vector2d& Hb, Eigen::Vector2d& nu,
+               Eigen::Matrix2d& Reff, double& nisPrior) const;
   void addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor, const Eigen::Matrix2d& R);
   void reserve(int n);
   void flushUpdates();  // applies the pending covariance terms of fuse() to P and checks it
@@ -156,6 +164,8 @@ class EkfSlam {
   localization::DataAssociator da_;
   int rd_ = 3;          // robot block dimension
   int n_ = 3;           // state dimension
+  int bc_ = -1;         // column of the range bias (rd_), -1 when not estimated
+  int lo_ = 3;          // column of the first landmark (rd_, or rd_ + 1 with the range bias)
   Eigen::VectorXd x_;   // state (capacity >= n_)
   Eigen::MatrixXd P_;   // covariance (capacity >= n_)
   double heading_ = 0;  // point robot: the known heading
