@@ -125,6 +125,7 @@ class FitCostMonitor {
 // A recovery on trial (LocalizationRunOptions::recoveryTrialScans): the estimate the search replaced keeps running
 // beside the adopted one, its scans scored at both, the steps' records held back until one is chosen.
 struct RecoveryTrial {
+  explicit RecoveryTrial(EkfLocalizer e) : replaced(std::move(e)) {}
   EkfLocalizer replaced;
   int scans = 0;
   double adoptedScore = 0, replacedScore = 0;
@@ -303,7 +304,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
                 r.recovered = true;
                 ++sum.scanRecoveries;
                 if (replaced) {
-                  trial.emplace(RecoveryTrial{std::move(*replaced)});
+                  trial.emplace(std::move(*replaced));
                   trial->states.emplace_back(keepX, keepP);  // this step's record if the trial reverts
                   // The two hypotheses compete with one prior width: the replaced one's own covariance, often the
                   // over-confident one that lost the scans, would keep it from fitting them.
