@@ -13,6 +13,19 @@
 using namespace amr;
 using namespace amr::localization;
 
+namespace {
+// A simulated scan as the rawlog reader gives it.
+io::RangeScan rangeScan(const Scan& scan, double t) {
+  io::RangeScan rs;
+  rs.t = t;
+  rs.angleStart = scan.angleStart;
+  rs.angleIncrement = scan.angleIncrement;
+  rs.maxRange = float(scan.maxRange);
+  rs.ranges = scan.ranges;
+  return rs;
+}
+}  // namespace
+
 TEST(CorrelativeSearch, FindsThePoseInTheUnknownMotionWindow) {
   const maps::OccupancyGrid map = synth::roomMap();
   const RayCaster rc(map);
@@ -148,13 +161,7 @@ TEST(Recovery, ACrowdAroundTheRobotIsNotALostTrack) {
       }
       occluded += synth::occludeByDiscs(scan, truth, crowd);
     }
-    io::RangeScan rs;
-    rs.t = s.t;
-    rs.angleStart = scan.angleStart;
-    rs.angleIncrement = scan.angleIncrement;
-    rs.maxRange = float(scan.maxRange);
-    rs.ranges = scan.ranges;
-    s.scans.push_back(std::move(rs));
+    s.scans.push_back(rangeScan(scan, s.t));
     steps.push_back(std::move(s));
     gt.push_back(truth);
   }
@@ -198,13 +205,7 @@ TEST(Recovery, ARightRecoveryPassesItsTrial) {
       s.odometry->delta = {inc.x + 0.003 * N(rng), inc.y + 0.003 * N(rng), inc.yaw + 0.002 * N(rng)};
     }
     const Scan scan = synth::simulateScan(rc, truth, 181, kPi, 30.0, 0.01, rng);
-    io::RangeScan rs;
-    rs.t = s.t;
-    rs.angleStart = scan.angleStart;
-    rs.angleIncrement = scan.angleIncrement;
-    rs.maxRange = float(scan.maxRange);
-    rs.ranges = scan.ranges;
-    s.scans.push_back(std::move(rs));
+    s.scans.push_back(rangeScan(scan, s.t));
     steps.push_back(std::move(s));
     gt.push_back(truth);
   }
