@@ -24,7 +24,7 @@ struct Pairing {
   Eigen::Matrix<double, 2, 3> Hr;    ///< d h / d robot (first robotDim columns used)
   Eigen::Matrix2d Hl;                ///< d h / d landmark (used when landmarkCol >= 0)
   int landmarkCol = -1;              ///< first state column of the landmark; -1: not in the state (known map)
-  /// d h / d one more state (e.g. SLAM's range scale, in column extraCol of P; -1: none).
+  /// d h / d one more state (e.g. SLAM's range bias, in column extraCol of P; -1: none).
   Eigen::Vector2d He = Eigen::Vector2d::Zero();
   int extraCol = -1;
   double d2 = 0;                     ///< individual squared Mahalanobis distance nu^T S^-1 nu
