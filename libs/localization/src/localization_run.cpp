@@ -125,8 +125,9 @@ class FitCostMonitor {
 // A recovery on trial (LocalizationRunOptions::recoveryTrialScans): the estimate the search replaced keeps running
 // beside the adopted one, its scans scored at both, the steps' records held back until one is chosen.
 struct RecoveryTrial {
-  explicit RecoveryTrial(EkfLocalizer e) : replaced(std::move(e)) {}
+  RecoveryTrial(EkfLocalizer e, size_t step) : replaced(std::move(e)), start(step) {}
   EkfLocalizer replaced;
+  size_t start;  // the recovery's step
   int scans = 0;
   double adoptedScore = 0, replacedScore = 0;
   std::vector<std::pair<size_t, StepRecord>> pending;     // the records since the recovery, of the adopted estimate
@@ -304,7 +305,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
                 r.recovered = true;
                 ++sum.scanRecoveries;
                 if (replaced) {
-                  trial.emplace(std::move(*replaced));
+                  trial.emplace(std::move(*replaced), k);
                   trial->states.emplace_back(keepX, keepP);  // this step's record if the trial reverts
                   // The two hypotheses compete with one prior width: the replaced one's own covariance, often the
                   // over-confident one that lost the scans, would keep it from fitting them.
@@ -364,7 +365,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
       ekf.setMotionNoiseScale(adaptive.update(r.landmarks.nis, r.landmarks.dof));
     // A trial's replaced estimate: its own scan update from the step after the recovery's on, and each scan scored
     // at both (landmarks are not tried: a trial follows a scan recovery).
-    if (trial && trial->states.size() == trial->pending.size() && ekf.hasMap() && !s.scans.empty()) {
+    if (trial && k > trial->start && ekf.hasMap() && !s.scans.empty()) {
       const Scan scan = scanFromRawlog(s.scans.front());
       trial->replaced.updateScan(scan);
       trial->adoptedScore += trialScore(ekf, scan, *opt.matcher, opt.recoveryWindow.maxBeams);
@@ -389,7 +390,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
       emit(k, r);
       continue;
     }
-    if (trial->states.size() == trial->pending.size())  // a step after the recovery's: the replaced one's state
+    if (k > trial->start)  // (the recovery's own step has the replaced estimate's state from before the search)
       trial->states.emplace_back(trial->replaced.pose(), trial->replaced.covariance());
     trial->pending.emplace_back(k, r);
     if (trial->scans >= opt.recoveryTrialScans) endTrial();

@@ -300,9 +300,9 @@ bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, co
     H.block<2, 2>(0, l) = hl;
     return H;
   };
-  const auto P5 = Pyy.topLeftCorner(d, d);
+  const auto Py = Pyy.topLeftCorner(d, d);
   Eigen::Matrix<double, 2, 6> H = Hy(Hr, Hl, Hb);
-  Reff = huberNoise(H.leftCols(d) * P5 * H.leftCols(d).transpose(), nu, R);
+  Reff = huberNoise(H.leftCols(d) * Py * H.leftCols(d).transpose(), nu, R);
   const Pose2 x0 = robotPose();
   const Eigen::Vector2d m0(x_(c), x_(c + 1));
   const double b0 = rangeBias();
@@ -310,12 +310,12 @@ bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, co
   Eigen::Vector2d nuEff = nu;  // z - h(y_i) - H_i (ybar - y_i)
   for (int it = 1; it < cfg_.iterations; ++it) {
     const auto Hd = H.leftCols(d);
-    const Eigen::Matrix2d S = Hd * P5 * Hd.transpose() + Reff;
+    const Eigen::Matrix2d S = Hd * Py * Hd.transpose() + Reff;
     Eigen::LLT<Eigen::Matrix2d> llt(S);
     if (llt.info() != Eigen::Success) return false;
     if (it == 1) nisPrior = nu.dot(llt.solve(nu));
     Eigen::Matrix<double, 6, 1> next = Eigen::Matrix<double, 6, 1>::Zero();
-    next.head(d) = P5 * Hd.transpose() * llt.solve(nuEff);
+    next.head(d) = Py * Hd.transpose() * llt.solve(nuEff);
     if (!next.allFinite()) return false;
     const double change = (next - dy).norm();
     dy = next;

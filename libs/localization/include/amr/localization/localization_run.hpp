@@ -57,9 +57,10 @@ struct LocalizationRunOptions {
   CorrelativeSearchOptions recoveryWindow{1.5, 1.6, 90, 2};
   Eigen::Vector3d recoveryStd{0.1, 0.1, 0.0873};  ///< m, m, rad
   /// A recovery is on trial for this many scans: the estimate it replaced keeps running beside it (its own
-  /// odometry predictions and scan updates), and if that one's mean correlative score over those scans is higher
-  /// it comes back, with the records of those steps (a crowd hiding the walls makes a wrong pose look better for
-  /// a scan or two: CARMEN FHW jumped 2.1 m and 80 deg and was lost). 0 = a recovery is final.
+  /// odometry predictions and scan updates, the recovery's prior width), and if the beam model
+  /// (beamModelLogLikelihood) scores it higher over those scans it comes back, with the records of those steps (a
+  /// crowd hiding the walls makes a wrong pose look better for a scan or two: CARMEN FHW jumped 2.1 m and 80 deg and
+  /// was lost). 0 = a recovery is final.
   int recoveryTrialScans = 5;
   /// A step after the first whose odometry increment is missing or exactly zero (a log without odometry between
   /// those scans: CARMEN Orebro, parts of Seattle) is searched within this window before its scan update.
