@@ -155,7 +155,11 @@ int main(int argc, char** argv) {
       if (app::stopAfterCheck("amr-import")) return 0;  // the import is the validation
       run.config() = {{"mode", "mrclam"}, {"robot", mo.robot}, {"max_step_dt", mo.maxStepDt}, {"ids", mrclamIds}};
       writeRawlog(log, outPath, fmt);
-      writeTum(io::rawlogSibling(outPath, ".gt.tum"), log.reference);
+      const auto gtPath = io::rawlogSibling(outPath, ".gt.tum");
+      if (!log.reference.empty())
+        writeTum(gtPath, log.reference);
+      else
+        std::filesystem::remove(gtPath);  // no reference: a stale one from an earlier import would not match
       io::writeLandmarksCsv(io::rawlogSibling(outPath, ".landmarks.csv"), log.landmarks);
       const Pose2 start = log.reference.empty() ? Pose2{} : log.reference.front().pose;
       drawPaths({{log.reference, "green"}, {deadReckoning(log, start), "red"}}, log.landmarks, run.path("paths.png"));

@@ -5,11 +5,12 @@
 # and jcbb and its defaults. ATE against Vicon, SE(2)-aligned (bench/slam/kfslam_ate.py for kf-slam); landmarks in
 # the map (15 surveyed); amr-slam's association precision against the truth within 0.5 m.
 # usage: bench/slam/mrclam_unknown_ids.sh [BUILD_DIR] [WORKDIR]   (from the repository root)
+# MRCLAM_DIR=.../MRCLAM_DatasetN runs another dataset of the same layout (default: the shared Dataset 6).
 set -eu
 B=${1:-build}/bin
 W=${2:-/tmp/amr_bench_mrclam_unknown}
-D=$(dirname "$0")/../../../shared/datasets/mrclam-utias/MRCLAM_Dataset6
-[ -d "$D" ] || { echo "skipped: MRCLAM Dataset 6 not found at $D"; exit 0; }
+D=${MRCLAM_DIR:-$(dirname "$0")/../../../shared/datasets/mrclam-utias/MRCLAM_Dataset6}
+[ -d "$D" ] || { echo "skipped: MRCLAM dataset not found at $D"; exit 0; }
 mkdir -p "$W"
 for r in 1 2 3 4 5; do
   "$B/amr-import" mrclam "$D" --robot $r --ids unknown -o "$W/u$r.rawlog" > /dev/null

@@ -5,11 +5,14 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <string>
+
+#include "shared_datasets.hpp"
 
 namespace amr::test {
 
@@ -70,7 +73,7 @@ inline AppResult runApp(const std::string& app, const std::string& args) {
   return r;
 }
 
-/// The shared datasets folder (../shared/datasets), where tests look for public data.
-inline std::filesystem::path sharedDatasets() { return AMR_SHARED_DATASETS; }
+/// The shared datasets folder, where tests look for public data (shared_datasets.hpp).
+using test_data::sharedDatasets;
 
 }  // namespace amr::test

@@ -18,7 +18,7 @@ using namespace amr;
 namespace fs = std::filesystem;
 
 namespace {
-const fs::path kShared = AMR_SHARED_DATASETS;
+const fs::path kShared = amr::test::sharedDatasets();
 const fs::path kIntel = kShared / "radish-carmen-corrected-logs/intel-corrected.log.gz";
 const fs::path kMrclam6 = kShared / "mrclam-utias/MRCLAM_Dataset6";
 const fs::path kVictoria = kShared / "victoria-park/victoria_park_isam.txt";
@@ -206,6 +206,33 @@ TEST(MrclamImport, MissingFileExitTwo) {
   std::string err;
   EXPECT_EQ(run("amr-import", "mrclam " + d.string() + " --robot 1 -o " + (tmpDir() / "p.rawlog").string(), &err), 2);
   EXPECT_NE(err.find("Robot1_Odometry.dat"), std::string::npos) << err;
+}
+
+// Several public copies of MRCLAM Datasets 1-5, 8 and 9 lack the large RobotN_Groundtruth.dat: the import goes on
+// without Vicon (no reference poses, no .gt.tum, a warning), the same steps and observations as with it.
+TEST(MrclamImport, WithoutViconTheStepsStayAndNoReferenceIsWritten) {
+  if (!fs::exists(kMrclam6)) GTEST_SKIP() << "dataset not found at " << kMrclam6;
+  const auto d = tmpDir() / "no_vicon";
+  fs::create_directories(d);
+  for (const auto& e : fs::directory_iterator(kMrclam6))
+    if (e.path().filename().string().rfind("Robot1_Groundtruth", 0) != 0 && !fs::exists(d / e.path().filename()))
+      fs::create_symlink(e.path(), d / e.path().filename());
+  io::MrclamOptions o;
+  const auto with = io::importMrclam(kMrclam6, o), without = io::importMrclam(d, o);
+  EXPECT_FALSE(with.reference.empty());
+  EXPECT_TRUE(without.reference.empty());
+  ASSERT_EQ(without.steps.size(), with.steps.size());
+  EXPECT_EQ(without.dropped, with.dropped);
+  ASSERT_EQ(without.notes.size(), 1u);
+  EXPECT_NE(without.notes[0].find("Robot1_Groundtruth.dat"), std::string::npos);
+  std::string err;
+  const auto out = tmpDir() / "nv.rawlog";
+  fs::create_directories(out.parent_path());
+  { std::ofstream(tmpDir() / "nv.gt.tum") << "0 0 0 0 0 0 0 1\n"; }  // a stale reference from an earlier import
+  EXPECT_EQ(run("amr-import", "mrclam " + d.string() + " --robot 1 -o " + out.string(), &err), 0) << err;
+  EXPECT_NE(err.find("no Vicon reference"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(tmpDir() / "nv.gt.tum"));
+  EXPECT_TRUE(fs::exists(tmpDir() / "nv.landmarks.csv"));
 }
 
 TEST(VictoriaParkImport, GraphToSteps) {

@@ -15,8 +15,8 @@ using namespace amr;
 namespace fs = std::filesystem;
 
 namespace {
-const fs::path kGps = fs::path(AMR_SHARED_DATASETS) / "victoria-park/aa3_gpsx.mat";
-const fs::path kDr = fs::path(AMR_SHARED_DATASETS) / "victoria-park/aa3_dr.mat";
+const fs::path kGps = amr::test::sharedDatasets() / "victoria-park/aa3_gpsx.mat";
+const fs::path kDr = amr::test::sharedDatasets() / "victoria-park/aa3_dr.mat";
 
 fs::path tmpFile(const std::string& name) { return amr::test::scratchDir("mat") / name; }
 

@@ -108,7 +108,7 @@ class MrptSimulationRosMaps : public ::testing::TestWithParam<RosMap> {};
 
 TEST_P(MrptSimulationRosMaps, DefaultsTrackScansFromMrptsRayCaster) {
   const RosMap& P = GetParam();
-  const fs::path yaml = fs::path(AMR_SHARED_DATASETS) / "ros-occupancy-maps" / (std::string(P.name) + ".yaml");
+  const fs::path yaml = amr::test::sharedDatasets() / "ros-occupancy-maps" / (std::string(P.name) + ".yaml");
   if (!fs::exists(yaml)) GTEST_SKIP() << "dataset ros-occupancy-maps not found at " << yaml;
   const fs::path dir = test::tempDir(std::string("mrpt_sim_ros_") + P.name);
   const auto m = localizeOnMrptScans(maps::loadMap(yaml), yaml, dir);

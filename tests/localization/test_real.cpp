@@ -6,11 +6,14 @@
 
 #include <Eigen/Dense>
 #include <filesystem>
+#include <string>
+#include <tuple>
 
 #include "amr/io/importers.hpp"
 #include "amr/io/occupancy_mapping.hpp"
 #include "amr/localization/ekf_localization.hpp"
 #include "amr/localization/localization_run.hpp"
+#include "amr_test_util.hpp"
 
 using namespace amr;
 using namespace amr::localization;
@@ -27,7 +30,7 @@ class RealCarmen : public ::testing::TestWithParam<RealLog> {};
 
 TEST_P(RealCarmen, TracksWithinTenCentimetres) {
   const RealLog& L = GetParam();
-  const std::filesystem::path log = std::filesystem::path(AMR_SHARED_DATASETS) / "radish-carmen-corrected-logs" / L.file;
+  const std::filesystem::path log = amr::test::sharedDatasets() / "radish-carmen-corrected-logs" / L.file;
   if (!std::filesystem::exists(log)) GTEST_SKIP() << "dataset radish-carmen-corrected-logs not found at " << log;
   const io::ImportedLog imp = io::importCarmen(log);
   ASSERT_EQ(imp.steps.size(), imp.reference.size());
@@ -91,18 +94,20 @@ INSTANTIATE_TEST_SUITE_P(Logs, RealCarmen,
                                   (i.param.defaults ? "_defaults" : "_raycast");
                          });
 
-// MRCLAM Dataset 6 (issue 9), landmarks with known ids, amr-localize's defaults, from the first Vicon pose:
+// MRCLAM Datasets 6 and 7 (issue 9), landmarks with known ids, amr-localize's defaults, from the first Vicon pose:
 // ATE against Vicon, and the longest stretch in which every observation was gated out although the truth was
-// within 3 sigma of the estimate (NEES < chi2_3(0.997) = 14.16). Measured: 0.176 / 0.193 / 0.228 / 0.225 /
-// 0.187 m (mean NEES 2.7-3.9, the motion noise scaled by the landmark innovations, the odometry scales learnt);
-// the stretches 0-1.2 s. Robot 4 (an 80-s stretch without landmarks, dead reckoning on velocity commands that
-// over-state its turns) was at the issue's 0.25 m without the odometry scales (0.251 m).
-class RealMrclam : public ::testing::TestWithParam<int> {};
+// within 3 sigma of the estimate (NEES < chi2_3(0.997) = 14.16). Measured on Dataset 6: 0.176 / 0.193 / 0.228 /
+// 0.225 / 0.187 m (mean NEES 2.7-3.9, the motion noise scaled by the landmark innovations, the odometry scales
+// learnt); the stretches 0-1.2 s. Robot 4 (an 80-s stretch without landmarks, dead reckoning on velocity commands
+// that over-state its turns) was at the issue's 0.25 m without the odometry scales (0.251 m). Dataset 7 (held
+// out: no default was chosen on it; absent from the shared folder here, run when present): 0.143 / 0.145 /
+// 0.221 / 0.232 / 0.195 m, stretches 0-0.5 s.
+class RealMrclam : public ::testing::TestWithParam<std::tuple<int, int>> {};
 
 TEST_P(RealMrclam, KnownIdsTrackVicon) {
-  const int robot = GetParam();
-  const auto dir = std::filesystem::path(AMR_SHARED_DATASETS) / "mrclam-utias" / "MRCLAM_Dataset6";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "dataset mrclam-utias not found at " << dir;
+  const auto [dataset, robot] = GetParam();
+  const auto dir = amr::test::sharedDatasets() / "mrclam-utias" / ("MRCLAM_Dataset" + std::to_string(dataset));
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "MRCLAM dataset not found at " << dir;
   io::MrclamOptions mo;
   mo.robot = robot;
   const io::ImportedLog imp = io::importMrclam(dir, mo);
@@ -129,10 +134,14 @@ TEST_P(RealMrclam, KnownIdsTrackVicon) {
   });
   EXPECT_TRUE(finite);
   const double ate = sum.error.ateRmse();
-  std::cout << "MRCLAM 6 robot " << robot << ": ATE " << ate << " m, longest consistent gated-out stretch "
+  std::cout << "MRCLAM " << dataset << " robot " << robot << ": ATE " << ate << " m, longest consistent gated-out stretch "
             << longestConsistentStarved << " s, " << sum.landmarkRecoveries << " re-gatings\n";
   EXPECT_LT(ate, 0.25);  // the acceptance of issue 9, on every robot (robot 4 needs the odometry scales)
   EXPECT_LE(longestConsistentStarved, 10.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Dataset6, RealMrclam, ::testing::Values(1, 2, 3, 4, 5));
+INSTANTIATE_TEST_SUITE_P(Datasets, RealMrclam, ::testing::Combine(::testing::Values(6, 7), ::testing::Range(1, 6)),
+                         [](const auto& i) {
+                           return "Dataset" + std::to_string(std::get<0>(i.param)) + "_robot" +
+                                  std::to_string(std::get<1>(i.param));
+                         });

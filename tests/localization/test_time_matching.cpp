@@ -18,7 +18,7 @@ using namespace amr;
 namespace fs = std::filesystem;
 
 namespace {
-const fs::path kCarmen = fs::path(AMR_SHARED_DATASETS) / "radish-carmen-corrected-logs";
+const fs::path kCarmen = amr::test::sharedDatasets() / "radish-carmen-corrected-logs";
 fs::path tmpFile(const std::string& name) { return amr::test::scratchDir("time") / name; }
 bool anyNoteHas(const io::ImportedLog& log, const std::string& s) {
   for (const auto& n : log.notes)

@@ -18,7 +18,7 @@ using namespace amr;
 using maps::OccupancyGrid;
 
 namespace {
-const fs::path kRosMaps = fs::path(AMR_SHARED_DATASETS) / "ros-occupancy-maps";
+const fs::path kRosMaps = amr::test::sharedDatasets() / "ros-occupancy-maps";
 
 fs::path tempDir(const std::string& name) { return amr::test::tempDir("maps_" + name); }
 
@@ -156,7 +156,7 @@ TEST(RoundTrip, RawModeKeepsIntermediateValues) {
 }
 
 TEST(MovingAi, ArenaGeometry) {
-  const fs::path arena = fs::path(AMR_SHARED_DATASETS) / "movingai-grid-benchmarks" / "arena.map";
+  const fs::path arena = amr::test::sharedDatasets() / "movingai-grid-benchmarks" / "arena.map";
   if (!fs::exists(arena)) GTEST_SKIP() << "arena.map not found at " << arena;
   const auto g = maps::loadMap(arena);
   EXPECT_EQ(g.width(), 49);

@@ -5,10 +5,11 @@
 #include <vector>
 
 #include "amr/maps/occupancy_grid.hpp"
+#include "shared_datasets.hpp"
 
 namespace amr::planning::test {
 
-inline std::filesystem::path dataset(const std::string& rel) { return std::filesystem::path(AMR_SHARED_DATASETS) / rel; }
+inline std::filesystem::path dataset(const std::string& rel) { return amr::test_data::sharedDatasets() / rel; }
 
 /// Grid from rows of text, FIRST string = TOP row: '.' free, '#' occupied, '?' unknown. Resolution 1.
 inline maps::OccupancyGrid gridFromText(const std::vector<std::string>& rows, double res = 1.0) {

@@ -44,11 +44,16 @@ ImportedLog importMrclam(const std::filesystem::path& dir, const MrclamOptions& 
   const std::string r = "Robot" + std::to_string(opt.robot);
   const auto barcodes = readTable(existingPlainOrGz(dir / "Barcodes.dat"), 2);
   const auto lmRows = readTable(existingPlainOrGz(dir / "Landmark_Groundtruth.dat"), 5);
-  const auto gt = readTable(existingPlainOrGz(dir / (r + "_Groundtruth.dat")), 4);
+  // Vicon is optional: several public copies of Datasets 1-5, 8, 9 lack the (large) ground-truth files.
+  const auto gtFile = dir / (r + "_Groundtruth.dat");
+  const bool haveGt = std::filesystem::exists(gtFile) || std::filesystem::exists(gtFile.string() + ".gz");
+  const auto gt = haveGt ? readTable(existingPlainOrGz(gtFile), 4) : std::vector<std::vector<double>>{};
   const auto odo = readTable(existingPlainOrGz(dir / (r + "_Odometry.dat")), 3);
   const auto meas = readTable(existingPlainOrGz(dir / (r + "_Measurement.dat")), 4);
 
   ImportedLog out;
+  if (!haveGt)
+    out.notes.push_back(gtFile.filename().string() + " (or .gz) is absent: the import has no Vicon reference poses");
   std::map<int, int> subjectOfBarcode;
   for (const auto& b : barcodes) subjectOfBarcode[int(b[1])] = int(b[0]);
   std::map<int, size_t> landmarkIndex;
