@@ -33,6 +33,14 @@ int run(const std::string& tool, const std::string& args, std::string* err = nul
   }
   return WEXITSTATUS(rc);
 }
+/// `dst` with a symbolic link to every file of `src` except those whose name starts with `skip`.
+fs::path linkedCopyWithout(const fs::path& src, const fs::path& dst, const std::string& skip) {
+  fs::create_directories(dst);
+  for (const auto& e : fs::directory_iterator(src))
+    if (e.path().filename().string().rfind(skip, 0) != 0 && !fs::exists(dst / e.path().filename()))
+      fs::create_symlink(e.path(), dst / e.path().filename());
+  return dst;
+}
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
@@ -198,11 +206,7 @@ TEST(MrclamImport, UnknownIdsKeepTheMeasurementsWithoutIds) {
 
 TEST(MrclamImport, MissingFileExitTwo) {
   if (!fs::exists(kMrclam6)) GTEST_SKIP() << "dataset not found at " << kMrclam6;
-  const auto d = tmpDir() / "partial";
-  fs::create_directories(d);
-  for (const auto& e : fs::directory_iterator(kMrclam6))
-    if (e.path().filename().string().rfind("Robot1_Odometry", 0) != 0 && !fs::exists(d / e.path().filename()))
-      fs::create_symlink(e.path(), d / e.path().filename());
+  const auto d = linkedCopyWithout(kMrclam6, tmpDir() / "partial", "Robot1_Odometry");
   std::string err;
   EXPECT_EQ(run("amr-import", "mrclam " + d.string() + " --robot 1 -o " + (tmpDir() / "p.rawlog").string(), &err), 2);
   EXPECT_NE(err.find("Robot1_Odometry.dat"), std::string::npos) << err;
@@ -212,11 +216,7 @@ TEST(MrclamImport, MissingFileExitTwo) {
 // without Vicon (no reference poses, no .gt.tum, a warning), the same steps and observations as with it.
 TEST(MrclamImport, WithoutViconTheStepsStayAndNoReferenceIsWritten) {
   if (!fs::exists(kMrclam6)) GTEST_SKIP() << "dataset not found at " << kMrclam6;
-  const auto d = tmpDir() / "no_vicon";
-  fs::create_directories(d);
-  for (const auto& e : fs::directory_iterator(kMrclam6))
-    if (e.path().filename().string().rfind("Robot1_Groundtruth", 0) != 0 && !fs::exists(d / e.path().filename()))
-      fs::create_symlink(e.path(), d / e.path().filename());
+  const auto d = linkedCopyWithout(kMrclam6, tmpDir() / "no_vicon", "Robot1_Groundtruth");
   io::MrclamOptions o;
   const auto with = io::importMrclam(kMrclam6, o), without = io::importMrclam(d, o);
   EXPECT_FALSE(with.reference.empty());
