@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   app::setupApp(app);
   app::addCheckFlag(app);
   app.require_subcommand(1);
-  std::string out, logDir, format = "sf", sensorPose = "0,0,0";
+  std::string out, logDir, format = "sf", sensorPose = "0,0,0", odoScale = "1,1";
   uint64_t seed = 1;
   double odoXY = 0.02, odoYawDeg = 0.5, speed = 0.5, dt = 0.2;
 
@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
     s->add_option("--seed", seed, "Random seed")->capture_default_str();
     s->add_option("--odo-std-xy", odoXY, "Odometry noise per step, x and y (m)")->capture_default_str();
     s->add_option("--odo-std-yaw-deg", odoYawDeg, "Odometry noise per step, yaw (deg)")->capture_default_str();
+    s->add_option("--odo-scale", odoScale,
+                  "Systematic odometry error: each step reports S x its distance and T x its turn (S,T)")
+        ->capture_default_str();
     s->add_option("--format", format, "Rawlog layout: sf (action/sensory frame) or obs (observations)")
         ->capture_default_str();
     s->add_option("--sensor-pose", sensorPose, "Sensor pose on the robot x,y,yaw_deg")->capture_default_str();
@@ -104,8 +107,10 @@ int main(int argc, char** argv) {
     const auto fmt = io::parseRawlogFormat(format);
     const auto sp = app::parseNumbers(sensorPose, 3, "--sensor-pose");
     const Pose2 sensor{sp[0], sp[1], deg2rad(sp[2])};
-    io::OdometryNoise noise{odoXY, deg2rad(odoYawDeg)};
+    const auto scale = app::parseNumbers(odoScale, 2, "--odo-scale");
+    io::OdometryNoise noise{odoXY, deg2rad(odoYawDeg), scale[0], scale[1]};
     if (odoXY < 0 || odoYawDeg < 0) throw BadInput("--odo-std-xy/--odo-std-yaw-deg must be >= 0");
+    if (!(scale[0] > 0) || !(scale[1] > 0)) throw BadInput("--odo-scale: both factors must be > 0");
     if (speed <= 0 || dt <= 0) throw BadInput("--speed and --dt must be > 0");
     if (laser->parsed()) {
       const auto map = maps::loadMap(mapFile);
@@ -122,7 +127,8 @@ int main(int argc, char** argv) {
       if (maxRange <= 0 || rangeStd < 0) throw BadInput("--max-range must be > 0 and --range-std >= 0");
       run.config() = {{"mode", "laser"}, {"map", mapFile}, {"steps", lo.steps}, {"beams", lo.beams},
                       {"fov_deg", fovDeg}, {"max_range", maxRange}, {"range_std", rangeStd},
-                      {"odo_std_xy", odoXY}, {"odo_std_yaw_deg", odoYawDeg}, {"seed", seed}, {"format", format}};
+                      {"odo_std_xy", odoXY}, {"odo_std_yaw_deg", odoYawDeg}, {"odo_scale", odoScale},
+                      {"seed", seed}, {"format", format}};
       if (app::stopAfterCheck("amr-simulate laser")) return 0;
       const auto log = io::simulateLaser(map, lo);
       writeAll(log, outPath, fmt, run);
@@ -156,7 +162,8 @@ int main(int argc, char** argv) {
       ko.tour.dt = dt;
       run.config() = {{"mode", "landmarks"}, {"landmarks", lms.size()}, {"area", area}, {"steps", ko.steps},
                       {"max_range", lmMaxRange}, {"fov_deg", lmFovDeg}, {"range_std", lmRangeStd},
-                      {"bearing_std_deg", bearingStdDeg}, {"ids", ids}, {"seed", seed}, {"format", format}};
+                      {"bearing_std_deg", bearingStdDeg}, {"ids", ids}, {"odo_scale", odoScale}, {"seed", seed},
+                      {"format", format}};
       if (app::stopAfterCheck("amr-simulate landmarks")) return 0;
       const auto log = io::simulateLandmarks(lms, a, ko);
       writeAll(log, outPath, fmt, run);

@@ -130,6 +130,7 @@ const std::vector<Case> kCases = {
   {"sim_negative_steps",    "amr-simulate", "laser --map {S}/maps/office.yaml -o {D}/sim2/a.rawlog --steps -5", 2, "steps", ""},
   {"sim_seed_not_number",   "amr-simulate", "laser --map {S}/maps/office.yaml -o {D}/sim3/a.rawlog --seed abc", 2, "seed", ""},
   {"sim_bad_area",          "amr-simulate", "landmarks --random 10 --area 5,0,0,5 -o {D}/sim4/a.rawlog --log-dir {D}/sim4_run", 2, "area", "sim4_run"},
+  {"sim_bad_odo_scale",     "amr-simulate", "landmarks --random 10 --odo-scale 0,1 -o {D}/sim5/a.rawlog --log-dir {D}/sim5_run", 2, "odo-scale", "sim5_run"},
   // amr-import: CARMEN, MRCLAM, Victoria Park
   {"import_carmen_missing", "amr-import", "carmen {D}/nowhere.log -o {D}/imp/a.rawlog --log-dir {D}/imp_run", 2, "nowhere\\.log", "imp_run"},
   {"import_carmen_empty",   "amr-import", "carmen {D}/empty.log -o {D}/imp2/a.rawlog --log-dir {D}/imp2_run", 2, "empty\\.log", "imp2_run"},

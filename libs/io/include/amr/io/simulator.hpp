@@ -32,6 +32,9 @@ std::vector<Pose2> generateTour(const maps::OccupancyGrid& grid, size_t steps, R
 struct OdometryNoise {
   double stdXY = 0.02;    ///< m per step
   double stdYaw = 0.0087; ///< rad per step
+  /// Systematic error: each increment reports scaleTranslation x its distance and scaleRotation x its turn, the
+  /// chord turned by half the extra turn (an arc's geometry), before the noise. 1, 1: none.
+  double scaleTranslation = 1, scaleRotation = 1;
 };
 
 struct LaserSimOptions {
