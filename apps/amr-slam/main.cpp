@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -127,6 +128,9 @@ int main(int argc, char** argv) {
   app.add_option("--no-odo-std", cfg.noOdometryStdXY, "Steps without odometry: sigma (m) of a zero motion")
       ->capture_default_str();
   app.add_option("--no-odo-std-yaw-deg", cfg.noOdometryStdYawDeg, "... and of its heading (deg)")->capture_default_str();
+  app.add_flag("--odo-calibration,!--no-odo-calibration", cfg.odometryCalibration.enabled,
+               "Unicycle: learn scale factors of the odometry's translation and rotation as two more states")
+      ->capture_default_str();
   app.add_option("--huber", cfg.huberThreshold,
                  "Robust update: innovation components beyond this many sigmas are down-weighted (0 = off)")
       ->capture_default_str();
@@ -198,7 +202,8 @@ int main(int argc, char** argv) {
                     {"adaptive_motion", cfg.adaptiveMotionNoise},
                     {"adaptive_motion_memory", cfg.adaptiveMotionMemory},
                     {"adaptive_motion_min", cfg.adaptiveMotionMin},
-                    {"range_bias_std", cfg.rangeBiasStd}};
+                    {"range_bias_std", cfg.rangeBiasStd},
+                    {"odo_calibration", cfg.odometryCalibration.enabled}};
 
     bool gtByIndex = false;
     std::vector<StampedPose2> gt;
@@ -259,7 +264,8 @@ int main(int argc, char** argv) {
     std::vector<StampedPose2> traj, gtMatched, estMatched;
     std::vector<ObservationRecord> recs;
     size_t noOdo = 0, rejected = 0, unassociated = 0, nodeLimitSteps = 0, neesN = 0, nonFinite = 0;
-    double neesSum = 0, msSum = 0, msMax = 0;
+    double neesSum = 0, msSum = 0, msMax = 0, nisSum = 0;
+    long nisDof = 0;
     Progress progress("amr-slam", steps.size());
     for (size_t k = 0; k < steps.size(); ++k) {
       const io::RawlogStep& s = steps[k];
@@ -285,7 +291,7 @@ int main(int argc, char** argv) {
         tot.newLandmarks += st.newLandmarks;
         tot.unassociated += st.unassociated;
         tot.dof += st.dof;
-        if (st.dof > 0) tot.nis += st.nis;
+        if (st.dof > 0) tot.nis += st.nis, nisSum += st.nis, nisDof += st.dof;
         tot.jcbbNodes += st.jcbbNodes;
         tot.jcbbNodeLimit = tot.jcbbNodeLimit || st.jcbbNodeLimit;
         decided.push_back({&o, st.landmarkIds});
@@ -339,6 +345,16 @@ int main(int argc, char** argv) {
     }
     progress.finish();
     slam.covarianceGuard().report(run);
+    const double nisPerDof = nisDof > 0 ? nisSum / double(nisDof) : std::nan("");
+    // A consistent filter gives ~1 over thousands of dof (MRCLAM Datasets 2-7: 0.5-1.5); Dataset 9's odometry
+    // over-states turns by 1.6x and gives 3-4.5 without the odometry scales (docs/slam.md).
+    if (nisPerDof > 2 && !cfg.odometryCalibration.enabled) {
+      char v[32];
+      std::snprintf(v, sizeof v, "%.2f", nisPerDof);
+      run.warn(std::string("mean NIS/dof ") + v +
+               ": the innovations are larger than the filter expects; if the odometry's turns or distances are off "
+               "by a factor, --odo-calibration learns it");
+    }
     if (nonFinite > 0) run.warn("the filter state was not finite/symmetric at " + std::to_string(nonFinite) + " steps");
     if (nodeLimitSteps > 0)
       run.warn("JCBB hit its node limit (--jcbb-max-nodes " + std::to_string(cfg.da.jcbbMaxNodes) + ") at " +
@@ -365,7 +381,9 @@ int main(int argc, char** argv) {
     m["jcbb_node_limit_steps"] = nodeLimitSteps;
     m["unhealthy_steps"] = nonFinite;
     m["motion_noise_scale"] = slam.motionNoiseScale();
+    m["nis_per_dof"] = nisPerDof;
     m["range_bias_m"] = slam.rangeBias();
+    m["odometry_scales"] = {slam.odometryScales()(0), slam.odometryScales()(1)};
     m["range_bias_std_m"] = std::sqrt(slam.rangeBiasVariance());
     m["step_ms_mean"] = msSum / double(steps.size());
     m["step_ms_max"] = msMax;

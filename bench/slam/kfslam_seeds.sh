@@ -8,7 +8,7 @@
 set -eu
 W=${1:-/tmp/amr_bench_slam_seeds}
 shift || true
-BIN=$(pwd)/build/bin
+BIN=${AMR_BIN:-$(pwd)/build/bin}  # AMR_BIN: another build's bin/
 mkdir -p "$W"
 sed -e 's/^SHOW_3D_LIVE.*/SHOW_3D_LIVE=false/' -e 's/^verbose=1/verbose=0/' \
     -e "s#^logOutput_dir=.*#logOutput_dir=$W/kflog#" -e 's/^SAVE_LOG_FREQUENCY.*/SAVE_LOG_FREQUENCY=1000000/' \

@@ -19,6 +19,7 @@ namespace {
 
 struct RunResult {
   double lmRmse = 0, ateRmse = 0, meanNees = 0, minEig = 1, rangeBias = 0, rangeBiasStd = 0;
+  Eigen::Vector2d odometryScales{1, 1}, odometryScalesStd{0, 0};
   AssociationScore score;
   size_t mapSize = 0;
   bool healthy = true;
@@ -110,6 +111,8 @@ RunResult runLog(const Log& log, Association assoc, RobotModel robot = RobotMode
   r.mapSize = est.size();
   r.rangeBias = slam.rangeBias();
   r.rangeBiasStd = std::sqrt(slam.rangeBiasVariance());
+  r.odometryScales = slam.odometryScales();
+  r.odometryScalesStd = slam.odometryScalesCovariance().diagonal().cwiseSqrt();
   const Eigen::MatrixXd P = slam.covariance();
   r.minEig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues().minCoeff();
   return r;
@@ -392,6 +395,43 @@ TEST(EkfSlam, RangeBiasIsEstimated) {
   EXPECT_LT(u1.ateRmse, u0.ateRmse + 1e-3);
   EXPECT_EQ(b0.rangeBias, 0.0);
   EXPECT_EQ(b0.rangeBiasStd, 0.0);
+}
+
+TEST(EkfSlam, OdometryScalesAreEstimated) {
+  // The simulated world with odometry that reports 1 / 0.7 of every turn (MRCLAM Dataset 9's robots turn ~0.62 of
+  // theirs): with the scales (k_s, k_theta) in the state the filter finds k_theta = 0.7, and the map and path come
+  // back near those of the calibrated log (landmark RMSE 0.649 -> 0.088 m, ATE 0.542 -> 0.079 m; the calibrated
+  // log's 0.091 / 0.081 m).
+  Log biased = simLog(true);
+  const double kTheta = 0.7;
+  for (auto& s : biased.steps)
+    if (s.odometry) {  // the reported increment d with scaledOdometryIncrement(d, (1, kTheta)) = the true one
+      Pose2& d = s.odometry->delta;
+      const double yaw = d.yaw / kTheta, phi = -(kTheta - 1) * yaw / 2;
+      d = {std::cos(phi) * d.x - std::sin(phi) * d.y, std::sin(phi) * d.x + std::cos(phi) * d.y, yaw};
+    }
+  EkfSlamConfig off, on;
+  on.odometryCalibration.enabled = true;
+  const RunResult b0 = runLog(biased, Association::Known, RobotModel::Unicycle, off);
+  const RunResult b1 = runLog(biased, Association::Known, RobotModel::Unicycle, on);
+  const RunResult u0 = runLog(simLog(true), Association::Known, RobotModel::Unicycle, off);
+  const RunResult u1 = runLog(simLog(true), Association::Known, RobotModel::Unicycle, on);
+  std::cout << "turns over-stated: landmark RMSE " << b0.lmRmse << " -> " << b1.lmRmse << ", ATE " << b0.ateRmse
+            << " -> " << b1.ateRmse << ", scales " << b1.odometryScales.transpose() << " +- "
+            << b1.odometryScalesStd.transpose() << "; calibrated log: landmark RMSE " << u0.lmRmse << " -> "
+            << u1.lmRmse << ", ATE " << u0.ateRmse << " -> " << u1.ateRmse << ", scales "
+            << u1.odometryScales.transpose() << "\n";
+  EXPECT_TRUE(b1.healthy && u1.healthy);
+  // Measured: k_theta 0.696 +- 0.008 (1.00 on the calibrated log); k_s 0.967 +- 0.014 on both, the regression
+  // dilution of noisy increments that amr-localize's scales show too (docs/localization.md).
+  EXPECT_NEAR(b1.odometryScales(1), kTheta, 0.02);
+  EXPECT_NEAR(b1.odometryScales(0), 1.0, 0.05);
+  EXPECT_NEAR(u1.odometryScales(1), 1.0, 0.02);
+  EXPECT_NEAR(u1.odometryScales(0), 1.0, 0.05);
+  EXPECT_LT(b1.lmRmse, 0.5 * b0.lmRmse);
+  EXPECT_LT(b1.ateRmse, 0.5 * b0.ateRmse);
+  EXPECT_LT(b1.lmRmse, 1.5 * u0.lmRmse);
+  EXPECT_EQ(b0.odometryScales, Eigen::Vector2d(1, 1));
 }
 
 TEST(EkfSlam, PointRobotTracks) {

@@ -14,9 +14,7 @@ OdometryCalibration::OdometryCalibration(OdometryCalibrationConfig cfg) : cfg_(c
                          cfg_.rotationPriorStd * cfg_.rotationPriorStd).asDiagonal();
 }
 
-namespace {
-/// d(k) for the scales k = (k_s, k_theta), and in `J` (when given) d d(k) / d k, both in the robot frame.
-Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J = nullptr) {
+Pose2 scaledOdometryIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J) {
   const double phi = (k(1) - 1) * d.yaw / 2, c = std::cos(phi), s = std::sin(phi);
   const double rx = c * d.x - s * d.y, ry = s * d.x + c * d.y;  // the chord turned by phi
   if (J) *J << rx, -k(0) * ry * d.yaw / 2,  //
@@ -24,14 +22,13 @@ Pose2 scaledIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<do
                0, d.yaw;
   return {k(0) * rx, k(0) * ry, k(1) * d.yaw};
 }
-}  // namespace
 
-Pose2 OdometryCalibration::corrected(const Pose2& d) const { return cfg_.enabled ? scaledIncrement(d, k_) : d; }
+Pose2 OdometryCalibration::corrected(const Pose2& d) const { return cfg_.enabled ? scaledOdometryIncrement(d, k_) : d; }
 
 void OdometryCalibration::predict(const Pose2& xPrev, const Pose2& d, Eigen::Matrix3d& P) {
   if (!cfg_.enabled) return;
   Eigen::Matrix<double, 3, 2> J;
-  const Pose2 dk = scaledIncrement(d, k_, &J);
+  const Pose2 dk = scaledOdometryIncrement(d, k_, &J);
   Eigen::Matrix3d F, Jd;  // d(x (+) dk)/dx and d(x (+) dk)/d dk
   composeJacobians(xPrev, dk, &F, &Jd);
   const Eigen::Matrix<double, 3, 2> G = Jd * J;

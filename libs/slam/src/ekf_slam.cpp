@@ -18,9 +18,15 @@
 // Robust update: the Huber M-estimator (Huber, "Robust estimation of a location parameter", Ann. Math. Stat.
 // 1964) in the Kalman update as in Karlgaard & Schaub, "Huber-based divided difference filtering", J. Guidance
 // 2007: each innovation component normalised by its predicted sigma, r_i = |nu_i| / sqrt(S_ii); beyond the
-// threshold c its measurement variance is divided by the Huber weight c / r_i (one re-weighting, the state of
-// the update being the prediction). An outlier moves the state by O(c sigma) instead of its full size, and is
-// never rejected (a gate with known ids loses track after a long drift).
+// threshold c its measurement variance is divided by the Huber weight c / r_i. With the iterated update the
+// weights are then re-taken at each iterate y_i from the residual z - h(y_i) against the measurement sigma
+// (iteratively reweighted least squares of the Huber MAP estimate; Holland & Welsch, "Robust regression using
+// iteratively reweighted least-squares", Commun. Statist. 6(9), 1977), so a reading that the state moves to
+// explain regains its full weight while one it cannot explain keeps a small one. An outlier moves the state by
+// O(c sigma) instead of its full size, and is never rejected (a gate with known ids loses track after a long
+// drift).
+// Odometry self-calibration (EkfSlamConfig::odometryCalibration): the scales (k_s, k_theta) of the increments
+// as two states after the robot's (Roy & Thrun 1999; Martinelli et al. 2007), x' = x (+) d(k).
 // Range-bias self-calibration (EkfSlamConfig::rangeBiasStd): the state is augmented by a constant range bias b,
 // h = (r + b, bearing), with the prior N(0, rangeBiasStd^2) and no process noise (B. Friedland, "Treatment of bias
 // in recursive filtering", IEEE Trans. Automatic Control 14(4), 1969: bias as an augmented state; sensor
@@ -82,6 +88,14 @@ void EkfSlam::reset(const Pose2& x, const Eigen::Matrix3d& P0) {
     bc_ = rd_;
     P_(bc_, bc_) = cfg_.rangeBiasStd * cfg_.rangeBiasStd;
     ++n_;
+  }
+  kc_ = -1;
+  if (rd_ == 3 && cfg_.odometryCalibration.enabled) {  // k = (1, 1) with the prior sigmas, uncorrelated at the start
+    kc_ = n_;
+    x_(kc_) = x_(kc_ + 1) = 1;
+    P_(kc_, kc_) = std::pow(cfg_.odometryCalibration.translationPriorStd, 2);
+    P_(kc_ + 1, kc_ + 1) = std::pow(cfg_.odometryCalibration.rotationPriorStd, 2);
+    n_ += 2;
   }
   lo_ = n_;
   x_(0) = x.x;
@@ -156,18 +170,37 @@ bool EkfSlam::predict(const Pose2* delta, const Eigen::Matrix3d* C) {
   if (have) Cr *= adaptive_.scale();  // 1 unless the adaptive motion noise is on (known ids)
   const int m = n_ - rd_;
   if (rd_ == 3) {
+    // x' = x (+) d, F = dx'/dx. With the odometry scales k the increment is d(k) (odometry_calibration.hpp) and
+    // G = dx'/dk, so P_rr' = [F G] [P_rr P_rk; P_kr P_kk] [F G]^T + Q and P_rj' = F P_rj + G P_kj for every other j.
+    const bool calibrated = kc_ >= 0;
+    Eigen::Matrix<double, 3, 2> Jk = Eigen::Matrix<double, 3, 2>::Zero();
+    const auto& oc = cfg_.odometryCalibration;
+    const Pose2 dk = calibrated ? scaledOdometryIncrement(
+                                      d, x_.segment<2>(kc_).cwiseMax(oc.minScale).cwiseMin(oc.maxScale), &Jk)
+                                : d;
     Eigen::Matrix3d F, Jb;
-    composeJacobians(x, d, &F, &Jb);
-    const Pose2 xn = x.compose(d);
+    composeJacobians(x, dk, &F, &Jb);
+    const Pose2 xn = x.compose(dk);
     x_(0) = xn.x;
     x_(1) = xn.y;
     x_(2) = xn.yaw;
     const Eigen::Matrix3d Prr = P_.topLeftCorner<3, 3>();
     P_.topLeftCorner<3, 3>() = F * Prr * F.transpose() + Jb * Cr * Jb.transpose();
-    for (int j = 3; j < 3 + m; ++j) {  // P_rm = F P_rm, column by column (no temporary)
-      const Eigen::Vector3d v = F * P_.block<3, 1>(0, j);
+    const Eigen::Matrix<double, 3, 2> G = Jb * Jk;
+    if (calibrated) {
+      const Eigen::Matrix<double, 3, 2> FPrk = F * P_.block<3, 2>(0, kc_);
+      P_.topLeftCorner<3, 3>() +=
+          FPrk * G.transpose() + G * FPrk.transpose() + G * P_.block<2, 2>(kc_, kc_) * G.transpose();
+    }
+    for (int j = 3; j < 3 + m; ++j) {  // column by column, no temporary (the k rows do not change here)
+      Eigen::Vector3d v = F * P_.block<3, 1>(0, j);
+      if (calibrated) v.noalias() += G * P_.block<2, 1>(kc_, j);
       P_.block<3, 1>(0, j) = v;
       P_.block<1, 3>(j, 0) = v.transpose();
+    }
+    if (calibrated) {  // random walk of the scales per metre travelled / radian turned
+      P_(kc_, kc_) += oc.driftStd * oc.driftStd * std::hypot(d.x, d.y);
+      P_(kc_ + 1, kc_ + 1) += oc.driftStd * oc.driftStd * std::abs(d.yaw);
     }
   } else {  // point robot: translation by the increment rotated by the known heading
     const double c = std::cos(heading_), s = std::sin(heading_);
@@ -323,7 +356,10 @@ bool EkfSlam::iterate(int idx, const RangeBearingObs& z, const Pose2& sensor, co
     const Eigen::Vector2d zp =
         biasedRangeBearing(xi, sensor, e ? b0 + dy(rd) : 0.0, m0(0) + dy(l), m0(1) + dy(l + 1), Hr, Hl, Hb);
     H = Hy(Hr, Hl, Hb);
-    nuEff = rangeBearingInnovation(z, zp) + H.leftCols(d) * dy.head(d);
+    const Eigen::Vector2d residual = rangeBearingInnovation(z, zp);  // z - h(y_i)
+    nuEff = residual + H.leftCols(d) * dy.head(d);
+    // IRLS: the Huber weights of the residual at this iterate against the measurement sigma (r_i / sqrt(R_ii)).
+    Reff = huberNoise(Eigen::Matrix2d::Zero(), residual, R);
     if (change < 1e-9) break;
   }
   nu = nuEff;
@@ -350,9 +386,9 @@ void EkfSlam::addLandmark(int id, const RangeBearingObs& z, const Pose2& sensor,
   const Eigen::Vector2d m = inverseRangeBearing(robotPose(), sensor, r, z.bearing, &Gx, &Gz);
   if (!m.allFinite()) return;
   flushUpdates();  // the new rows are built from the updated P
-  const int n = n_, rd = rd_, g = lo_;  // g: the robot's and the range bias' columns
+  const int n = n_, rd = rd_, g = lo_;  // g: the robot's, the range bias' and the odometry scales' columns
   reserve(n + 2);
-  Eigen::Matrix<double, 2, Eigen::Dynamic> Gr(2, g);
+  Eigen::Matrix<double, 2, Eigen::Dynamic> Gr = Eigen::MatrixXd::Zero(2, g);  // the odometry scales' columns 0
   Gr.leftCols(rd) = Gx.leftCols(rd);
   if (bc_ >= 0) Gr.col(bc_) = -Gz.col(0);
   const Eigen::Matrix2d Pmm = Gr * P_.topLeftCorner(g, g) * Gr.transpose() + Gz * R * Gz.transpose();

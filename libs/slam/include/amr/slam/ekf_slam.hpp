@@ -14,6 +14,7 @@
 #include "amr/localization/adaptive_motion_noise.hpp"
 #include "amr/localization/data_association.hpp"
 #include "amr/localization/landmark_model.hpp"
+#include "amr/localization/odometry_calibration.hpp"
 #include "amr/localization/unicycle.hpp"
 
 namespace amr::slam {
@@ -59,8 +60,10 @@ struct EkfSlamConfig {
   /// MRPT's logs); either way P is mirrored and checked PSD after each reading (CovarianceGuard::checkLower).
   bool josephUpdate = false;
   /// Robust update (Huber weights): an innovation component beyond this many predicted sigmas has its measurement
-  /// variance scaled by |r| / c (0 = off). 1.345 is Huber's constant (95 % efficiency on Gaussian noise); it bounds
-  /// the pull of the bearing outliers and range biases of real data (MRCLAM) where known ids fuse every reading.
+  /// variance scaled by |r| / c (0 = off); with iterations > 1 the weights are re-taken at each iterate from the
+  /// residual against the measurement sigma (IRLS). 1.345 is Huber's constant (95 % efficiency on Gaussian noise);
+  /// it bounds the pull of the bearing outliers and range biases of real data (MRCLAM) where known ids fuse every
+  /// reading.
   double huberThreshold = 1.345;
   /// Iterated EKF (Bell & Cathey 1993): each observation is relinearised this many times in all (1 = the plain
   /// EKF), by Gauss-Newton on the robot and the landmark it involves (their 5 x 5 prior block), before the one
@@ -79,6 +82,10 @@ struct EkfSlamConfig {
   /// state after the robot's with the prior N(0, rangeBiasStd^2) (augmented-state bias estimation, Friedland 1969;
   /// sensor auto-calibration in SLAM, Foxlin 2002).
   double rangeBiasStd = 0;
+  /// Odometry self-calibration (unicycle): the scales (k_s, k_theta) of the increments' translation and rotation as
+  /// two more states after the robot's (and the range bias'), with amr-localize's model, priors and random walk
+  /// (amr/localization/odometry_calibration.hpp), here correlated with the landmarks as every other state.
+  localization::OdometryCalibrationConfig odometryCalibration{false};
 };
 
 struct SlamStepStats {
@@ -135,6 +142,11 @@ class EkfSlam {
   /// The estimated range bias b (measured = true + b; 0 when EkfSlamConfig::rangeBiasStd is 0) and its variance.
   double rangeBias() const { return bc_ >= 0 ? x_(bc_) : 0.0; }
   double rangeBiasVariance() const { return bc_ >= 0 ? P_(bc_, bc_) : 0.0; }
+  /// The odometry scales (k_s, k_theta) and their covariance ((1, 1) and 0 when not estimated).
+  Eigen::Vector2d odometryScales() const { return kc_ >= 0 ? Eigen::Vector2d(x_.segment<2>(kc_)) : Eigen::Vector2d(1, 1); }
+  Eigen::Matrix2d odometryScalesCovariance() const {
+    return kc_ >= 0 ? Eigen::Matrix2d(P_.block<2, 2>(kc_, kc_)) : Eigen::Matrix2d::Zero();
+  }
 
  private:
   struct Predicted {  // h, Jacobians and S of one landmark from the current state
@@ -165,7 +177,8 @@ class EkfSlam {
   int rd_ = 3;          // robot block dimension
   int n_ = 3;           // state dimension
   int bc_ = -1;         // column of the range bias (rd_), -1 when not estimated
-  int lo_ = 3;          // column of the first landmark (rd_, or rd_ + 1 with the range bias)
+  int kc_ = -1;         // columns of the odometry scales (k_s, k_theta), -1 when not estimated
+  int lo_ = 3;          // column of the first landmark (after the robot, the range bias and the odometry scales)
   Eigen::VectorXd x_;   // state (capacity >= n_)
   Eigen::MatrixXd P_;   // covariance (capacity >= n_)
   double heading_ = 0;  // point robot: the known heading
