@@ -169,8 +169,8 @@ TEST(SlamApp, MrclamRobotKeepsTrackAndKfSlamCanReadTheRawlog) {
 
 // MRCLAM Dataset 7 is held out: no default was chosen on it (absent from the shared folder here; run when present).
 // kf-slam on the same rawlogs (bench/slam/mrclam_known_ids.sh, mrclam_unknown_ids.sh with MRCLAM_DIR): robot 3
-// known ids ATE 0.716 m, landmark RMSE 0.187 m aligned (amr-slam 0.284 / 0.124 m: bearing outliers, the Huber
-// weights bound them); robot 4 with unknown ids, assocJCBB, ATE 0.702 m (amr-slam jcbb 0.426 m).
+// known ids ATE 0.716 m, landmark RMSE 0.187 m aligned (amr-slam 0.239 / 0.119 m: bearing outliers, the Huber
+// weights bound them); robot 4 with unknown ids, assocJCBB, ATE 0.702 m (amr-slam jcbb 0.393 m).
 TEST(SlamApp, MrclamDataset7BelowKfSlam) {
   const fs::path ds = test::sharedDatasets() / "mrclam-utias" / "MRCLAM_Dataset7";
   if (!fs::exists(ds)) GTEST_SKIP() << "dataset MRCLAM_Dataset7 not found at " << ds;
