@@ -177,6 +177,8 @@ int main(int argc, char** argv) {
     if (!(cfg.rangeStdRel >= 0) || !std::isfinite(cfg.rangeStdRel)) throw BadInput("--range-std-rel must be >= 0");
     if (cfg.da.jcbbMaxObs < 1) throw BadInput("--jcbb-max-obs must be >= 1");
     if (!(cfg.rangeBiasStd >= 0) || !std::isfinite(cfg.rangeBiasStd)) throw BadInput("--range-bias-std must be >= 0");
+    if (cfg.odometryCalibration.enabled && cfg.robot != slam::RobotModel::Unicycle)
+      throw BadInput("--odo-calibration: only with --robot unicycle (the point robot's heading is not estimated)");
     run.config() = {{"rawlog", rawlog},
                     {"association", association},
                     {"robot", robot},
@@ -347,7 +349,7 @@ int main(int argc, char** argv) {
     slam.covarianceGuard().report(run);
     const double nisPerDof = nisDof > 0 ? nisSum / double(nisDof) : std::nan("");
     // A consistent filter gives ~1 over thousands of dof (MRCLAM Datasets 2-7: 0.5-1.5); Dataset 9's odometry
-    // over-states turns by 1.6x and gives 3-4.5 without the odometry scales (docs/slam.md).
+    // over-states turns by 1.6x and gives 3.1-5.3 without the odometry scales (docs/slam.md).
     if (nisPerDof > 2 && !cfg.odometryCalibration.enabled) {
       char v[32];
       std::snprintf(v, sizeof v, "%.2f", nisPerDof);

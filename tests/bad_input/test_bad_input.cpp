@@ -166,6 +166,7 @@ const std::vector<Case> kCases = {
   {"slam_bad_gt_landmarks", "amr-slam", "--rawlog {S}/datasets/landmarks.rawlog --gt-landmarks {D}/text_gt_landmarks.txt -o {D}/slam4", 2, "text_gt_landmarks\\.txt", "slam4"},
   {"slam_negative_range_rel", "amr-slam", "--rawlog {S}/datasets/landmarks.rawlog --range-std-rel -0.1 -o {D}/slam6", 2, "range-std-rel", "slam6"},
   {"slam_negative_std",     "amr-slam", "--rawlog {S}/datasets/landmarks.rawlog --range-std -1 -o {D}/slam5", 2, "range-std", ""},
+  {"slam_point_calibration", "amr-slam", "--rawlog {S}/datasets/landmarks.rawlog --robot point --odo-calibration -o {D}/slam6", 2, "odo-calibration", ""},
   // amr-gait
   {"gait_no_source",        "amr-gait", "-o {D}/gait", 2, "--goal", ""},
   {"gait_com_height",       "amr-gait", "--goal 2,0,0 --com-height -0.5 -o {D}/gait2", 2, "com-height", ""},
