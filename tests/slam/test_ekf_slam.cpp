@@ -405,11 +405,8 @@ TEST(EkfSlam, OdometryScalesAreEstimated) {
   Log biased = simLog(true);
   const double kTheta = 0.7;
   for (auto& s : biased.steps)
-    if (s.odometry) {  // the reported increment d with scaledOdometryIncrement(d, (1, kTheta)) = the true one
-      Pose2& d = s.odometry->delta;
-      const double yaw = d.yaw / kTheta, phi = -(kTheta - 1) * yaw / 2;
-      d = {std::cos(phi) * d.x - std::sin(phi) * d.y, std::sin(phi) * d.x + std::cos(phi) * d.y, yaw};
-    }
+    if (s.odometry)  // the reported increment d with scaledIncrement(d, 1, kTheta) = the true one
+      s.odometry->delta = scaledIncrement(s.odometry->delta, 1, 1 / kTheta);
   EkfSlamConfig off, on;
   on.odometryCalibration.enabled = true;
   const RunResult b0 = runLog(biased, Association::Known, RobotModel::Unicycle, off);

@@ -1,7 +1,7 @@
-// Sensor simulation on a tour: odometry increments with additive Gaussian noise per step
-// (covariance diag(sxy^2, sxy^2, syaw^2), stored in the rawlog) after an optional systematic scale error, laser beams ray-cast on the map
-// (amr::maps::RayCaster) with Gaussian range noise, landmarks observed within range and field of view
-// with Gaussian range and bearing noise.
+// Sensor simulation on a tour: odometry increments with an optional systematic scale error (scaledIncrement) and
+// additive Gaussian noise per step (covariance diag(sxy^2, sxy^2, syaw^2), stored in the rawlog), laser beams
+// ray-cast on the map (amr::maps::RayCaster) with Gaussian range noise, landmarks observed within range and field
+// of view with Gaussian range and bearing noise.
 #include <cmath>
 
 #include "amr/core/error.hpp"
@@ -13,10 +13,7 @@ namespace amr::io {
 namespace {
 
 OdometryIncrement noisyIncrement(const Pose2& a, const Pose2& b, const OdometryNoise& n, Rng& rng) {
-  const Pose2 t = a.between(b);
-  const double phi = (n.scaleRotation - 1) * t.yaw / 2, c = std::cos(phi), s = std::sin(phi);
-  const Pose2 d{n.scaleTranslation * (c * t.x - s * t.y), n.scaleTranslation * (s * t.x + c * t.y),
-                n.scaleRotation * t.yaw};
+  const Pose2 d = scaledIncrement(a.between(b), n.scaleTranslation, n.scaleRotation);
   OdometryIncrement inc;
   inc.delta = {d.x + n.stdXY * rng.normal(), d.y + n.stdXY * rng.normal(), wrapAngle(d.yaw + n.stdYaw * rng.normal())};
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();

@@ -15,12 +15,11 @@ OdometryCalibration::OdometryCalibration(OdometryCalibrationConfig cfg) : cfg_(c
 }
 
 Pose2 scaledOdometryIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J) {
-  const double phi = (k(1) - 1) * d.yaw / 2, c = std::cos(phi), s = std::sin(phi);
-  const double rx = c * d.x - s * d.y, ry = s * d.x + c * d.y;  // the chord turned by phi
-  if (J) *J << rx, -k(0) * ry * d.yaw / 2,  //
-               ry, k(0) * rx * d.yaw / 2,   //
+  const Pose2 turned = scaledIncrement(d, 1, k(1));  // the chord turned by (k_theta - 1) dtheta / 2
+  if (J) *J << turned.x, -k(0) * turned.y * d.yaw / 2,  //
+               turned.y, k(0) * turned.x * d.yaw / 2,   //
                0, d.yaw;
-  return {k(0) * rx, k(0) * ry, k(1) * d.yaw};
+  return {k(0) * turned.x, k(0) * turned.y, turned.yaw};
 }
 
 Pose2 OdometryCalibration::corrected(const Pose2& d) const { return cfg_.enabled ? scaledOdometryIncrement(d, k_) : d; }

@@ -40,6 +40,14 @@ struct Pose2 {
   }
 };
 
+/// An increment d with a systematic scale error: s x its distance and t x its turn, the chord turned by half the
+/// extra turn, (t - 1) d.yaw / 2 (an arc's geometry); the yaw is not wrapped. The model of the odometry scales
+/// (amr/localization/odometry_calibration.hpp) and of the simulator's systematic odometry error.
+inline Pose2 scaledIncrement(const Pose2& d, double s, double t) {
+  const double phi = (t - 1) * d.yaw / 2, c = std::cos(phi), sn = std::sin(phi);
+  return {s * (c * d.x - sn * d.y), s * (sn * d.x + c * d.y), t * d.yaw};
+}
+
 /// True when b lies within `dT` (m, Euclidean) and `dR` (rad, wrapped) of a.
 inline bool posesWithin(const Pose2& a, const Pose2& b, double dT, double dR) {
   const double dx = a.x - b.x, dy = a.y - b.y;  // squared: std::hypot is a library call (the searches' hot loop)

@@ -32,7 +32,8 @@ struct OdometryCalibrationConfig {
   double minScale = 0.5, maxScale = 1.5;
 };
 
-/// d(k) for the scales k = (k_s, k_theta), and in `J` (when given) d d(k) / d k, both in the robot frame.
+/// d(k) = scaledIncrement(d, k_s, k_theta) for the scales k = (k_s, k_theta), and in `J` (when given) d d(k) / d k,
+/// both in the robot frame.
 Pose2 scaledOdometryIncrement(const Pose2& d, const Eigen::Vector2d& k, Eigen::Matrix<double, 3, 2>* J = nullptr);
 
 class OdometryCalibration {
