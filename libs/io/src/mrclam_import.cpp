@@ -46,13 +46,13 @@ ImportedLog importMrclam(const std::filesystem::path& dir, const MrclamOptions& 
   const auto lmRows = readTable(existingPlainOrGz(dir / "Landmark_Groundtruth.dat"), 5);
   // Vicon is optional: several public copies of Datasets 1-5, 8, 9 lack the (large) ground-truth files.
   const auto gtFile = dir / (r + "_Groundtruth.dat");
-  const bool haveGt = std::filesystem::exists(gtFile) || std::filesystem::exists(gtFile.string() + ".gz");
-  const auto gt = haveGt ? readTable(existingPlainOrGz(gtFile), 4) : std::vector<std::vector<double>>{};
+  const auto gtFound = plainOrGz(gtFile);
+  const auto gt = gtFound ? readTable(*gtFound, 4) : std::vector<std::vector<double>>{};
   const auto odo = readTable(existingPlainOrGz(dir / (r + "_Odometry.dat")), 3);
   const auto meas = readTable(existingPlainOrGz(dir / (r + "_Measurement.dat")), 4);
 
   ImportedLog out;
-  if (!haveGt)
+  if (!gtFound)
     out.notes.push_back(gtFile.filename().string() + " (or .gz) is absent: the import has no Vicon reference poses");
   std::map<int, int> subjectOfBarcode;
   for (const auto& b : barcodes) subjectOfBarcode[int(b[1])] = int(b[0]);

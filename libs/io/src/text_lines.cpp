@@ -52,11 +52,16 @@ double parseField(const TextLines& src, const std::string& s, const char* what) 
   return parseCsvNumber(s, src.file(), src.lineNumber(), what);
 }
 
-std::filesystem::path existingPlainOrGz(const std::filesystem::path& base) {
+std::optional<std::filesystem::path> plainOrGz(const std::filesystem::path& base) {
   if (std::filesystem::exists(base)) return base;
   const std::filesystem::path gz = base.string() + ".gz";
   if (std::filesystem::exists(gz)) return gz;
-  throwBadInput(base.string(), "missing (neither it nor " + gz.filename().string() + " exists)");
+  return std::nullopt;
+}
+
+std::filesystem::path existingPlainOrGz(const std::filesystem::path& base) {
+  if (auto p = plainOrGz(base)) return *p;
+  throwBadInput(base.string(), "missing (neither it nor " + base.filename().string() + ".gz exists)");
 }
 
 int parseIndexField(const TextLines& src, const std::string& s, const char* what) {

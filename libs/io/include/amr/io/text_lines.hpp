@@ -3,6 +3,7 @@
 // for error messages.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,9 @@ double parseField(const TextLines& src, const std::string& s, const char* what);
 /// An integer field (a pose or landmark index) within +-2^31; src.fail() otherwise.
 int parseIndexField(const TextLines& src, const std::string& s, const char* what);
 
-/// `base` if it exists, else `base`.gz; throws BadInput naming both when neither exists.
+/// `base` if it exists, else `base`.gz, else nothing.
+std::optional<std::filesystem::path> plainOrGz(const std::filesystem::path& base);
+/// plainOrGz(base); throws BadInput naming both when neither exists.
 std::filesystem::path existingPlainOrGz(const std::filesystem::path& base);
 
 }  // namespace amr::io
