@@ -269,7 +269,7 @@ bool EkfSlam::fuse(int idx, const RangeBearingObs& z, const Pose2& sensor, const
   }
   Eigen::Matrix2d S = Hr.leftCols(rd) * A.topRows(rd) + Hl * A.middleRows(c, 2);
   if (bc >= 0) S.noalias() += Hb * A.row(bc);
-  if (cfg_.iterations > 1) S += Reff;  // the Huber weights were taken at the prior by iterate()
+  if (cfg_.iterations > 1) S += Reff;  // the Huber weights of iterate()'s last iterate
   else S += huberNoise(S, nu, R);
   Eigen::LLT<Eigen::Matrix2d> llt(S);
   if (llt.info() != Eigen::Success) return false;

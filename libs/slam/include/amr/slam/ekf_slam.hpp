@@ -143,7 +143,9 @@ class EkfSlam {
   double rangeBias() const { return bc_ >= 0 ? x_(bc_) : 0.0; }
   double rangeBiasVariance() const { return bc_ >= 0 ? P_(bc_, bc_) : 0.0; }
   /// The odometry scales (k_s, k_theta) and their covariance ((1, 1) and 0 when not estimated).
-  Eigen::Vector2d odometryScales() const { return kc_ >= 0 ? Eigen::Vector2d(x_.segment<2>(kc_)) : Eigen::Vector2d(1, 1); }
+  Eigen::Vector2d odometryScales() const {
+    return kc_ >= 0 ? Eigen::Vector2d(x_.segment<2>(kc_)) : Eigen::Vector2d(1, 1);
+  }
   Eigen::Matrix2d odometryScalesCovariance() const {
     return kc_ >= 0 ? Eigen::Matrix2d(P_.block<2, 2>(kc_, kc_)) : Eigen::Matrix2d::Zero();
   }
