@@ -66,6 +66,12 @@ int main(int argc, char** argv) {
   lmk->add_option("--ids", ids, "auto | known | unknown (unknown: nearest neighbour after alignment)")
       ->capture_default_str();
   lmk->add_option("--gate", lo.gate, "Largest nearest-neighbour match distance (m)")->capture_default_str();
+  lmk->add_option("--cutoff", lo.ospaCutoff, "OSPA cut-off c (m): an error is counted up to c, a landmark left over as c")
+      ->capture_default_str();
+  std::string pathEst, pathGt;
+  lmk->add_option("--traj", pathEst, "Align the map by this path's ATE alignment (TUM; with --gt-traj) instead of its own");
+  lmk->add_option("--gt-traj", pathGt, "Ground-truth path (TUM) for --traj");
+  lmk->add_option("--max-dt", to.maxDt, "--traj: timestamp association tolerance (s)")->capture_default_str();
   lmk->add_option("-o,--output", outDir, "Output directory (metrics.json, run.json)");
 
   std::string covFile, covCols = "cov_xx,cov_xy,cov_xyaw,cov_yy,cov_yyaw,cov_yawyaw";
@@ -235,14 +241,24 @@ int main(int argc, char** argv) {
         throw BadInput("--ids: '" + ids + "' is not auto|known|unknown");
       }
       if (lo.withScale && !lo.useIds) throw BadInput("--align sim2 needs landmark ids that the truth shares (--ids known)");
+      if (pathEst.empty() != pathGt.empty()) throw BadInput("--traj and --gt-traj go together");
+      if (!pathEst.empty()) {
+        if (lo.withScale || align == "none") throw BadInput("--traj aligns the map rigidly: it takes --align se2");
+        lo.transform = eval::evaluateTrajectory(readTum(pathEst), readTum(pathGt), to).alignment;
+      }
       const auto m = eval::evaluateLandmarks(E, G, lo);
       metrics = {{"rmse", m.rmse},       {"mean", m.mean},         {"max", m.max},
                  {"matched", m.matched}, {"missing", m.missing},   {"spurious", m.spurious},
                  {"ids_used", lo.useIds}, {"alignment", {m.alignment.x, m.alignment.y, m.alignment.yaw}},
-                 {"scale", m.scale}};
-      run.config() = {{"mode", "landmarks"}, {"align", align}, {"ids", ids}, {"gate", lo.gate}};
-      std::printf("landmark RMSE %.4f m (mean %.4f, max %.4f)  matched %zu, missing %zu, spurious %zu%s\n", m.rmse,
-                  m.mean, m.max, m.matched, m.missing, m.spurious, lo.useIds ? "" : " (nearest neighbour)");
+                 {"scale", m.scale}, {"ospa", m.ospa.ospa}, {"ospa_localisation", m.ospa.localisation},
+                 {"ospa_cardinality", m.ospa.cardinality}, {"within_cutoff", m.ospa.within},
+                 {"rmse_within_cutoff", m.ospa.withinRmse}};
+      run.config() = {{"mode", "landmarks"}, {"align", pathEst.empty() ? align : "path"}, {"ids", ids},
+                      {"gate", lo.gate},    {"ospa_cutoff", lo.ospaCutoff}};
+      std::printf("landmark RMSE %.4f m (mean %.4f, max %.4f)  matched %zu, missing %zu, spurious %zu%s; OSPA %.4f m "
+                  "(c %.2f m: localisation %.4f, cardinality %.4f)\n",
+                  m.rmse, m.mean, m.max, m.matched, m.missing, m.spurious, lo.useIds ? "" : " (nearest neighbour)",
+                  m.ospa.ospa, lo.ospaCutoff, m.ospa.localisation, m.ospa.cardinality);
     }
     writeFileAtomically(run.path("metrics.json"), metrics.dump(2) + "\n");
     run.addOutput("metrics.json");

@@ -440,11 +440,23 @@ int main(int argc, char** argv) {
         m["landmark_rmse_similarity_m"] = lm2.rmse;
         m["landmark_map_scale"] = lm2.scale;
       }
+      // OSPA (no ids: duplicates and spurious landmarks count), the map aligned by the path's ATE alignment when
+      // there is a reference path (the map lives in its frame), else by the map's own alignment.
+      lo.withScale = false;
+      if (tm && !gtPositionsOnly) lo.transform = tm->alignment;
+      const eval::OspaMetrics om = (lo.transform ? eval::evaluateLandmarks(est, gtLm, lo) : lm1).ospa;
+      m["landmark_ospa_m"] = om.ospa;
+      m["landmark_ospa_localisation_m"] = om.localisation;
+      m["landmark_ospa_cardinality_m"] = om.cardinality;
+      m["landmark_ospa_cutoff_m"] = lo.ospaCutoff;
+      m["landmark_ospa_alignment"] = lo.transform ? "path" : "map";
+      m["landmarks_within_cutoff"] = om.within;
+      m["landmark_rmse_within_cutoff_m"] = om.withinRmse;
       m["landmarks_matched"] = lm0.matched;
       m["landmarks_missing"] = lm0.missing;
       m["landmarks_spurious"] = lm0.spurious;
       std::cout << "landmark RMSE " << lm0.rmse << " m (mean " << lm0.mean << ", " << lm1.rmse << " aligned), matched "
-                << lm0.matched << ", missing " << lm0.missing << ", spurious " << lm0.spurious << "\n";
+                << lm0.matched << ", missing " << lm0.missing << ", spurious " << lm0.spurious << ", OSPA " << om.ospa << " m\n";
     }
     if (withIds > 0 || (!gtLm.empty() && !gt.empty())) {
       const AssociationScore sc = scoreAssociation(recs);

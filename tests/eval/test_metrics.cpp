@@ -3,6 +3,8 @@
 #include "amr_test_util.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
+#include <numeric>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -10,6 +12,7 @@
 #include "amr/core/error.hpp"
 #include "amr/core/tum.hpp"
 #include "amr/eval/landmark_metrics.hpp"
+#include "amr/eval/ospa.hpp"
 #include "amr/eval/trajectory_metrics.hpp"
 #include "amr/io/simulator.hpp"
 
@@ -191,6 +194,51 @@ TEST(EvalApp, TrajMetricsJsonAndBadInput) {
   EXPECT_NE(err.find("sim2"), std::string::npos) << err;
 }
 
+TEST(EvalApp, LandmarksAlignedByThePathWithOspa) {
+  // A map in a frame shifted by T (as amr-slam writes it: id,x,y and three variances, one duplicate), its path in
+  // the same frame: --traj/--gt-traj bring it onto the survey with the path's alignment.
+  const auto d = tmpDir() / "lm_path";
+  fs::create_directories(d);
+  const Pose2 T{2.0, -1.0, 0.4};
+  io::Rng rng(8);
+  const double area[4] = {0, 10, 0, 10};
+  const auto truth = io::randomLandmarks(6, area, rng);
+  io::writeLandmarksCsv(d / "g.csv", truth);
+  {
+    std::ofstream e(d / "e.csv");
+    e.precision(17);
+    e << "id,x,y,var_xx,var_xy,var_yy\n";
+    for (size_t k = 0; k <= truth.size(); ++k) {
+      double x, y;
+      T.inverse().transformPoint(truth[k % truth.size()].x, truth[k % truth.size()].y, x, y);
+      e << k << ',' << x << ',' << y << ",0.01,0,0.01\n";
+    }
+  }
+  std::vector<StampedPose2> gtPath, estPath;
+  for (int k = 0; k < 20; ++k) {
+    const Pose2 p{0.3 * k, std::sin(0.3 * k), 0.1 * k};
+    gtPath.push_back({double(k), p});
+    estPath.push_back({double(k), T.inverse().compose(p)});
+  }
+  writeTum(d / "gt.tum", gtPath);
+  writeTum(d / "est.tum", estPath);
+  const std::string args = "landmarks --ids unknown --est " + (d / "e.csv").string() + " --gt " + (d / "g.csv").string();
+  ASSERT_EQ(runApp(args + " --traj " + (d / "est.tum").string() + " --gt-traj " + (d / "gt.tum").string() + " -o " +
+                   (d / "out").string()),
+            0);
+  const auto j = nlohmann::json::parse(std::ifstream(d / "out" / "metrics.json"));
+  EXPECT_NEAR(j["rmse"].get<double>(), 0, 1e-9);
+  EXPECT_EQ(j["matched"].get<int>(), 6);
+  EXPECT_NEAR(j["ospa"].get<double>(), std::sqrt(1.0 / 7), 1e-9);  // the duplicate costs the 1 m cut-off
+  EXPECT_NEAR(j["ospa_localisation"].get<double>(), 0, 1e-9);
+  EXPECT_EQ(j["within_cutoff"].get<int>(), 6);
+  std::string err;
+  EXPECT_EQ(runApp(args + " --traj " + (d / "est.tum").string(), &err), 2);
+  EXPECT_NE(err.find("--gt-traj"), std::string::npos) << err;
+  EXPECT_EQ(runApp(args + " --cutoff 0", &err), 2);
+  EXPECT_NE(err.find("cut-off"), std::string::npos) << err;
+}
+
 TEST(EvalApp, NeesFromLoggedCovariances) {
   const auto d = tmpDir();
   io::Rng rng(21);
@@ -246,4 +294,115 @@ TEST(EvalApp, NeesOfAnAmrLocalizeRun) {
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["samples"].get<int>(), 200);
   EXPECT_NEAR(j["nees_mean"].get<double>(), own, 1e-6 * own);
+}
+
+namespace {
+// Brute force over all injections of the smaller side into the larger: the reference for the Hungarian method.
+double bruteForceAssignmentCost(const Eigen::MatrixXd& c) {
+  const bool t = c.rows() > c.cols();
+  const Eigen::MatrixXd a = t ? Eigen::MatrixXd(c.transpose()) : c;
+  std::vector<int> cols(a.cols());
+  std::iota(cols.begin(), cols.end(), 0);
+  double best = 1e300;
+  do {
+    double s = 0;
+    for (int i = 0; i < a.rows(); ++i) s += a(i, cols[i]);
+    best = std::min(best, s);
+  } while (std::next_permutation(cols.begin(), cols.end()));
+  return best;
+}
+}  // namespace
+
+TEST(Ospa, HungarianAssignmentIsOptimal) {
+  io::Rng rng(11);
+  for (auto [r, c] : {std::pair{6, 6}, {4, 7}, {7, 3}, {1, 5}, {5, 1}}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::MatrixXd cost(r, c);
+      for (int i = 0; i < r; ++i)
+        for (int j = 0; j < c; ++j) cost(i, j) = std::floor(10 * rng.uniform(0, 1));  // ties on purpose
+      const auto col = eval::minCostAssignment(cost);
+      ASSERT_EQ(int(col.size()), r);
+      std::vector<int> seen(c, 0);
+      double s = 0;
+      int assigned = 0;
+      for (int i = 0; i < r; ++i) {
+        if (col[i] < 0) continue;
+        ASSERT_LT(col[i], c);
+        EXPECT_EQ(seen[col[i]]++, 0) << "column used twice";
+        s += cost(i, col[i]), ++assigned;
+      }
+      EXPECT_EQ(assigned, std::min(r, c));
+      EXPECT_NEAR(s, bruteForceAssignmentCost(cost), 1e-9) << r << "x" << c << " trial " << trial;
+    }
+  }
+}
+
+TEST(Ospa, GoldenValues) {
+  using V = Eigen::Vector2d;
+  const std::vector<V> truth{{0, 0}, {5, 0}, {0, 5}, {5, 5}};
+  EXPECT_NEAR(eval::ospa(truth, truth, 1.0).ospa, 0.0, 1e-12);
+  // Errors 0.3 and 0.4 on two of four: sqrt((0.09 + 0.16) / 4).
+  auto moved = truth;
+  moved[0].x() += 0.3, moved[3].y() -= 0.4;
+  auto m = eval::ospa(moved, truth, 1.0);
+  EXPECT_NEAR(m.ospa, std::sqrt(0.25 / 4), 1e-12);
+  EXPECT_EQ(m.within, 4u);
+  EXPECT_NEAR(m.withinRmse, std::sqrt(0.25 / 4), 1e-12);
+  // A duplicate 0.2 m from a landmark: five estimates, the extra one costs c^2: sqrt(1 / 5).
+  auto dup = truth;
+  dup.push_back({5.2, 5});
+  m = eval::ospa(dup, truth, 1.0);
+  EXPECT_NEAR(m.ospa, std::sqrt(1.0 / 5), 1e-12);
+  EXPECT_NEAR(m.cardinality, std::sqrt(1.0 / 5), 1e-12);
+  EXPECT_NEAR(m.localisation, 0.0, 1e-12);
+  // One landmark 3 m off with c = 1: counted as 1 m (sqrt(1 / 4)), not as 3 m; missing all: c.
+  auto far = truth;
+  far[1].y() += 3;
+  EXPECT_NEAR(eval::ospa(far, truth, 1.0).ospa, 0.5, 1e-12);
+  EXPECT_NEAR(eval::ospa({}, truth, 2.0).ospa, 2.0, 1e-12);
+  EXPECT_NEAR(eval::ospa({}, {}, 1.0).ospa, 0.0, 0.0);
+  EXPECT_THROW(eval::ospa(truth, truth, 0.0), BadInput);
+}
+
+TEST(Ospa, GroupsGiveTheSameValueAsOneAssignment) {
+  // Clustered landmarks with duplicates and misses: the per-group solution equals one assignment over all pairs.
+  io::Rng rng(5);
+  std::vector<Eigen::Vector2d> est, truth;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d centre(10.0 * k, 0);
+    for (int i = 0; i < 2; ++i) truth.push_back(centre + Eigen::Vector2d(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)));
+    for (int i = 0; i < 1 + k % 3; ++i) est.push_back(centre + Eigen::Vector2d(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6)));
+  }
+  const double c = 1.0;
+  Eigen::MatrixXd cost(est.size(), truth.size());
+  for (size_t i = 0; i < est.size(); ++i)
+    for (size_t j = 0; j < truth.size(); ++j) cost(i, j) = std::pow(std::min((est[i] - truth[j]).norm(), c), 2);
+  const auto col = eval::minCostAssignment(cost);
+  double s = 0;
+  for (size_t i = 0; i < col.size(); ++i) s += col[i] >= 0 ? cost(i, col[i]) : 0.0;
+  const size_t n = std::max(est.size(), truth.size());
+  const double direct = std::sqrt((s + c * c * double(n - std::min(est.size(), truth.size()))) / double(n));
+  EXPECT_NEAR(eval::ospa(est, truth, c).ospa, direct, 1e-12);
+  EXPECT_NEAR(eval::ospa(truth, est, c).ospa, direct, 1e-12);  // symmetric
+}
+
+TEST(LandmarkMetrics, AGivenTransformReplacesTheFit) {
+  const std::vector<io::Landmark> gt{{0, 0, 0}, {1, 4, 0}, {2, 0, 3}};
+  const Pose2 T{1.0, -2.0, 0.3};
+  std::vector<io::Landmark> est;
+  for (const auto& l : gt) {
+    double x, y;
+    T.inverse().transformPoint(l.x, l.y, x, y);
+    est.push_back({-1, x, y});
+  }
+  est.push_back(est[1]);  // a duplicate
+  eval::LandmarkOptions o;
+  o.useIds = false;
+  o.transform = T;
+  const auto m = eval::evaluateLandmarks(est, gt, o);
+  EXPECT_EQ(m.matched, 3u);
+  EXPECT_NEAR(m.rmse, 0.0, 1e-12);
+  EXPECT_NEAR(m.ospa.ospa, std::sqrt(1.0 / 4), 1e-12);  // the duplicate costs c = 1 m
+  o.transform = Pose2{};
+  EXPECT_GT(eval::evaluateLandmarks(est, gt, o).ospa.ospa, 0.5);  // unaligned
 }

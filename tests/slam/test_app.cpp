@@ -191,11 +191,17 @@ TEST(SlamApp, MrclamUnknownIdsBelowKfSlam) {
   if (!fs::exists(ds)) GTEST_SKIP() << "dataset MRCLAM_Dataset6 not found at " << ds;
   const auto d = test::tempDir("slam_mrclam_unknown");
   // kf-slam on the same rawlog (bench/slam/mrclam_unknown_ids.sh): ATE 1.504 m with assocNN (149 landmarks),
-  // 1.807 m with assocJCBB (116 landmarks), SE(2)-aligned.
-  for (const auto& [a, kfAte] : {std::pair<std::string, double>{"nn", 1.504}, {"jcbb", 1.807}}) {
+  // 1.807 m with assocJCBB (116 landmarks), SE(2)-aligned; map OSPA (c = 1 m, aligned by the path) 0.961 / 0.957 m.
+  struct Peer {
+    std::string association;
+    double ate, ospa;
+  };
+  for (const auto& [a, kfAte, kfOspa] : {Peer{"nn", 1.504, 0.961}, Peer{"jcbb", 1.807, 0.957}}) {
     const auto m = runMrclam(ds, d, 2, "unknown", a, "--association " + a);
     ASSERT_FALSE(m.empty()) << a;
     EXPECT_LT(m["ate_rmse_m"].get<double>(), kfAte) << a;
+    EXPECT_EQ(m["landmark_ospa_alignment"], "path") << a;
+    EXPECT_LT(m["landmark_ospa_m"].get<double>(), kfOspa) << a;
     EXPECT_LT(m["landmarks"].get<int>(), 60) << a;
     EXPECT_EQ(m["unhealthy_steps"], 0) << a;
   }

@@ -24,8 +24,8 @@ std::vector<Landmark> readLandmarksCsv(const std::filesystem::path& file) {
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     if (n == 1 && line.find_first_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos) continue;  // header
     const auto f = splitCsvLine(line, CsvOptions{',', false, '\0'}, file.string(), n);
-    if (f.size() != 3)
-      throwBadInput(file.string(), n, "expected 3 fields id,x,y, got " + std::to_string(f.size()));
+    if (f.size() < 3)
+      throwBadInput(file.string(), n, "expected the fields id,x,y first, got " + std::to_string(f.size()) + " fields");
     const std::string id = f[0].substr(0, f[0].find_last_not_of(" \t") + 1);
     char* end = nullptr;
     errno = 0;

@@ -57,7 +57,10 @@ LandmarkMetrics evaluateLandmarks(const std::vector<Landmark>& est, const std::v
     for (size_t j = 0; j < gt.size(); ++j) byId[gt[j].id] = j;
     for (size_t i = 0; i < est.size(); ++i)
       if (auto it = byId.find(est[i].id); it != byId.end()) m.pairs.push_back({i, it->second});
-    T = align(m.pairs, opt.withScale);
+    T = opt.transform ? Similarity2{*opt.transform, 1.0} : align(m.pairs, opt.withScale);
+  } else if (opt.transform) {
+    T.rigid = *opt.transform;
+    m.pairs = mutualNearest(est, gt, T.rigid, opt.gate);
   } else {
     for (int it = 0; it < 50; ++it) {
       auto pairs = mutualNearest(est, gt, T.rigid, opt.gate);
@@ -89,6 +92,10 @@ LandmarkMetrics evaluateLandmarks(const std::vector<Landmark>& est, const std::v
     m.rmse = std::sqrt(s / double(m.matched));
     m.mean /= double(m.matched);
   }
+  std::vector<Eigen::Vector2d> aligned, truth;
+  for (const auto& l : est) aligned.push_back(T.apply(l.x, l.y));
+  for (const auto& l : gt) truth.push_back({l.x, l.y});
+  m.ospa = ospa(aligned, truth, opt.ospaCutoff);
   return m;
 }
 

@@ -11,7 +11,8 @@ struct Landmark {
   double x = 0, y = 0;
 };
 
-/// Landmark CSV "id,x,y" (header line optional on reading, '#' comments). Errors name file and line.
+/// Landmark CSV "id,x,y" (header line optional on reading, '#' comments; columns after y, such as amr-slam's
+/// var_xx,var_xy,var_yy, are ignored). Errors name file and line.
 std::vector<Landmark> readLandmarksCsv(const std::filesystem::path& file);
 void writeLandmarksCsv(const std::filesystem::path& file, const std::vector<Landmark>& lms);
 
