@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
   std::string alphaText = "0.01,0.0005,0.001,0.01";
   EkfSlamConfig cfg;
   bool noOdoCov = false, noObsNoise = false, gtPositionsOnly = false;
-  double fovDeg = 0, truthGate = 0.5, maxDt = 0.02;
+  double fovDeg = 0, truthGate = 0.5, maxDt = 0.02, calibrationAuto = 2;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("-o,--output", outDir, "Output directory")->required();
   app.add_option("--association", association, "known | nn | jcbb")->capture_default_str();
@@ -130,6 +130,10 @@ int main(int argc, char** argv) {
   app.add_option("--no-odo-std-yaw-deg", cfg.noOdometryStdYawDeg, "... and of its heading (deg)")->capture_default_str();
   app.add_flag("--odo-calibration,!--no-odo-calibration", cfg.odometryCalibration.enabled,
                "Unicycle: learn scale factors of the odometry's translation and rotation as two more states")
+      ->capture_default_str();
+  app.add_option("--odo-calibration-auto", calibrationAuto,
+                 "Unless --odo-calibration/--no-odo-calibration is given: when a run's mean NIS/dof exceeds this, "
+                 "run again with the odometry scales and keep the run with the lower NIS/dof (0 = never)")
       ->capture_default_str();
   app.add_option("--huber", cfg.huberThreshold,
                  "Robust update: innovation components beyond this many sigmas are down-weighted (0 = off)")
@@ -177,6 +181,8 @@ int main(int argc, char** argv) {
     if (!(cfg.rangeStdRel >= 0) || !std::isfinite(cfg.rangeStdRel)) throw BadInput("--range-std-rel must be >= 0");
     if (cfg.da.jcbbMaxObs < 1) throw BadInput("--jcbb-max-obs must be >= 1");
     if (!(cfg.rangeBiasStd >= 0) || !std::isfinite(cfg.rangeBiasStd)) throw BadInput("--range-bias-std must be >= 0");
+    const bool calibrationGiven = app.get_option("--odo-calibration")->count() > 0;
+    if (!(calibrationAuto >= 0)) throw BadInput("--odo-calibration-auto must be >= 0");
     if (cfg.odometryCalibration.enabled && cfg.robot != slam::RobotModel::Unicycle)
       throw BadInput("--odo-calibration: only with --robot unicycle (the point robot's heading is not estimated)");
     run.config() = {{"rawlog", rawlog},
@@ -205,7 +211,8 @@ int main(int argc, char** argv) {
                     {"adaptive_motion_memory", cfg.adaptiveMotionMemory},
                     {"adaptive_motion_min", cfg.adaptiveMotionMin},
                     {"range_bias_std", cfg.rangeBiasStd},
-                    {"odo_calibration", cfg.odometryCalibration.enabled}};
+                    {"odo_calibration", cfg.odometryCalibration.enabled},
+                    {"odo_calibration_auto", calibrationAuto}};
 
     bool gtByIndex = false;
     std::vector<StampedPose2> gt;
@@ -256,101 +263,141 @@ int main(int argc, char** argv) {
     // MRPT's robot-path files list the pose before the first action, then one per step.
     const size_t gtOffset = gtByIndex && gt.size() == steps.size() + 1 ? 1 : 0;
 
-    EkfSlam slam(cfg);
-    slam.reset(x0);
+    { EkfSlam probe(cfg); }  // the configuration is valid (throws BadInput otherwise)
     if (app::stopAfterCheck("amr-slam")) return kExitOk;
+    // One pass of the filter over the rawlog; steps.csv's rows are kept until the pass that is written is known.
+    struct FilterPass {
+      std::unique_ptr<EkfSlam> slam;
+      std::vector<std::vector<double>> rows;
+      std::vector<StampedPose2> traj, gtMatched, estMatched;
+      std::vector<ObservationRecord> recs;
+      size_t noOdo = 0, rejected = 0, unassociated = 0, nodeLimitSteps = 0, neesN = 0, nonFinite = 0;
+      double neesSum = 0, msSum = 0, msMax = 0, nisSum = 0;
+      long nisDof = 0;
+      double nisPerDof() const { return nisDof > 0 ? nisSum / double(nisDof) : std::nan(""); }
+    };
+    auto runFilter = [&](const EkfSlamConfig& c) {
+      FilterPass fp;
+      fp.slam = std::make_unique<EkfSlam>(c);
+      EkfSlam& slam = *fp.slam;
+      slam.reset(x0);
+      Progress progress("amr-slam", steps.size());
+      for (size_t k = 0; k < steps.size(); ++k) {
+        const io::RawlogStep& s = steps[k];
+        const auto t0 = std::chrono::steady_clock::now();
+        const Eigen::Matrix3d* C = s.odometry && s.odometry->covariance ? &*s.odometry->covariance : nullptr;
+        // The initial pose is the pose at the first step: a first step without odometry is no motion at all.
+        if (k == 0 && !s.odometry) {
+          ++fp.noOdo;
+        } else if (!slam.predict(s.odometry ? &s.odometry->delta : nullptr, C)) {
+          ++fp.noOdo;
+        }
+        SlamStepStats tot;
+        tot.nis = 0;
+        std::vector<std::pair<const io::RangeBearingScan*, std::vector<int>>> decided;
+        for (const auto& o : s.landmarks) {
+          std::vector<localization::RangeBearingObs> obs;
+          for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing, it.covariance});
+          const SlamStepStats st =
+              slam.update(obs, o.sensorPose, o.rangeStd, o.bearingStd, o.maxRange, o.fieldOfView);
+          tot.observations += st.observations;
+          tot.rejected += st.rejected;
+          tot.associated += st.associated;
+          tot.newLandmarks += st.newLandmarks;
+          tot.unassociated += st.unassociated;
+          tot.dof += st.dof;
+          if (st.dof > 0) tot.nis += st.nis, fp.nisSum += st.nis, fp.nisDof += st.dof;
+          tot.jcbbNodes += st.jcbbNodes;
+          tot.jcbbNodeLimit = tot.jcbbNodeLimit || st.jcbbNodeLimit;
+          decided.push_back({&o, st.landmarkIds});
+        }
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        fp.msSum += ms;
+        fp.msMax = std::max(fp.msMax, ms);
+        if (!slam.healthy()) ++fp.nonFinite;
+        fp.rejected += size_t(tot.rejected);
+        fp.unassociated += size_t(tot.unassociated);
+        fp.nodeLimitSteps += tot.jcbbNodeLimit;
+        const Pose2 x = slam.pose();
+        const Eigen::Matrix3d P = slam.poseCovariance();
+        fp.traj.push_back({s.t, x});
+        double gtErr = std::nan(""), ne = std::nan("");
+        const auto g = truthAt(k + gtOffset);
+        if (g && gtPositionsOnly) {
+          fp.gtMatched.push_back({s.t, *g});
+          fp.estMatched.push_back({s.t, x});
+        } else if (g) {
+          gtErr = std::hypot(x.x - g->x, x.y - g->y);
+          const double key = gtByIndex ? double(k) : s.t;  // MRPT's logs may repeat one stamp
+          fp.gtMatched.push_back({key, *g});
+          fp.estMatched.push_back({key, x});
+          try {
+            ne = cfg.robot == RobotModel::Unicycle
+                     ? poseNees(x, *g, P)
+                     : nees(Eigen::Vector2d(x.x - g->x, x.y - g->y), Eigen::Matrix2d(P.topLeftCorner<2, 2>()));
+          } catch (const std::invalid_argument&) {  // a singular covariance (e.g. the start) has no NEES
+          }
+          if (std::isfinite(ne)) fp.neesSum += ne, ++fp.neesN;
+        }
+        // Association records: the true landmark from the id when the log has ids, else from the geometry.
+        for (const auto& [o, ids] : decided)
+          for (size_t j = 0; j < o->items.size(); ++j) {
+            int truth = -1;
+            const auto& it = o->items[j];
+            if (withIds > 0) {
+              truth = it.id;
+            } else if (g && !gtLm.empty() && std::isfinite(it.range) && std::isfinite(it.bearing)) {
+              truth = trueLandmarkOf({it.id, it.range, it.bearing}, *g, o->sensorPose, gtLm, truthGate);
+            }
+            fp.recs.push_back({truth, ids[j]});
+          }
+        fp.rows.push_back({s.t, x.x, x.y, x.yaw, P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2),
+                 double(slam.landmarkCount()), double(tot.observations), double(tot.associated),
+                 double(tot.newLandmarks), double(tot.unassociated), double(tot.rejected),
+                 tot.dof > 0 ? tot.nis : std::nan(""), double(tot.dof), double(tot.jcbbNodes),
+                 tot.jcbbNodeLimit ? 1.0 : 0.0, gtErr, ne, ms});
+        progress.update(k + 1);
+      }
+      progress.finish();
+      return fp;
+    };
+
+    FilterPass pass = runFilter(cfg);
+    // Model selection by the innovations: a mean NIS/dof above --odo-calibration-auto says the motion model is
+    // wrong by more than noise (MRCLAM Datasets 2-7: 0.5-1.5; Dataset 9, whose odometry over-states turns 1.6x:
+    // 3.1-5.3). The rawlog is then run again with the odometry scales as states, and the pass whose innovations
+    // fit better is kept.
+    nlohmann::json autoCalibration;
+    if (calibrationAuto > 0 && !calibrationGiven && cfg.robot == RobotModel::Unicycle && withOdo > 0 &&
+        pass.nisPerDof() > calibrationAuto) {
+      EkfSlamConfig withScales = cfg;
+      withScales.odometryCalibration.enabled = true;
+      FilterPass second = runFilter(withScales);
+      const bool better = second.nisPerDof() < pass.nisPerDof();
+      autoCalibration = {{"nis_per_dof_without", pass.nisPerDof()},
+                         {"nis_per_dof_with", second.nisPerDof()},
+                         {"used", better}};
+      char v[96];
+      std::snprintf(v, sizeof v, "mean NIS/dof %.2f > %.2f: ran again with the odometry scales (NIS/dof %.2f)",
+                    pass.nisPerDof(), calibrationAuto, second.nisPerDof());
+      run.warn(std::string(v) + (better ? ", keeping that run (--odo-calibration)" : ", not better: kept the first"));
+      if (better) pass = std::move(second), cfg = withScales;
+    }
+    EkfSlam& slam = *pass.slam;
+    slam.covarianceGuard().report(run);
     CsvWriter csv(run.path("steps.csv"),
                   {"t", "x", "y", "yaw", "cov_xx", "cov_xy", "cov_xyaw", "cov_yy", "cov_yyaw", "cov_yawyaw",
                    "landmarks", "observations", "associated", "new_landmarks", "unassociated", "rejected", "nis",
                    "nis_dof", "jcbb_nodes", "jcbb_node_limit", "gt_err", "nees", "step_ms"});
-    std::vector<StampedPose2> traj, gtMatched, estMatched;
-    std::vector<ObservationRecord> recs;
-    size_t noOdo = 0, rejected = 0, unassociated = 0, nodeLimitSteps = 0, neesN = 0, nonFinite = 0;
-    double neesSum = 0, msSum = 0, msMax = 0, nisSum = 0;
-    long nisDof = 0;
-    Progress progress("amr-slam", steps.size());
-    for (size_t k = 0; k < steps.size(); ++k) {
-      const io::RawlogStep& s = steps[k];
-      const auto t0 = std::chrono::steady_clock::now();
-      const Eigen::Matrix3d* C = s.odometry && s.odometry->covariance ? &*s.odometry->covariance : nullptr;
-      // The initial pose is the pose at the first step: a first step without odometry is no motion at all.
-      if (k == 0 && !s.odometry) {
-        ++noOdo;
-      } else if (!slam.predict(s.odometry ? &s.odometry->delta : nullptr, C)) {
-        ++noOdo;
-      }
-      SlamStepStats tot;
-      tot.nis = 0;
-      std::vector<std::pair<const io::RangeBearingScan*, std::vector<int>>> decided;
-      for (const auto& o : s.landmarks) {
-        std::vector<localization::RangeBearingObs> obs;
-        for (const auto& it : o.items) obs.push_back({it.id, it.range, it.bearing, it.covariance});
-        const SlamStepStats st =
-            slam.update(obs, o.sensorPose, o.rangeStd, o.bearingStd, o.maxRange, o.fieldOfView);
-        tot.observations += st.observations;
-        tot.rejected += st.rejected;
-        tot.associated += st.associated;
-        tot.newLandmarks += st.newLandmarks;
-        tot.unassociated += st.unassociated;
-        tot.dof += st.dof;
-        if (st.dof > 0) tot.nis += st.nis, nisSum += st.nis, nisDof += st.dof;
-        tot.jcbbNodes += st.jcbbNodes;
-        tot.jcbbNodeLimit = tot.jcbbNodeLimit || st.jcbbNodeLimit;
-        decided.push_back({&o, st.landmarkIds});
-      }
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      msSum += ms;
-      msMax = std::max(msMax, ms);
-      if (!slam.healthy()) ++nonFinite;
-      rejected += size_t(tot.rejected);
-      unassociated += size_t(tot.unassociated);
-      nodeLimitSteps += tot.jcbbNodeLimit;
-      const Pose2 x = slam.pose();
-      const Eigen::Matrix3d P = slam.poseCovariance();
-      traj.push_back({s.t, x});
-      double gtErr = std::nan(""), ne = std::nan("");
-      const auto g = truthAt(k + gtOffset);
-      if (g && gtPositionsOnly) {
-        gtMatched.push_back({s.t, *g});
-        estMatched.push_back({s.t, x});
-      } else if (g) {
-        gtErr = std::hypot(x.x - g->x, x.y - g->y);
-        const double key = gtByIndex ? double(k) : s.t;  // MRPT's logs may repeat one stamp
-        gtMatched.push_back({key, *g});
-        estMatched.push_back({key, x});
-        try {
-          ne = cfg.robot == RobotModel::Unicycle
-                   ? poseNees(x, *g, P)
-                   : nees(Eigen::Vector2d(x.x - g->x, x.y - g->y), Eigen::Matrix2d(P.topLeftCorner<2, 2>()));
-        } catch (const std::invalid_argument&) {  // a singular covariance (e.g. the start) has no NEES
-        }
-        if (std::isfinite(ne)) neesSum += ne, ++neesN;
-      }
-      // Association records: the true landmark from the id when the log has ids, else from the geometry.
-      for (const auto& [o, ids] : decided)
-        for (size_t j = 0; j < o->items.size(); ++j) {
-          int truth = -1;
-          const auto& it = o->items[j];
-          if (withIds > 0) {
-            truth = it.id;
-          } else if (g && !gtLm.empty() && std::isfinite(it.range) && std::isfinite(it.bearing)) {
-            truth = trueLandmarkOf({it.id, it.range, it.bearing}, *g, o->sensorPose, gtLm, truthGate);
-          }
-          recs.push_back({truth, ids[j]});
-        }
-      csv.row({s.t, x.x, x.y, x.yaw, P(0, 0), P(0, 1), P(0, 2), P(1, 1), P(1, 2), P(2, 2),
-               double(slam.landmarkCount()), double(tot.observations), double(tot.associated),
-               double(tot.newLandmarks), double(tot.unassociated), double(tot.rejected),
-               tot.dof > 0 ? tot.nis : std::nan(""), double(tot.dof), double(tot.jcbbNodes),
-               tot.jcbbNodeLimit ? 1.0 : 0.0, gtErr, ne, ms});
-      progress.update(k + 1);
-    }
-    progress.finish();
-    slam.covarianceGuard().report(run);
-    const double nisPerDof = nisDof > 0 ? nisSum / double(nisDof) : std::nan("");
-    // A consistent filter gives ~1 over thousands of dof (MRCLAM Datasets 2-7: 0.5-1.5); Dataset 9's odometry
-    // over-states turns by 1.6x and gives 3.1-5.3 without the odometry scales (docs/slam.md).
-    if (nisPerDof > 2 && !cfg.odometryCalibration.enabled) {
+    for (const auto& r : pass.rows) csv.row(r);
+    const auto &traj = pass.traj, &gtMatched = pass.gtMatched, &estMatched = pass.estMatched;
+    const auto& recs = pass.recs;
+    const size_t noOdo = pass.noOdo, rejected = pass.rejected, unassociated = pass.unassociated,
+                 nodeLimitSteps = pass.nodeLimitSteps, neesN = pass.neesN, nonFinite = pass.nonFinite;
+    const double neesSum = pass.neesSum, msSum = pass.msSum, msMax = pass.msMax;
+    const double nisPerDof = pass.nisPerDof();
+    // (A consistent filter gives ~1 over thousands of dof; see the model selection above.)
+    if (nisPerDof > 2 && !cfg.odometryCalibration.enabled && autoCalibration.is_null()) {
       char v[32];
       std::snprintf(v, sizeof v, "%.2f", nisPerDof);
       run.warn(std::string("mean NIS/dof ") + v +
@@ -386,6 +433,8 @@ int main(int argc, char** argv) {
     m["nis_per_dof"] = nisPerDof;
     m["range_bias_m"] = slam.rangeBias();
     m["odometry_scales"] = {slam.odometryScales()(0), slam.odometryScales()(1)};
+    m["odometry_calibration_used"] = cfg.odometryCalibration.enabled;
+    if (!autoCalibration.is_null()) m["odometry_calibration_auto"] = autoCalibration;
     m["range_bias_std_m"] = std::sqrt(slam.rangeBiasVariance());
     m["step_ms_mean"] = msSum / double(steps.size());
     m["step_ms_max"] = msMax;

@@ -67,11 +67,13 @@ TEST(SlamApp, OverStatedTurnsAreFlaggedAndCalibrated) {
                                                 "--odo-scale 1,1.6 -o " + log);
   ASSERT_EQ(sim.code, 0) << sim.output;
   const std::string gt = " --gt " + p + ".gt.tum --gt-landmarks " + p + ".landmarks.csv";
-  const auto plain = test::runApp("amr-slam", "--rawlog " + log + " -o " + (d / "plain").string() + gt);
+  const auto plain =
+      test::runApp("amr-slam", "--rawlog " + log + " -o " + (d / "plain").string() + gt + " --no-odo-calibration");
   ASSERT_EQ(plain.code, 0) << plain.output;
-  EXPECT_NE(plain.output.find("--odo-calibration"), std::string::npos) << plain.output;
+  EXPECT_NE(plain.output.find("--odo-calibration learns it"), std::string::npos) << plain.output;
   const auto m0 = metrics(d / "plain");
   EXPECT_GT(m0["nis_per_dof"].get<double>(), 2);
+  EXPECT_FALSE(m0["odometry_calibration_used"].get<bool>());
   const auto cal = test::runApp("amr-slam", "--rawlog " + log + " -o " + (d / "cal").string() + gt + " --odo-calibration");
   ASSERT_EQ(cal.code, 0) << cal.output;
   EXPECT_EQ(cal.output.find("NIS/dof"), std::string::npos) << cal.output;
@@ -80,6 +82,23 @@ TEST(SlamApp, OverStatedTurnsAreFlaggedAndCalibrated) {
   EXPECT_LT(m1["nis_per_dof"].get<double>(), 1.2);
   EXPECT_LT(m1["landmark_rmse_aligned_m"].get<double>(), 0.5 * m0["landmark_rmse_aligned_m"].get<double>());
   EXPECT_LT(m1["ate_rmse_m"].get<double>(), 0.6 * m0["ate_rmse_m"].get<double>());
+  // The defaults see the NIS/dof above 2, run again with the scales and keep that run: the same map as above.
+  const auto aut = test::runApp("amr-slam", "--rawlog " + log + " -o " + (d / "auto").string() + gt);
+  ASSERT_EQ(aut.code, 0) << aut.output;
+  EXPECT_NE(aut.output.find("ran again with the odometry scales"), std::string::npos) << aut.output;
+  const auto m2 = metrics(d / "auto");
+  EXPECT_TRUE(m2["odometry_calibration_used"].get<bool>());
+  EXPECT_NEAR(m2["odometry_calibration_auto"]["nis_per_dof_without"].get<double>(), m0["nis_per_dof"].get<double>(), 1e-12);
+  EXPECT_EQ(m2["landmark_rmse_aligned_m"], m1["landmark_rmse_aligned_m"]);
+  EXPECT_EQ(m2["ate_rmse_m"], m1["ate_rmse_m"]);
+  // Without the odometry's error the first run is kept and nothing is run again.
+  const auto fine = test::runApp("amr-simulate", "landmarks --random 40 --area 0,20,0,14 --steps 300 --seed 3 -o " +
+                                                     (d / "fine.rawlog").string());
+  ASSERT_EQ(fine.code, 0) << fine.output;
+  const auto f = test::runApp("amr-slam", "--rawlog " + (d / "fine.rawlog").string() + " -o " + (d / "fine").string());
+  ASSERT_EQ(f.code, 0) << f.output;
+  EXPECT_EQ(f.output.find("NIS/dof"), std::string::npos) << f.output;
+  EXPECT_FALSE(metrics(d / "fine")["odometry_calibration_used"].get<bool>());
 }
 
 TEST(SlamApp, BadInputIsCountedOrRefused) {
