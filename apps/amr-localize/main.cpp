@@ -15,6 +15,7 @@
 #include "amr/core/progress.hpp"
 #include "amr/core/run_log.hpp"
 #include "amr/core/tum.hpp"
+#include "amr/io/planarity.hpp"
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/core/consistency.hpp"
 #include "amr/localization/ekf_localization.hpp"
@@ -263,8 +264,9 @@ int main(int argc, char** argv) {
       if (!gtByIndex)
         std::sort(gt.begin(), gt.end(), [](const StampedPose2& a, const StampedPose2& b) { return a.t < b.t; });
     }
-    const std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
+    std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
     if (steps.empty()) throwBadInput(rawlog, "no steps");
+    if (const auto note = io::projectToPlane(steps, rawlog).projectionNote(); !note.empty()) run.warn(note);
     const auto gtAtSteps = groundTruthAtSteps(steps, gt, gtByIndex, gtFile + " against " + rawlog);
     size_t nScans = 0, nLm = 0;
     for (const auto& s : steps) {

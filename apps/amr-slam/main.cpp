@@ -21,6 +21,7 @@
 #include "amr/core/tum.hpp"
 #include "amr/eval/landmark_metrics.hpp"
 #include "amr/eval/trajectory_metrics.hpp"
+#include "amr/io/planarity.hpp"
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/maps/map_canvas.hpp"
 #include "amr/slam/association_scoring.hpp"
@@ -228,8 +229,9 @@ int main(int argc, char** argv) {
       gtLm = readGtLandmarks(gtLmFile);
       if (gtLm.empty()) throwBadInput(gtLmFile, "no landmarks");
     }
-    const std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
+    std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
     if (steps.empty()) throwBadInput(rawlog, "no steps");
+    if (const auto note = io::projectToPlane(steps, rawlog).projectionNote(); !note.empty()) run.warn(note);
     size_t nObs = 0, withOdo = 0, withIds = 0;
     for (const auto& s : steps) {
       withOdo += s.odometry.has_value();
@@ -474,7 +476,7 @@ int main(int argc, char** argv) {
       std::vector<Landmark> est;
       for (const auto& l : lms) est.push_back({l.id, l.m(0), l.m(1)});
       eval::LandmarkOptions lo;
-      lo.useIds = withIds > 0;
+      lo.useIds = withIds > 0 && cfg.association == Association::Known;  // nn / jcbb number their own landmarks
       lo.align = eval::Alignment::None;
       const auto lm0 = eval::evaluateLandmarks(est, gtLm, lo);
       lo.align = eval::Alignment::SE2;

@@ -8,6 +8,7 @@
 #include <zlib.h>
 
 #include "amr/core/error.hpp"
+#include "amr/io/planarity.hpp"
 #include "amr/io/rawlog_reader.hpp"
 #include "amr/io/rawlog_writer.hpp"
 
@@ -75,6 +76,35 @@ TEST(RawlogReader, ThreeDActionsGivePlanarOdometry) {
   EXPECT_EQ(steps.size(), 601u);
   EXPECT_EQ(odo, 600u);
   EXPECT_EQ(cov, 600u);
+}
+
+TEST(Planarity, ThreeDMotionIsRefusedAndElevatedReadingsAreProjected) {
+  // MRPT's 6-D demo moves in z, pitch and roll: refused, naming the file.
+  const auto f = kMrpt / "kf-slam_6D_demo.rawlog";
+  if (fs::exists(f)) {
+    auto steps = io::readRawlog(f);
+    try {
+      io::projectToPlane(steps, f.string());
+      ADD_FAILURE() << "a 3-D rawlog passed as planar";
+    } catch (const BadInput& e) {
+      EXPECT_NE(std::string(e.what()).find("kf-slam_6D_demo.rawlog"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("moves in 3-D"), std::string::npos) << e.what();
+    }
+  }
+  // A planar robot seeing a landmark 30 deg above its sensor at 2 m: its horizontal range is 2 cos 30 deg.
+  std::vector<io::RawlogStep> steps(2);
+  steps[1].odometry = io::OdometryIncrement{{0.1, 0, 0.01}, std::nullopt};
+  io::RangeBearingScan sc;
+  sc.items = {{1, 2.0, 0.3}, {2, 3.0, -0.2}};
+  sc.items[0].elevation = deg2rad(30);
+  steps[1].landmarks.push_back(sc);
+  const auto p = io::projectToPlane(steps, "x.rawlog");
+  EXPECT_EQ(p.projected, 1u);
+  EXPECT_NEAR(steps[1].landmarks[0].items[0].range, 2.0 * std::cos(deg2rad(30)), 1e-12);
+  EXPECT_EQ(steps[1].landmarks[0].items[1].range, 3.0);
+  EXPECT_NE(p.projectionNote().find("30.0 deg"), std::string::npos) << p.projectionNote();
+  steps[1].odometry->outOfPlane = {0, 0.01, 0};  // 0.6 deg of pitch in one step
+  EXPECT_THROW(io::projectToPlane(steps, "x.rawlog"), BadInput);
 }
 
 TEST(RawlogReader, MissingFileIsBadInput) {

@@ -37,6 +37,27 @@ TEST(SlamApp, KfSlamDemoLandmarksAtLeastAsGoodAsMrpt) {
   EXPECT_EQ(test::slurp(d / "landmarks.csv").substr(0, 28), "id,x,y,var_xx,var_xy,var_yy\n");
 }
 
+TEST(SlamApp, KfSlamDemoWithNearestNeighbourAssociation) {
+  // The log has ids; nn ignores them and numbers its own landmarks, so the map is scored without ids.
+  if (!fs::exists(kMrpt + "kf-slam_demo.rawlog")) GTEST_SKIP() << "MRPT dataset not found at " << kMrpt;
+  const auto d = test::tempDir("slam_kfdemo_nn");
+  const auto r = test::runApp("amr-slam", "--rawlog " + kMrpt + "kf-slam_demo.rawlog -o " + d.string() +
+                                              " --association nn --gt-landmarks " + kMrpt + "kf-slam_demo_ground_truth.txt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = metrics(d);
+  EXPECT_EQ(m["landmarks_matched"], 70);
+  EXPECT_LT(m["landmark_rmse_m"].get<double>(), 0.005);
+  EXPECT_GT(m["association_precision"].get<double>(), 0.99);
+}
+
+TEST(SlamApp, ThreeDRawlogIsRefused) {
+  if (!fs::exists(kMrpt + "kf-slam_6D_demo.rawlog")) GTEST_SKIP() << "MRPT dataset not found at " << kMrpt;
+  const auto r = test::runApp("amr-slam", "--rawlog " + kMrpt + "kf-slam_6D_demo.rawlog -o " +
+                                              test::tempDir("slam_6d").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("moves in 3-D"), std::string::npos) << r.output;
+}
+
 TEST(SlamApp, UnknownIdsPrecisionRecall) {
   const std::string ds = std::string(AMR_SOURCE_DIR) + "/datasets/landmarks_unknown_ids";
   for (const char* a : {"nn", "jcbb"}) {

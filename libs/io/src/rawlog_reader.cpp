@@ -106,6 +106,7 @@ RangeBearingScan convertBearing(const mrpt::obs::CObservationBearingRange& o) {
   if (o.validCovariances) s.rangeStd = s.bearingStd = 0;
   for (const auto& m : o.sensedData) {
     RangeBearing b{m.landmarkID, m.range, m.yaw, std::nullopt};
+    b.elevation = m.pitch;
     if (o.validCovariances) b.covariance = m.covariance.asEigen().block<2, 2>(0, 0);
     s.items.push_back(b);
   }
@@ -226,6 +227,7 @@ bool RawlogReader::next(RawlogStep& step) {
         OdometryIncrement inc;
         const auto& pdf = mv3->poseChange;
         inc.delta = toPose2(pdf.mean);
+        inc.outOfPlane = {pdf.mean.z(), pdf.mean.pitch(), pdf.mean.roll()};
         Eigen::Matrix3d c;
         const int idx[3] = {0, 1, 3};
         for (int i = 0; i < 3; ++i)

@@ -17,6 +17,8 @@ namespace amr::io {
 struct OdometryIncrement {
   Pose2 delta;
   std::optional<Eigen::Matrix3d> covariance;  ///< where the rawlog carries one
+  /// A 3-D action's out-of-plane part (z in m, pitch and roll in rad); zero for planar ones.
+  Eigen::Vector3d outOfPlane = Eigen::Vector3d::Zero();
 };
 
 /// A planar range scan (CObservation2DRangeScan). Beam k has angle angleStart + k * angleIncrement
@@ -36,6 +38,7 @@ struct RangeBearing {
       : id(id_), range(range_), bearing(bearing_), covariance(std::move(cov)) {}
   int id;  ///< landmark id, -1 when unknown
   double range, bearing;
+  double elevation = 0;  ///< the reading's pitch (rad; a 3-D sensor's landmarks off its plane), 0 for planar ones
   /// This measurement's own (range, bearing) covariance, where the sensor's noise depends on the measurement
   /// (MRPT's validCovariances); absent: the observation's rangeStd / bearingStd apply.
   std::optional<Eigen::Matrix2d> covariance;

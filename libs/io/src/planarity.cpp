@@ -1,0 +1,48 @@
+// Planar check of rawlog steps and projection of elevated range-bearing readings (amr/io/planarity.hpp).
+#include "amr/io/planarity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "amr/core/error.hpp"
+
+namespace amr::io {
+
+std::string Planarity::projectionNote() const {
+  if (projected == 0) return "";
+  char v[32];
+  std::snprintf(v, sizeof v, "%.1f", rad2deg(maxElevation));
+  return std::to_string(projected) + " range-bearing readings have an elevation (up to " + v +
+         " deg): their horizontal range r cos(elevation) is used";
+}
+
+Planarity projectToPlane(std::vector<RawlogStep>& steps, const std::string& file) {
+  Planarity p;
+  for (auto& s : steps) {
+    if (s.odometry) {
+      const Eigen::Vector3d& o = s.odometry->outOfPlane;
+      p.maxZ = std::max(p.maxZ, std::abs(o(0)));
+      p.maxTilt = std::max({p.maxTilt, std::abs(o(1)), std::abs(o(2))});
+    }
+    for (auto& l : s.landmarks)
+      for (auto& it : l.items)
+        if (it.elevation != 0 && std::isfinite(it.elevation)) {
+          p.maxElevation = std::max(p.maxElevation, std::abs(it.elevation));
+          it.range *= std::cos(it.elevation);
+          it.elevation = 0;
+          ++p.projected;
+        }
+  }
+  if (p.maxZ > 1e-3 || p.maxTilt > 1e-3) {
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "the robot moves in 3-D (odometry increments up to %.3g m in z, %.3g deg of pitch or roll): amr "
+                  "estimates planar poses (x, y, yaw)",
+                  p.maxZ, p.maxTilt * 180 / kPi);
+    throwBadInput(file, what);
+  }
+  return p;
+}
+
+}  // namespace amr::io
