@@ -158,3 +158,37 @@ TEST(MrptResimulation, FollowsTheGridOriginMrptSnapsTo) {
   EXPECT_LT(std::abs(onLattice), 0.05);  // under a cell
   EXPECT_NEAR(off, onLattice, 0.002);
 }
+
+// MRPT's graphslam-engine demos (mrpt-common): laser logs made by MRPT's own simulator on a map we did not draw,
+// with their ground truth ("t x y yaw" rows). The map is built from `simul`'s scans at the true poses
+// (amr-map from-rawlog); amr-localize with its defaults tracks `simul` and the noisier range_030_bearing_015 on
+// it from a start 0.28 m / 5 deg off: ATE 0.053 / 0.075 m (pf-localization, 2000 particles, on the same rawlogs
+// and map: 0.186 / 0.180 m).
+TEST(MrptGraphSlamDemos, DefaultsTrackMrptSimulatedLogsOnAMapBuiltFromOne) {
+  const fs::path d = "/usr/share/mrpt/datasets/graphslam-engine-demos/action_observations_map";
+  if (!fs::exists(d / "simul.rawlog")) GTEST_SKIP() << "MRPT dataset not found at " << d;
+  const fs::path dir = test::tempDir("mrpt_graphslam_demos");
+  const auto toTum = [&](const std::string& name) {
+    std::vector<StampedPose2> gt;
+    std::ifstream in(d / (name + ".rawlog.GT.txt"));
+    for (double t, x, y, yaw; in >> t >> x >> y >> yaw;) gt.push_back({t, {x, y, yaw}});
+    EXPECT_GT(gt.size(), 1000u) << name;
+    writeTum(dir / (name + ".tum"), gt);
+    return (dir / (name + ".tum")).string();
+  };
+  const std::string map = (dir / "simul.yaml").string();
+  const auto built = test::runApp("amr-map", "from-rawlog " + (d / "simul.rawlog").string() + " --poses " +
+                                                 toTum("simul") + " -o " + map);
+  ASSERT_EQ(built.code, 0) << built.output;
+  for (const auto& [name, bound] : {std::pair<std::string, double>{"simul", 0.08}, {"range_030_bearing_015", 0.11}}) {
+    const std::string out = (dir / ("loc_" + name)).string();
+    const auto r = test::runApp("amr-localize", "--rawlog " + (d / (name + ".rawlog")).string() + " --map " + map +
+                                                    " --gt " + toTum(name) + " -o " + out +
+                                                    " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10");
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::ifstream f(fs::path(out) / "run.json");
+    const auto m = nlohmann::json::parse(f)["metrics"];
+    EXPECT_LT(m["ate_rmse_m"].get<double>(), bound) << name;
+    EXPECT_GT(m["gt_matched_steps"].get<int>(), 1400) << name;
+  }
+}
