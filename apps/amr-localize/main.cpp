@@ -390,6 +390,7 @@ int main(int argc, char** argv) {
     m["motion_noise_scale"] = sum.motionNoiseScale;
     if (std::isfinite(ekf.mapErrorStd())) m["map_error_std_m"] = ekf.mapErrorStd();  // learnt (--map-error-std < 0)
     m["odometry_scales"] = {sum.odometryScales(0), sum.odometryScales(1)};
+    m["field_bias_m"] = sum.fieldBias;
     m["odometry_scales_std"] = {std::sqrt(sum.odometryScalesCov(0, 0)), std::sqrt(sum.odometryScalesCov(1, 1))};
     sum.covariance.report(run);
     if (useOdoCov) {

@@ -34,10 +34,17 @@ log = subprocess.run(["pf-localization", out + "/pf.ini"], stdout=subprocess.PIP
                      text=True, check=True).stdout
 est = [tuple(map(float, m.group(1).replace("deg", "").split(",")))
        for m in re.finditer(r"PDF estimation: \(([^)]*)\)", log)]
-d = [math.hypot(e[0] - float(g[1]), e[1] - float(g[2])) for e, g in zip(est, rows)]
+# pf-localization prints one estimate per action / sensory-frame pair: a rawlog that starts with a sensory frame
+# without an action (MRPT's graphslam-engine demos) has more reference rows than estimates. Estimate i is paired
+# with row i + s, s the leading rows skipped; of the offsets possible the one with the smallest error is taken
+# (in pf-localization's favour).
+def errors(s):
+    return [math.hypot(e[0] - float(g[1]), e[1] - float(g[2])) for e, g in zip(est, rows[s:])]
+offset = min(range(0, max(0, len(rows) - len(est)) + 1), key=lambda s: sum(x * x for x in errors(s)) / len(errors(s)))
+d = errors(offset)
 times = [float(t) for f in glob.glob(out + "/pf*/exec_times.txt") for t in open(f) if t.strip()]
 metrics = {"ate_rmse_m": math.sqrt(sum(x * x for x in d) / len(d)), "step_ms_mean": 1000 * sum(times) / len(times),
-           "steps": len(est), "particles": particles}
+           "steps": len(est), "particles": particles, "reference_rows_skipped": offset}
 with open(out + "/metrics.json.tmp", "w") as f:
     import json
     json.dump(metrics, f, indent=2)

@@ -481,7 +481,8 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
   st.applied = st.applied && adoptPosterior(xi, A, PdepPost ? &*PdepPost : nullptr);
   // Likelihood field: where the endpoints lie relative to the field's zero level (centres of the border cells) is
   // learnt from the data — maps from scans put them about there, exact simulators on the cell face half a cell
-  // out — as a slow average of the used beams' field values at the estimate, within +-half a cell (from the
+  // out, a map built from a noisy laser's scans more than a cell off — as a slow average of the used beams' field
+  // values at the estimate, within +-1.5 cells (from the
   // predictions at the scan's fit, moved to first order by the split fusion's small step).
   if (field && st.applied && c.learnFieldBias && st.used >= c.minBeams) {
     double sum = 0;
@@ -494,8 +495,8 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
       if (std::abs(f - fieldBias_) * std::abs(f - fieldBias_) <= gate * R0[i]) sum += f, ++n;
     }
     if (n >= c.minBeams) {
-      const double half = 0.5 * lf_->resolution();
-      fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * sum / n, -half, half);
+      const double bound = 1.5 * lf_->resolution();
+      fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * sum / n, -bound, bound);
     }
   }
   watch(st);

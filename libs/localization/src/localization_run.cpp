@@ -399,6 +399,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   sum.covariance = ekf.covarianceGuard();
   sum.motionNoiseScale = ekf.motionNoiseScale();
   sum.odometryScales = ekf.odometryCalibration().scales();
+  sum.fieldBias = ekf.fieldBias();
   sum.odometryScalesCov = ekf.odometryCalibration().covariance();
   return sum;
 }

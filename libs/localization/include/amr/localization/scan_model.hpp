@@ -36,7 +36,7 @@ enum class ScanInformationModel : uint8_t { FieldStd, Residuals };
 struct ScanModelConfig {
   ScanMeasurement model = ScanMeasurement::RayCast;
   double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
-  bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-half a cell)
+  bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-1.5 cells)
   bool rejectBehindSurface = true;  ///< likelihood field: reject endpoints whose ray crossed an obstacle (BehindSurface)
   /// Likelihood field: what a scan's beams say about the pose. FieldStd: every beam independent with sigma
   /// fieldStd. Residuals: the scan's own residuals (independent part) and one offset per surface, repeated by every
