@@ -162,9 +162,11 @@ TEST(MrptResimulation, FollowsTheGridOriginMrptSnapsTo) {
 // MRPT's graphslam-engine demos (mrpt-common): laser logs made by MRPT's own simulator on a map we did not draw,
 // with their ground truth ("t x y yaw" rows). The map is built from `simul`'s scans at the true poses
 // (amr-map from-rawlog); amr-localize with its defaults tracks `simul` and the noisier range_030_bearing_015 on
-// it from a start 0.28 m / 5 deg off: ATE 0.027 / 0.067 m (pf-localization, 2000 particles, on the same rawlogs
-// and map: 0.069 / 0.073 m). The map's surfaces lie 1.1 cells off the endpoints (field_bias_m -0.056): with the
-// endpoint offset bounded at half a cell, as it was, simul's path ran 4.6 cm behind the truth (0.053 m).
+// it from a start 0.28 m / 5 deg off: ATE 0.027 / 0.054 m (pf-localization, 2000 particles, on the same rawlogs
+// and map: 0.069 / 0.073 m). The map's surfaces lie 1.1 cells in front of the endpoints (field_bias_m -0.056):
+// with the endpoint offset bounded at half a cell, as it was, simul's path ran 4.6 cm behind the truth (0.053 m).
+// range_030_bearing_015 declares a 0.3 m range sigma, above the field's 0.1 m: taken as the beams' sigma, its
+// gates keep the beams they cut before (0.067 m, mean NEES 8.2 -> 5.4).
 TEST(MrptGraphSlamDemos, DefaultsTrackMrptSimulatedLogsOnAMapBuiltFromOne) {
   const fs::path d = "/usr/share/mrpt/datasets/graphslam-engine-demos/action_observations_map";
   if (!fs::exists(d / "simul.rawlog")) GTEST_SKIP() << "MRPT dataset not found at " << d;
@@ -181,7 +183,7 @@ TEST(MrptGraphSlamDemos, DefaultsTrackMrptSimulatedLogsOnAMapBuiltFromOne) {
   const auto built = test::runApp("amr-map", "from-rawlog " + (d / "simul.rawlog").string() + " --poses " +
                                                  toTum("simul") + " -o " + map);
   ASSERT_EQ(built.code, 0) << built.output;
-  for (const auto& [name, bound] : {std::pair<std::string, double>{"simul", 0.04}, {"range_030_bearing_015", 0.09}}) {
+  for (const auto& [name, bound] : {std::pair<std::string, double>{"simul", 0.04}, {"range_030_bearing_015", 0.065}}) {
     const std::string out = (dir / ("loc_" + name)).string();
     const auto r = test::runApp("amr-localize", "--rawlog " + (d / (name + ".rawlog")).string() + " --map " + map +
                                                     " --gt " + toTum(name) + " -o " + out +

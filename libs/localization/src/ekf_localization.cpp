@@ -129,8 +129,11 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
   std::vector<BeamStatus> meas(beams.size());
   for (size_t i = 0; i < beams.size(); ++i) meas[i] = measuredStatus(scan, beams[i], cm);
   // Per beam: the measurement (the range, or 0: the endpoint on a surface) and its variance; ray casting adds the
-  // roughness of the scanned surface at the beam.
-  std::vector<double> zMeas(beams.size(), field ? fieldBias_ : 0.0), R0(beams.size(), c.fieldStd * c.fieldStd);
+  // roughness of the scanned surface at the beam. An endpoint lies no closer to its surface than the sensor's own
+  // range noise allows: the field's sigma is at least the scan's declared one (MRPT's stdError; 0.01 m unless a
+  // log says otherwise).
+  const double fieldStd = std::max(c.fieldStd, std::isfinite(scan.rangeStd) ? scan.rangeStd : 0.0);
+  std::vector<double> zMeas(beams.size(), field ? fieldBias_ : 0.0), R0(beams.size(), fieldStd * fieldStd);
   if (!field)
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
@@ -481,8 +484,8 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
   st.applied = st.applied && adoptPosterior(xi, A, PdepPost ? &*PdepPost : nullptr);
   // Likelihood field: where the endpoints lie relative to the field's zero level (centres of the border cells) is
   // learnt from the data — maps from scans put them about there, exact simulators on the cell face half a cell
-  // out, a map built from a noisy laser's scans more than a cell off — as a slow average of the used beams' field
-  // values at the estimate, within +-1.5 cells (from the
+  // out, a map built from a noisy laser's scans more than a cell in front of them — as a slow average of the used
+  // beams' field values at the estimate, within [-1.5, 0.5] cells (from the
   // predictions at the scan's fit, moved to first order by the split fusion's small step).
   if (field && st.applied && c.learnFieldBias && st.used >= c.minBeams) {
     double sum = 0;
@@ -495,8 +498,10 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
       if (std::abs(f - fieldBias_) * std::abs(f - fieldBias_) <= gate * R0[i]) sum += f, ++n;
     }
     if (n >= c.minBeams) {
-      const double bound = 1.5 * lf_->resolution();
-      fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * sum / n, -bound, bound);
+      // Beyond the zero level (positive) the surface stays inside its border cell: at most half a cell; before it
+      // (negative) a map built from noisy scans has grown its walls toward the free space: up to 1.5 cells.
+      const double res = lf_->resolution();
+      fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * sum / n, -1.5 * res, 0.5 * res);
     }
   }
   watch(st);

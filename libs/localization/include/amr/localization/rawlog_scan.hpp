@@ -15,6 +15,7 @@ inline Scan scanFromRawlog(const io::RangeScan& r) {
   s.maxRange = r.maxRange;
   s.ranges = r.ranges;
   s.valid = r.valid;
+  s.rangeStd = r.rangeStd;
   return s;
 }
 

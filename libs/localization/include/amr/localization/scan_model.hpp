@@ -25,6 +25,7 @@ struct Scan {
   double maxRange = 0;
   std::vector<float> ranges;
   std::vector<uint8_t> valid;  ///< optional per-beam validity (empty = all valid)
+  double rangeStd = 0;         ///< the sensor's declared range sigma (m; 0 = not given)
 };
 
 /// How a beam is compared with the map: its endpoint's signed distance to the nearest surface on a smooth
@@ -36,7 +37,7 @@ enum class ScanInformationModel : uint8_t { FieldStd, Residuals };
 struct ScanModelConfig {
   ScanMeasurement model = ScanMeasurement::RayCast;
   double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
-  bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (+-1.5 cells)
+  bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (-1.5 to +0.5 cells)
   bool rejectBehindSurface = true;  ///< likelihood field: reject endpoints whose ray crossed an obstacle (BehindSurface)
   /// Likelihood field: what a scan's beams say about the pose. FieldStd: every beam independent with sigma
   /// fieldStd. Residuals: the scan's own residuals (independent part) and one offset per surface, repeated by every
