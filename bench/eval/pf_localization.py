@@ -15,8 +15,11 @@ import sys
 rawlog, mapfile, gt, out, bindir = sys.argv[1:6]  # argv[7], if any, is a repeat index (pf-localization is unseeded)
 particles = int(sys.argv[6]) if len(sys.argv) > 6 else 40000
 os.makedirs(out, exist_ok=True)
-subprocess.run([os.path.join(bindir, "amr-map"), "convert", mapfile, os.path.join(out, "map.gridmap")],
-               check=True, stdout=subprocess.DEVNULL)
+conv = subprocess.run([os.path.join(bindir, "amr-map"), "convert", mapfile, os.path.join(out, "map.gridmap")],
+                      check=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True).stdout
+# MRPT grids put the origin on a multiple of the cell size: the shift amr-map reports is undone on pf's path.
+sh = re.search(r"origin moved from \(([-\d.e]+), ([-\d.e]+)\) to \(([-\d.e]+), ([-\d.e]+)\)", conv)
+dx, dy = (float(sh.group(1)) - float(sh.group(3)), float(sh.group(2)) - float(sh.group(4))) if sh else (0.0, 0.0)
 rows = [x.split() for x in open(gt) if x.strip() and not x.startswith("#")]
 x0, y0 = float(rows[0][1]), float(rows[0][2])
 yaw0 = math.degrees(2 * math.atan2(float(rows[0][6]), float(rows[0][7])))
@@ -34,6 +37,7 @@ log = subprocess.run(["pf-localization", out + "/pf.ini"], stdout=subprocess.PIP
                      text=True, check=True).stdout
 est = [tuple(map(float, m.group(1).replace("deg", "").split(",")))
        for m in re.finditer(r"PDF estimation: \(([^)]*)\)", log)]
+est = [(e[0] + dx, e[1] + dy) + tuple(e[2:]) for e in est]
 # pf-localization prints one estimate per action / sensory-frame pair: a rawlog that starts with a sensory frame
 # without an action (MRPT's graphslam-engine demos) has more reference rows than estimates. Estimate i is paired
 # with row i + s, s the leading rows skipped; of the offsets possible the one with the smallest error is taken
