@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
   double fieldMax = 1.0, fieldUnknown = 2.0;
   bool noRecovery = false;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
+  bool forcePlanar = false;
+  app.add_flag("--force-planar", forcePlanar,
+               "A rawlog whose odometry leaves the plane (z, pitch, roll): use its planar part instead of refusing it");
   app.add_option("--map", mapFile, "Occupancy grid (image, YAML, .gridmap[.gz], .map) for the scan update");
   app.add_option("-o,--output", outDir, "Output directory")->required();
   app.add_option("--landmarks", lmFile, "Landmark map CSV id,x,y for the range-bearing update");
@@ -266,7 +269,7 @@ int main(int argc, char** argv) {
     }
     std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
     if (steps.empty()) throwBadInput(rawlog, "no steps");
-    if (const auto note = io::projectToPlane(steps, rawlog).projectionNote(); !note.empty()) run.warn(note);
+    if (const auto note = io::projectToPlane(steps, rawlog, forcePlanar).projectionNote(); !note.empty()) run.warn(note);
     const auto gtAtSteps = groundTruthAtSteps(steps, gt, gtByIndex, gtFile + " against " + rawlog);
     size_t nScans = 0, nLm = 0;
     for (const auto& s : steps) {

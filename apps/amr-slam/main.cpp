@@ -151,6 +151,9 @@ int main(int argc, char** argv) {
   app.add_option("--range-bias-std", cfg.rangeBiasStd,
                  "Range-bias self-calibration: prior sigma (m) of a constant range bias in the state (0 = off)")
       ->capture_default_str();
+  bool forcePlanar = false;
+  app.add_flag("--force-planar", forcePlanar,
+               "A rawlog whose odometry leaves the plane (z, pitch, roll): use its planar part instead of refusing it");
   app.add_flag("--joseph", cfg.josephUpdate,
                "Covariance update in the Joseph form for any gain (rank 4, twice the cost) instead of P - L L^T");
   app.add_option("--truth-gate", truthGate,
@@ -231,7 +234,7 @@ int main(int argc, char** argv) {
     }
     std::vector<io::RawlogStep> steps = io::readRawlog(rawlog);
     if (steps.empty()) throwBadInput(rawlog, "no steps");
-    if (const auto note = io::projectToPlane(steps, rawlog).projectionNote(); !note.empty()) run.warn(note);
+    if (const auto note = io::projectToPlane(steps, rawlog, forcePlanar).projectionNote(); !note.empty()) run.warn(note);
     size_t nObs = 0, withOdo = 0, withIds = 0;
     for (const auto& s : steps) {
       withOdo += s.odometry.has_value();

@@ -17,7 +17,7 @@ std::string Planarity::projectionNote() const {
          " deg): their horizontal range r cos(elevation) is used";
 }
 
-Planarity projectToPlane(std::vector<RawlogStep>& steps, const std::string& file) {
+Planarity projectToPlane(std::vector<RawlogStep>& steps, const std::string& file, bool allowOutOfPlane) {
   Planarity p;
   for (auto& s : steps) {
     if (s.odometry) {
@@ -34,11 +34,11 @@ Planarity projectToPlane(std::vector<RawlogStep>& steps, const std::string& file
           ++p.projected;
         }
   }
-  if (p.maxZ > 1e-3 || p.maxTilt > 1e-3) {
+  if (!allowOutOfPlane && (p.maxZ > 1e-3 || p.maxTilt > 1e-3)) {
     char what[160];
     std::snprintf(what, sizeof what,
                   "the robot moves in 3-D (odometry increments up to %.3g m in z, %.3g deg of pitch or roll): amr "
-                  "estimates planar poses (x, y, yaw)",
+                  "estimates planar poses (x, y, yaw); --force-planar uses the motion's planar part",
                   p.maxZ, p.maxTilt * 180 / kPi);
     throwBadInput(file, what);
   }

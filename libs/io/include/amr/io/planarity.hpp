@@ -20,7 +20,8 @@ struct Planarity {
 
 /// Checks that the motion stays in the plane and projects range-bearing readings with an elevation onto it
 /// (range r cos(elevation), bearing unchanged). Throws BadInput naming `file` when an increment leaves the plane
-/// (|z| > 1 mm or |pitch|, |roll| > 1 mrad).
-Planarity projectToPlane(std::vector<RawlogStep>& steps, const std::string& file);
+/// (|z| > 1 mm or |pitch|, |roll| > 1 mrad), unless `allowOutOfPlane` (the apps' --force-planar: the motion's
+/// planar part is used as it is).
+Planarity projectToPlane(std::vector<RawlogStep>& steps, const std::string& file, bool allowOutOfPlane = false);
 
 }  // namespace amr::io
