@@ -70,6 +70,7 @@ TEST(PotentialField, RepulsionSumsTheObstacleComponentsWithinEta0) {
   PotentialOptions o;
   o.eta0 = 0.8;
   o.kRep = 0.05;
+  o.goalFade = 0;  // Khatib's field: evaluated at the goal itself below
   const ObstacleComponents obs(cs, o.eta0);
   ASSERT_EQ(obs.size(), 2u);
   EXPECT_EQ(obs.labelAt(12, 14), obs.labelAt(16, 17));
@@ -93,6 +94,31 @@ TEST(PotentialField, RepulsionSumsTheObstacleComponentsWithinEta0) {
   // A robot of 0.35 m: the C-obstacles (grown by 3.5 cells) close the 6-cell gap and form one component.
   const CSpace big = buildCSpace(grid, 0.35, false);
   EXPECT_EQ(ObstacleComponents(big, o.eta0).size(), 1u);
+}
+
+// A goal 0.35 m from a wall with a 0.3 m robot (clearance 0.05 m there): Khatib's repulsion holds the robot
+// 0.37 m off the goal, beyond the 0.3 m tolerance; with the repulsion fading near the goal (Ge & Cui) the goal is
+// the global minimum and plain gradient descent reaches it.
+TEST(PotentialField, AGoalNearAWallIsReachedWhenTheRepulsionFadesThere) {
+  std::vector<std::string> rows(40, std::string(60, '.'));
+  for (auto& r : rows) r[50] = r[51] = '#';  // a wall at x = 5.0 .. 5.2 m
+  const maps::OccupancyGrid grid = test::gridFromText(rows, 0.1);
+  const CSpace cs = buildCSpace(grid, 0.3, false);
+  const Query q{cs.toGrid({1.5, 2.0}), cs.toGrid({4.65, 2.0})};
+  PotentialOptions o;
+  o.goalFade = 0;
+  auto khatib = makePotentialFieldPlanner(FieldMethod::Gradient, o);
+  khatib->setup(cs);
+  const Plan stuck = khatib->solve(q);
+  ASSERT_FALSE(stuck.found);
+  EXPECT_TRUE(stuck.stats["local_minimum"].get<bool>());
+  const double x = stuck.stats["local_minimum_at"][0];
+  EXPECT_NEAR(4.65 - x, 0.37, 0.05);
+  auto faded = makePlanner("apf");
+  faded->setup(cs);
+  const Plan p = faded->solve(q);
+  ASSERT_TRUE(p.found) << p.reason;
+  EXPECT_EQ(firstCollision(cs, p.waypoints), -1);
 }
 
 TEST(PotentialField, PlainApfIsCaughtInTheUTrapTheOthersReachTheGoal) {

@@ -24,6 +24,7 @@ const std::vector<PlannerParam> kFieldParams = {
     {"k-rep", 0.05, "potential fields: repulsive gain k_r"},
     {"gamma", 2.0, "potential fields: repulsive exponent gamma"},
     {"eta0", 1.0, "potential fields: repulsive influence distance eta_0 (m)"},
+    {"goal-fade", 1.0, "potential fields: the repulsion fades to 0 within this distance of the goal (m; Ge & Cui 2000; 0 = off)"},
     {"motion", 0, "apf, vortex: the force is 0 velocity (gradient method), 1 acceleration, 2 force on a point mass"},
     {"dt", 0.05, "apf, vortex: integration step (s)"},
     {"mass", 1.0, "apf, vortex: point mass for --motion 2 (kg)"},
@@ -43,6 +44,8 @@ std::unique_ptr<Planner> makeField(FieldMethod m, const PlannerParams& p) {
   o.kRep = p.at("k-rep");
   o.gamma = p.at("gamma");
   o.eta0 = p.at("eta0");
+  o.goalFade = p.at("goal-fade");
+  if (!(o.goalFade >= 0)) throw BadInput("--goal-fade must be >= 0");
   o.dt = p.at("dt");
   o.mass = p.at("mass");
   o.damping = p.at("damping");

@@ -6,6 +6,9 @@
 //               (eta_i: clearance of the robot from the i-th connected component of the C-obstacles, from that
 //               component's own distance transform, bilinearly interpolated; the map border is one more obstacle),
 //               F_r = sum_i k_r (1/eta_i - 1/eta_0)^(gamma-1) / eta_i^2 grad(eta_i);
+//   near goals  the repulsion times f(rho_g) = 1 - (1 - (rho_g / d)^2)^2 within d of the goal (Ge & Cui, IEEE TRA
+//               16(5), 2000: repulsion that vanishes at the goal, so an obstacle within eta_0 of the goal does not
+//               hold the robot off it), F_r f - U_r f'(rho_g) (q - q_g) / rho_g;
 //   motion      q' = F (gradient method), q'' = F - b q' (acceleration), m q'' = F - b q' (force, point mass);
 //               a local minimum is detected when the robot moves less than 2 cells in 2 s of motion.
 // Workarounds: best-first search on the potential grid (J. Barraquand, J.-C. Latombe, "Robot motion planning:
@@ -142,6 +145,17 @@ double ObstacleComponents::repulsion(const CSpace& cs, const PotentialOptions& o
   return u;
 }
 
+namespace {
+/// Ge & Cui's goal factor f(rho) and its derivative (PotentialOptions::goalFade).
+double goalFactor(const PotentialOptions& o, double rho, double* df) {
+  if (df) *df = 0;
+  if (!(o.goalFade > 0) || rho >= o.goalFade) return 1;
+  const double s = rho / o.goalFade, v = 1 - s * s;
+  if (df) *df = 4 * v * s / o.goalFade;
+  return 1 - v * v;
+}
+}  // namespace
+
 Point potentialForce(const CSpace& cs, const ObstacleComponents& obs, const PotentialOptions& o, const Point& g,
                      const Point& goal) {
   const double res = cs.resolution;
@@ -156,7 +170,18 @@ Point potentialForce(const CSpace& cs, const ObstacleComponents& obs, const Pote
     }
     f = {-s * dx, -s * dy};
   }
-  if (o.kRep != 0) obs.repulsion(cs, o, g, &f);
+  if (o.kRep != 0) {
+    Point fr{0, 0};
+    const double ur = obs.repulsion(cs, o, g, &fr);
+    double df;
+    const double k = goalFactor(o, rho, &df);
+    f.x += k * fr.x;
+    f.y += k * fr.y;
+    if (df != 0 && rho > 1e-12) {  // - U_r grad f
+      f.x -= ur * df * dx / rho;
+      f.y -= ur * df * dy / rho;
+    }
+  }
   return f;
 }
 
@@ -170,7 +195,7 @@ double potentialValue(const CSpace& cs, const ObstacleComponents& obs, const Pot
     case Attractive::Conical: u = o.kAtt * rho; break;
     default: u = rho <= o.rho ? 0.5 * o.kAtt * rho * rho : o.rho * o.kAtt * rho - 0.5 * o.kAtt * o.rho * o.rho; break;
   }
-  if (o.kRep != 0) u += obs.repulsion(cs, o, g, nullptr);
+  if (o.kRep != 0) u += goalFactor(o, rho, nullptr) * obs.repulsion(cs, o, g, nullptr);
   return u;
 }
 

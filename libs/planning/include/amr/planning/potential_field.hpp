@@ -17,6 +17,11 @@ struct PotentialOptions {
   double kRep = 0.05;       ///< k_r
   double gamma = 2.0;       ///< gamma of the repulsive potential
   double eta0 = 1.0;        ///< influence distance eta_0 (m)
+  /// Goals near obstacles (Ge & Cui, "New potential functions for mobile robot path planning", IEEE TRA 16(5),
+  /// 2000): within this distance (m) of the goal the repulsion fades to 0 at the goal, U_r f(rho_g) with
+  /// f = 1 - (1 - (rho_g / d)^2)^2 (f ~ 2 (rho_g / d)^2 near the goal, Ge & Cui's n = 2; f = 1 and f' = 0 from d
+  /// on), so the goal is the potential's global minimum even within eta_0 of an obstacle. 0 = Khatib's field.
+  double goalFade = 1.0;
   Motion motion = Motion::Velocity;
   double dt = 0.05;         ///< integration step (s)
   double mass = 1.0;        ///< Force motion: point mass (kg)
