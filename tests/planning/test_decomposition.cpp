@@ -9,6 +9,7 @@
 
 #include "amr/core/error.hpp"
 #include "amr/maps/map_io.hpp"
+#include "amr/planning/funnel.hpp"
 #include "amr/planning/quadtree.hpp"
 #include "amr/planning/trapezoidal_decomposition.hpp"
 #include "test_util.hpp"
@@ -178,4 +179,36 @@ TEST(Quadtree, CoversFreeSpaceAndTradesAccuracy) {
         }
       }
   for (int v : cover) EXPECT_EQ(v, 1);
+}
+
+// The funnel algorithm against hand-computed shortest paths (travel along +x: "left" is +y).
+TEST(Funnel, ShortestPathThroughPortals) {
+  auto length = [](const Polyline& p) {
+    double s = 0;
+    for (size_t k = 1; k < p.size(); ++k) s += dist(p[k - 1], p[k]);
+    return s;
+  };
+  // A portal that spans the straight line: no turn.
+  Polyline p = funnelPath({0, 0}, {10, 0}, {{5, 1}}, {{5, -1}});
+  EXPECT_EQ(p.size(), 2u);
+  EXPECT_NEAR(length(p), 10, 1e-12);
+  // A portal above the line: the path turns at its lower (right) end.
+  p = funnelPath({0, 0}, {10, 0}, {{5, 4}}, {{5, 2}});
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_NEAR(p[1].x, 5, 1e-12);
+  EXPECT_NEAR(p[1].y, 2, 1e-12);
+  EXPECT_NEAR(length(p), 2 * std::hypot(5, 2), 1e-12);
+  // A zig-zag: up through (3, 1), down through (6, -1), then the goal; a portal in between that the segment
+  // (3, 1) -> (6, -1) crosses inside adds no vertex.
+  p = funnelPath({0, 0}, {10, 0}, {{3, 3}, {4.5, 2}, {6, -1}}, {{3, 1}, {4.5, -2}, {6, -3}});
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_NEAR(p[1].y, 1, 1e-12);
+  EXPECT_NEAR(p[2].y, -1, 1e-12);
+  EXPECT_NEAR(length(p), std::hypot(3, 1) + std::hypot(3, 2) + std::hypot(4, 1), 1e-12);
+  // A U-turn: out along +x through a portal, back along -x through one above it (its left end is now the
+  // lower one): the path turns around the wall's end (8, 1) between them.
+  p = funnelPath({0, 0}, {0, 2}, {{8, 1}, {8, 1}}, {{8, -1}, {8, 3}});
+  // Left/right as seen travelling: out through x = 8 (left = top (8, 1)), back through it (left = bottom).
+  ASSERT_GE(p.size(), 3u);
+  EXPECT_NEAR(length(p), 2 * std::hypot(8, 1), 1e-12);
 }

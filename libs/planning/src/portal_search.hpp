@@ -1,9 +1,11 @@
 #pragma once
 // Shortest path through the midpoints of the common boundaries ("portals") of convex cells: the
-// connectivity graph of a cell decomposition searched with Dijkstra, nodes = portal midpoints, start, goal.
+// connectivity graph of a cell decomposition searched with Dijkstra, nodes = portal midpoints, start, goal; then
+// the shortest path through that channel's portals (the funnel algorithm).
 #include <functional>
 #include <vector>
 
+#include "amr/planning/funnel.hpp"
 #include "amr/planning/planner.hpp"
 
 namespace amr::planning::detail {
@@ -16,15 +18,19 @@ struct Portal {
 
 struct PortalPath {
   bool found = false;
-  Polyline points;             ///< start, portal midpoints, goal
+  Polyline points;             ///< the shortest path through the channel's portals (funnel), start to goal
+  Polyline midpoints;          ///< start, the portal midpoints (and cell centres) Dijkstra chose, goal
   std::vector<int> cells;      ///< the channel: cells from the start cell to the goal cell
 };
 
-/// `cellPortals[c]` lists the portals of cell c. Segments inside a cell are accepted if `segmentOk`.
+
+/// `cellPortals[c]` lists the portals of cell c. Segments inside a cell are accepted if `segmentOk`; the funnel's
+/// path is kept if each of its segments passes `segmentOk` and `pathOk` (when given), else the midpoints are.
 /// Two portals on the same side of a convex cell (e.g. both on its left wall) are joined through
 /// `cellCentre[c]` when the straight segment between them runs along the cell's border and fails.
 PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<std::vector<int>>& cellPortals,
                          const std::vector<Point>& cellCentre, int startCell, int goalCell, const Point& start,
-                         const Point& goal, const std::function<bool(const Point&, const Point&)>& segmentOk);
+                         const Point& goal, const std::function<bool(const Point&, const Point&)>& segmentOk,
+                         const std::function<bool(const Point&, const Point&)>& pathOk = nullptr);
 
 }  // namespace amr::planning::detail

@@ -331,7 +331,9 @@ class TrapezoidPlanner : public Planner {
         if (world_) return world_->segmentFree(cs.toWorld(a), cs.toWorld(b));
         return cs.segmentFree(a, b);
       };
-      auto pp = detail::searchPortals(portals_, cellPortals_, centres_, ls, lg, q.start, q.goal, ok);
+      // The funnel's path also passes the grid's check that every planner's path gets (amr-plan validates on it).
+      auto pp = detail::searchPortals(portals_, cellPortals_, centres_, ls, lg, q.start, q.goal, ok,
+                                      [&](const Point& a, const Point& b) { return cs.segmentFree(a, b); });
       if (!pp.found) {
         plan.reason = "no channel of trapezoids joins the start cell to the goal cell";
       } else {
