@@ -19,18 +19,20 @@ struct Portal {
 struct PortalPath {
   bool found = false;
   Polyline points;             ///< the shortest path through the channel's portals (funnel), start to goal
-  Polyline midpoints;          ///< start, the portal midpoints (and cell centres) Dijkstra chose, goal
+  Polyline midpoints;          ///< start, the portal points (and cell centres) Dijkstra chose, goal
   std::vector<int> cells;      ///< the channel: cells from the start cell to the goal cell
 };
 
 
 /// `cellPortals[c]` lists the portals of cell c. Segments inside a cell are accepted if `segmentOk`; the funnel's
-/// path is kept if each of its segments passes `segmentOk` and `pathOk` (when given), else the midpoints are.
+/// path is kept if each of its segments passes it, else the points Dijkstra chose are. `portalPoints` 1: Dijkstra
+/// runs over the portals' midpoints; 3: also over their two ends drawn in, so that the channel chosen is that of a
+/// near-shortest path rather than of the midpoints' zig-zag (thin trapezoids; ~9 x the edges per cell).
 /// Two portals on the same side of a convex cell (e.g. both on its left wall) are joined through
 /// `cellCentre[c]` when the straight segment between them runs along the cell's border and fails.
 PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<std::vector<int>>& cellPortals,
                          const std::vector<Point>& cellCentre, int startCell, int goalCell, const Point& start,
                          const Point& goal, const std::function<bool(const Point&, const Point&)>& segmentOk,
-                         const std::function<bool(const Point&, const Point&)>& pathOk = nullptr);
+                         int portalPoints = 1);
 
 }  // namespace amr::planning::detail

@@ -327,13 +327,11 @@ class TrapezoidPlanner : public Planner {
     if (ls < 0 || lg < 0) {
       plan.reason = std::string("the ") + (ls < 0 ? "start" : "goal") + " is in no trapezoid (not in C_free)";
     } else {
+      // Exact polygons: free in the polygons, and on the grid that every planner's path is validated on.
       auto ok = [&](const Point& a, const Point& b) {
-        if (world_) return world_->segmentFree(cs.toWorld(a), cs.toWorld(b));
-        return cs.segmentFree(a, b);
+        return (!world_ || world_->segmentFree(cs.toWorld(a), cs.toWorld(b))) && cs.segmentFree(a, b);
       };
-      // The funnel's path also passes the grid's check that every planner's path gets (amr-plan validates on it).
-      auto pp = detail::searchPortals(portals_, cellPortals_, centres_, ls, lg, q.start, q.goal, ok,
-                                      [&](const Point& a, const Point& b) { return cs.segmentFree(a, b); });
+      auto pp = detail::searchPortals(portals_, cellPortals_, centres_, ls, lg, q.start, q.goal, ok, 3);
       if (!pp.found) {
         plan.reason = "no channel of trapezoids joins the start cell to the goal cell";
       } else {
