@@ -29,7 +29,7 @@ PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<s
   if (startCell < 0 || goalCell < 0) return out;
   if (startCell == goalCell && segmentOk(start, goal)) {
     out.found = true;
-    out.points = out.midpoints = {start, goal};
+    out.points = out.searchPoints = {start, goal};
     out.cells = {startCell};
     return out;
   }
@@ -70,13 +70,13 @@ PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<s
   out.found = true;
   std::vector<int> crossed;  // the portals in order, from the start
   for (int v = G; v != -1; v = r.parent[size_t(v)]) {
-    out.midpoints.push_back(pos(v));
+    out.searchPoints.push_back(pos(v));
     if (v < N) crossed.push_back(v / kNodes);
     const int e = r.via[size_t(v)];
-    if (e >= 0 && (e & 1)) out.midpoints.push_back(cellCentre[size_t(e / 2)]);
+    if (e >= 0 && (e & 1)) out.searchPoints.push_back(cellCentre[size_t(e / 2)]);
     if (e >= 0) out.cells.push_back(e / 2);
   }
-  std::reverse(out.midpoints.begin(), out.midpoints.end());
+  std::reverse(out.searchPoints.begin(), out.searchPoints.end());
   std::reverse(out.cells.begin(), out.cells.end());
   std::reverse(crossed.begin(), crossed.end());
   // Each portal's ends as left / right seen from the cell before it towards the cell after it (cells[k + 1]),
@@ -98,7 +98,7 @@ PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<s
   // The funnel's path lies in the channel; should rounding put a segment on an obstacle, Dijkstra's points stand.
   for (size_t k = 0; k + 1 < out.points.size(); ++k)
     if (!segmentOk(out.points[k], out.points[k + 1])) {
-      out.points = out.midpoints;
+      out.points = out.searchPoints;
       break;
     }
   return out;

@@ -1,7 +1,7 @@
 #pragma once
-// Shortest path through the midpoints of the common boundaries ("portals") of convex cells: the
-// connectivity graph of a cell decomposition searched with Dijkstra, nodes = portal midpoints, start, goal; then
-// the shortest path through that channel's portals (the funnel algorithm).
+// A path through the common boundaries ("portals") of convex cells: the connectivity graph of a cell decomposition
+// searched with Dijkstra (nodes: points of the portals, start, goal) for a channel, then the shortest path through
+// that channel's portals (the funnel algorithm).
 #include <functional>
 #include <vector>
 
@@ -19,7 +19,7 @@ struct Portal {
 struct PortalPath {
   bool found = false;
   Polyline points;             ///< the shortest path through the channel's portals (funnel), start to goal
-  Polyline midpoints;          ///< start, the portal points (and cell centres) Dijkstra chose, goal
+  Polyline searchPoints;       ///< start, the portal points (and cell centres) Dijkstra chose, goal
   std::vector<int> cells;      ///< the channel: cells from the start cell to the goal cell
 };
 
