@@ -93,7 +93,10 @@ int main(int argc, char** argv) {
   std::string alphaText = "0.01,0.0005,0.001,0.01";
   EkfSlamConfig cfg;
   bool noOdoCov = false, noObsNoise = false, gtPositionsOnly = false;
-  double fovDeg = 0, truthGate = 0.5, maxDt = 0.02, calibrationAuto = 2;
+  // A mean NIS/dof above this over a run: the innovations are 1.4x larger than the model says (the warning, and the
+  // default of --odo-calibration-auto).
+  constexpr double kInconsistentNisPerDof = 2;
+  double fovDeg = 0, truthGate = 0.5, maxDt = 0.02, calibrationAuto = kInconsistentNisPerDof;
   app.add_option("--rawlog", rawlog, "Input MRPT rawlog (.rawlog, .rawlog.gz)")->required();
   app.add_option("-o,--output", outDir, "Output directory")->required();
   app.add_option("--association", association, "known | nn | jcbb")->capture_default_str();
@@ -402,7 +405,7 @@ int main(int argc, char** argv) {
     const double neesSum = pass.neesSum, msSum = pass.msSum, msMax = pass.msMax;
     const double nisPerDof = pass.nisPerDof();
     // (A consistent filter gives ~1 over thousands of dof; see the model selection above.)
-    if (nisPerDof > 2 && !cfg.odometryCalibration.enabled && autoCalibration.is_null()) {
+    if (nisPerDof > kInconsistentNisPerDof && !cfg.odometryCalibration.enabled && autoCalibration.is_null()) {
       char v[32];
       std::snprintf(v, sizeof v, "%.2f", nisPerDof);
       run.warn(std::string("mean NIS/dof ") + v +

@@ -194,7 +194,9 @@ TEST(MrptGraphSlamDemos, DefaultsTrackMrptSimulatedLogsOnAMapBuiltFromOne) {
     const auto m = nlohmann::json::parse(f)["metrics"];
     EXPECT_LT(m["ate_rmse_m"].get<double>(), bound) << name;
     EXPECT_GT(m["gt_matched_steps"].get<int>(), 1400) << name;
-    if (name == "simul") EXPECT_LT(m["field_bias_m"].get<double>(), -0.04);
+    if (name == "simul") {
+      EXPECT_LT(m["field_bias_m"].get<double>(), -0.04);
+    }
   }
   const std::string noisy = (dir / "noisy.yaml").string(), rl = (d / "range_030_bearing_015.rawlog").string();
   ASSERT_EQ(test::runApp("amr-map", "from-rawlog " + rl + " --poses " + toTum("range_030_bearing_015") + " -o " + noisy).code, 0);

@@ -56,6 +56,7 @@ TEST(SlamApp, ThreeDRawlogIsRefused) {
                                               test::tempDir("slam_6d").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("moves in 3-D"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--force-planar"), std::string::npos) << r.output;  // the way out is named
   const auto forced = test::runApp("amr-slam", "--rawlog " + kMrpt + "kf-slam_6D_demo.rawlog --force-planar -o " +
                                                    test::tempDir("slam_6d_forced").string());
   EXPECT_EQ(forced.code, 0) << forced.output;

@@ -2,9 +2,9 @@
 #include "amr/eval/ospa.hpp"
 
 #include <algorithm>
+#include <boost/pending/disjoint_sets.hpp>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include "amr/core/error.hpp"
 
@@ -58,19 +58,14 @@ OspaMetrics ospa(const std::vector<Eigen::Vector2d>& x, const std::vector<Eigen:
   OspaMetrics out;
   const size_t m = x.size(), n = y.size(), N = std::max(m, n);
   if (N == 0) return out;
-  // Groups: connected components of the graph joining an estimate and a truth point closer than c (union-find).
-  std::vector<size_t> parent(m + n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto root = [&](size_t k) {
-    while (parent[k] != k) k = parent[k] = parent[parent[k]];
-    return k;
-  };
+  // Groups: connected components of the graph joining an estimate (i) and a truth point (m + j) closer than c.
+  boost::disjoint_sets_with_storage<> groups(m + n);
   for (size_t i = 0; i < m; ++i)
     for (size_t j = 0; j < n; ++j)
-      if ((x[i] - y[j]).norm() < c) parent[root(i)] = root(m + j);
+      if ((x[i] - y[j]).norm() < c) groups.union_set(i, m + j);
   std::vector<std::vector<size_t>> rows(m + n), cols(m + n);
-  for (size_t i = 0; i < m; ++i) rows[root(i)].push_back(i);
-  for (size_t j = 0; j < n; ++j) cols[root(m + j)].push_back(j);
+  for (size_t i = 0; i < m; ++i) rows[groups.find_set(i)].push_back(i);
+  for (size_t j = 0; j < n; ++j) cols[groups.find_set(m + j)].push_back(j);
   const double cp = std::pow(c, p);
   double within = 0, withinSq = 0;
   for (size_t g = 0; g < m + n; ++g) {

@@ -35,12 +35,10 @@ Planarity projectToPlane(std::vector<RawlogStep>& steps, const std::string& file
         }
   }
   if (!allowOutOfPlane && (p.maxZ > 1e-3 || p.maxTilt > 1e-3)) {
-    char what[160];
-    std::snprintf(what, sizeof what,
-                  "the robot moves in 3-D (odometry increments up to %.3g m in z, %.3g deg of pitch or roll): amr "
-                  "estimates planar poses (x, y, yaw); --force-planar uses the motion's planar part",
-                  p.maxZ, p.maxTilt * 180 / kPi);
-    throwBadInput(file, what);
+    char amounts[64];
+    std::snprintf(amounts, sizeof amounts, "%.3g m in z, %.3g deg of pitch or roll", p.maxZ, rad2deg(p.maxTilt));
+    throwBadInput(file, std::string("the robot moves in 3-D (odometry increments up to ") + amounts +
+                            "): amr estimates planar poses (x, y, yaw); --force-planar uses the motion's planar part");
   }
   return p;
 }
