@@ -88,7 +88,7 @@ void addFromRawlogCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--hit", args->opt.logOddsHit, "Log-odds added at a beam's endpoint")->capture_default_str();
   sub->add_option("--miss", args->opt.logOddsMiss, "Log-odds added along a beam")->capture_default_str();
-  sub->add_option("--free-short", args->opt.freeShort, "Stop clearing this far before the endpoint (m; at least twice the scan's declared range sigma)")
+  sub->add_option("--free-short", args->opt.freeShort, "Stop clearing this far before the endpoint (m)")
       ->capture_default_str();
   sub->add_option("--max-dt", args->maxDt, "Pose/scan time tolerance before interpolating (s)")->capture_default_str();
   sub->add_flag("--raw", args->raw, "Keep occupancy probabilities (0..100) instead of free/occupied/unknown");

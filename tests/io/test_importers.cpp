@@ -332,26 +332,3 @@ TEST(FromRawlog, TruncatedRawlogNeedsAllowTruncated) {
   EXPECT_LT(double(freeBad) / double(freeSeen), 0.01);
   EXPECT_GT(double(wallOk) / double(std::max<size_t>(1, wallSeen)), 0.5);
 }
-
-TEST(OccupancyMapping, ANoisyScanStopsClearingTwoSigmasBeforeItsEndpoint) {
-  // One beam straight ahead, 3 m, from a sensor at the origin: cells up to 0.1 m before the endpoint are cleared for
-  // a scan declaring 0.01 m of range noise, only up to 0.6 m before it for one declaring 0.3 m (twice its sigma).
-  for (const auto& [sigma, clearedUpTo] : {std::pair{0.01, 2.9}, {0.3, 2.4}}) {
-    io::RangeScan s;
-    s.angleStart = 0, s.angleIncrement = 0.01, s.maxRange = 10, s.rangeStd = sigma;
-    s.ranges = {3.0f};
-    s.valid = {1};
-    io::OccupancyMapper m(-1, -1, 4, 1, {});
-    for (int k = 0; k < 5; ++k) m.integrate({}, s);
-    const auto g = m.grid();
-    int col, row;
-    const auto free = [&](double x) {
-      g.worldToCell(x, 0.01, col, row);
-      return g.isFree(col, row);
-    };
-    EXPECT_TRUE(free(clearedUpTo - 0.06)) << sigma;
-    EXPECT_FALSE(free(clearedUpTo + 0.06)) << sigma;
-    g.worldToCell(3.0, 0.01, col, row);
-    EXPECT_TRUE(g.isOccupied(col, row)) << sigma;
-  }
-}

@@ -166,8 +166,7 @@ TEST(MrptResimulation, FollowsTheGridOriginMrptSnapsTo) {
 // and map: 0.060 / 0.065 m). The map's surfaces lie 1.1 cells in front of the endpoints (field_bias_m -0.056):
 // with the endpoint offset bounded at half a cell, as it was, simul's path ran 4.6 cm behind the truth (0.053 m).
 // range_030_bearing_015 declares a 0.3 m range sigma, above the field's 0.1 m: taken as the beams' sigma, its
-// gates keep the beams they cut before (0.067 m, mean NEES 8.2 -> 5.4). On the map built from its own scans
-// (clearing stops twice its sigma before each endpoint) it is tracked to 0.152 m (pf-localization 0.233 m).
+// gates keep the beams they cut before (0.067 m, mean NEES 8.2 -> 5.4).
 TEST(MrptGraphSlamDemos, DefaultsTrackMrptSimulatedLogsOnAMapBuiltFromOne) {
   const fs::path d = "/usr/share/mrpt/datasets/graphslam-engine-demos/action_observations_map";
   if (!fs::exists(d / "simul.rawlog")) GTEST_SKIP() << "MRPT dataset not found at " << d;
@@ -198,12 +197,4 @@ TEST(MrptGraphSlamDemos, DefaultsTrackMrptSimulatedLogsOnAMapBuiltFromOne) {
       EXPECT_LT(m["field_bias_m"].get<double>(), -0.04);
     }
   }
-  const std::string noisy = (dir / "noisy.yaml").string(), rl = (d / "range_030_bearing_015.rawlog").string();
-  ASSERT_EQ(test::runApp("amr-map", "from-rawlog " + rl + " --poses " + toTum("range_030_bearing_015") + " -o " + noisy).code, 0);
-  const auto r = test::runApp("amr-localize", "--rawlog " + rl + " --map " + noisy + " --gt " + toTum("range_030_bearing_015") +
-                                                  " -o " + (dir / "loc_own").string() +
-                                                  " --init-offset 0.2,-0.2,5 --init-std 0.3,0.3,10");
-  ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream f(dir / "loc_own" / "run.json");
-  EXPECT_LT(nlohmann::json::parse(f)["metrics"]["ate_rmse_m"].get<double>(), 0.2);
 }

@@ -52,7 +52,6 @@ void OccupancyMapper::integrate(const Pose2& robot, const RangeScan& scan) {
   int c0, r0;
   frame_.worldToCell(sensor.x, sensor.y, c0, r0);
   const double maxR = beamMax(scan, opt_.maxRange);
-  const double freeShort = std::max(opt_.freeShort, std::isfinite(scan.rangeStd) ? 2 * scan.rangeStd : 0.0);
   const int w = frame_.width(), h = frame_.height();
   const float lo = float(opt_.clampMin), hi = float(opt_.clampMax);
   const float miss = float(opt_.logOddsMiss), hitL = float(opt_.logOddsHit);
@@ -74,7 +73,7 @@ void OccupancyMapper::integrate(const Pose2& robot, const RangeScan& scan) {
     const double r = scan.ranges[b];
     if (!scan.valid[b] || !(r > 0) || r >= maxR) continue;
     int c1, r1, cf, rf;
-    const double rFree = std::max(0.0, r - freeShort);
+    const double rFree = std::max(0.0, r - opt_.freeShort);
     frame_.worldToCell(sensor.x + r * ca, sensor.y + r * sa, c1, r1);
     frame_.worldToCell(sensor.x + rFree * ca, sensor.y + rFree * sa, cf, rf);
     if (inside(c0, r0) && inside(cf, rf)) {

@@ -14,9 +14,7 @@ struct OccupancyMappingOptions {
   double clampMin = -5, clampMax = 5;
   double maxRange = 0;         ///< beams longer than this are not used (0: each scan's maxRange)
   double margin = 1.0;         ///< m of unknown border around what was seen
-  /// m before the endpoint where the beam stops clearing (wall thickness); at least twice the scan's declared
-  /// range sigma, so that a beam that reads short of a surface by its noise does not clear it.
-  double freeShort = 0.1;
+  double freeShort = 0.1;      ///< m before the endpoint where the beam stops clearing (wall thickness)
   double occupiedProb = 0.65;  ///< output: p >= this -> occupied (100)
   double freeProb = 0.35;      ///< output: p <= this -> free (0), else unknown
   bool trinary = true;         ///< false: cells get round(100 p), untouched ones -1
