@@ -31,21 +31,29 @@ struct MrptSim {
 void PrintTo(const MrptSim& m, std::ostream* os) { *os << m.image << "@" << m.resolution; }
 
 // amr-localize's run.json metrics on 400 steps of amr-simulate's tour of `map` whose scans MRPT's ray caster made
-// (in `dir`), started 0.28 m / 5 deg off with sigma 0.3 m / 10 deg.
-nlohmann::json localizeOnMrptScans(const maps::OccupancyGrid& map, const fs::path& mapFile, const fs::path& dir) {
+// (in `dir`, with range noise `rangeStd`, declared in the scans), started 0.28 m / 5 deg off with sigma 0.3 m /
+// 10 deg. An empty `mapFile`: the map is built from those scans at the true poses (amr-map from-rawlog).
+nlohmann::json localizeOnMrptScans(const maps::OccupancyGrid& map, fs::path mapFile, const fs::path& dir,
+                                   double rangeStd = 0.01) {
   io::LaserSimOptions so;
   so.steps = 400;
   so.seed = 3;
   io::SimulatedLog sim = io::simulateLaser(map, so);
   std::vector<std::optional<Pose2>> truth;
   for (const auto& t : sim.truth) truth.emplace_back(t.pose);
-  EXPECT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, 0.01, 3), sim.steps.size());
+  EXPECT_EQ(io::resimulateScansWithMrpt(sim.steps, truth, map, rangeStd, 3), sim.steps.size());
   {
     io::RawlogWriter w(dir / "sim.rawlog");
     for (const auto& s : sim.steps) w.write(s);
     w.commit();
   }
   writeTum(dir / "gt.tum", sim.truth);
+  if (mapFile.empty()) {
+    mapFile = dir / "from_scans.yaml";
+    const auto built = test::runApp("amr-map", "from-rawlog " + (dir / "sim.rawlog").string() + " --poses " +
+                                                   (dir / "gt.tum").string() + " -o " + mapFile.string());
+    EXPECT_EQ(built.code, 0) << built.output;
+  }
   const test::AppResult r = test::runApp("amr-localize", "--rawlog " + (dir / "sim.rawlog").string() + " --map " +
                                                             mapFile.string() + " --gt " + (dir / "gt.tum").string() +
                                                             " -o " + (dir / "out").string() +
@@ -56,6 +64,16 @@ nlohmann::json localizeOnMrptScans(const maps::OccupancyGrid& map, const fs::pat
 }
 
 class MrptSimulation : public ::testing::TestWithParam<MrptSim> {};
+
+// A noisy laser (sigma 0.3 m, declared in the scans) on the maze, the map built from its own scans: the field's
+// sigma follows the declared one (0.142 m; with the field's own 0.1 m the gates cut the larger errors and the track
+// was lost, 2.92 m).
+TEST(MrptSimulationNoisyLaser, MazeStaysTrackedOnAMapFromItsScans) {
+  const fs::path dir = test::tempDir("mrpt_sim_noisy_maze");
+  const maps::OccupancyGrid map = maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / "maze.yaml");
+  const auto m = localizeOnMrptScans(map, {}, dir, 0.3);
+  EXPECT_LT(m["ate_rmse_m"].get<double>(), 0.2);
+}
 
 TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
   const MrptSim& P = GetParam();
