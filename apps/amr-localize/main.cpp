@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--learn-field-bias,!--no-learn-field-bias", cfg.scan.learnFieldBias,
                "field: learn where endpoints lie relative to the border cells' centres (default on)");
+  app.add_flag("--learn-range-bias,!--no-learn-range-bias", cfg.scan.learnRangeBias,
+               "field: with --learn-field-bias, also learn a range bias, told apart by the beams' incidence (default on)");
   app.add_flag("--no-recovery", noRecovery,
                "Do not re-localize by a correlative search when the scan track is lost (nor re-gate starved landmarks)");
   app.add_option("--range-std", cfg.scan.rangeStd, "Range noise sigma (m); each beam adds the scan's measured roughness unless --no-roughness")->capture_default_str();
@@ -218,6 +220,7 @@ int main(int argc, char** argv) {
     jc["adaptive_motion"] = !noAdaptiveMotion;
     jc["basin_check"] = noRecovery ? 0.0 : basinCheck;
     jc["learn_field_bias"] = cfg.scan.learnFieldBias;
+    jc["learn_range_bias"] = cfg.scan.learnRangeBias;
     jc["association"] = association;
     jc["range_std"] = cfg.scan.rangeStd;
     jc["beams"] = cfg.scan.maxBeams;
@@ -394,6 +397,7 @@ int main(int argc, char** argv) {
     if (std::isfinite(ekf.mapErrorStd())) m["map_error_std_m"] = ekf.mapErrorStd();  // learnt (--map-error-std < 0)
     m["odometry_scales"] = {sum.odometryScales(0), sum.odometryScales(1)};
     m["field_bias_m"] = sum.fieldBias;
+    m["range_bias_m"] = sum.rangeBias;
     m["odometry_scales_std"] = {std::sqrt(sum.odometryScalesCov(0, 0)), std::sqrt(sum.odometryScalesCov(1, 1))};
     sum.covariance.report(run);
     if (useOdoCov) {

@@ -179,8 +179,8 @@ TEST(Recovery, ACrowdAroundTheRobotIsNotALostTrack) {
   EXPECT_EQ(sum.scanRecoveries, 0u);
 }
 
-// A recovery on trial that was right: the robot is carried 0.9 m off (no odometry of it), the filter loses the
-// scans, a search finds the robot; the estimate it replaced keeps running beside it for five scans, explains them
+// A recovery on trial that was right: the robot is carried 1.3 m off and turned 29 deg (no odometry of it), the
+// filter loses the scans, a search finds the robot; the estimate it replaced keeps running beside it for five scans, explains them
 // worse by the beam model (ScanModel.BeamModelKeepsACrowdedTruthAboveWrongPoses) and stays replaced. (The trial's
 // other outcome, a wrong recovery undone, is CARMEN FHW's: docs/localization.md.)
 TEST(Recovery, ARightRecoveryPassesItsTrial) {
@@ -197,7 +197,7 @@ TEST(Recovery, ARightRecoveryPassesItsTrial) {
   for (int k = 0; k < 80; ++k) {
     const Pose2 inc = k == 0 ? Pose2{} : Pose2{0.08, 0.0, 0.01};
     truth = truth.compose(inc);
-    if (k == 40) truth = truth.compose({0.7, -0.55, 0.25});  // carried off between two scans
+    if (k == 40) truth = truth.compose({1.0, -0.8, 0.5});  // carried off between two scans
     io::RawlogStep s;
     s.t = k;
     if (k > 0) {

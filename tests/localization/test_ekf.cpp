@@ -264,6 +264,57 @@ TEST(LikelihoodFieldUpdate, EndpointsBehindAThickWallAreLeftOut) {
   EXPECT_NEAR(ekf.pose().x, 4.0, 0.03);
 }
 
+// The range bias (ScanModelConfig::learnRangeBias, on in the defaults) on a tour of the room, 181 beams over the
+// front half plane: ranges 3 cm too long are found as such, and tracked better than by the surfaces' offset alone
+// (which fits one incidence only and, with the scan looking forward, pulls the pose back); exact ranges give no bias.
+TEST(LikelihoodFieldUpdate, LearnsARangeBiasApartFromThePose) {
+  const OccupancyGrid map = synth::roomMap();
+  const RayCaster rc(map);
+  const LikelihoodField field(map);
+  const std::vector<std::pair<double, double>> wps = {{2, 2}, {10, 1.5}, {18, 1.5}, {18, 12}, {11, 6}, {5, 12}, {1.5, 7}, {2, 2}};
+  const auto tour = [&](double bias, bool learn, double& learnt) {
+    EkfConfig cfg = defaultEkfConfig();
+    cfg.scan.learnRangeBias = learn;
+    EkfLocalizer ekf(cfg, &rc);
+    ekf.setLikelihoodField(&field);
+    std::mt19937 rng(8);
+    std::normal_distribution<double> N(0, 1);
+    Pose2 truth{2, 2, 0};
+    ekf.reset(truth, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal());
+    double sumSq = 0;
+    int n = 0;
+    size_t wp = 1;
+    for (int k = 0; k < 3000 && wp < wps.size(); ++k) {
+      const double dx = wps[wp].first - truth.x, dy = wps[wp].second - truth.y;
+      if (std::hypot(dx, dy) < 0.2) {
+        ++wp;
+        continue;
+      }
+      const double turn = std::clamp(wrapAngle(std::atan2(dy, dx) - truth.yaw), -0.2, 0.2);
+      const Pose2 inc = unicyclePredict(Pose2{}, {std::abs(turn) > 0.15 ? 0.02 : 0.1, turn}, Integration::Exact);
+      truth = truth.compose(inc);
+      ekf.predictOdometry({inc.x + 0.005 * N(rng), inc.y + 0.005 * N(rng), inc.yaw + 0.005 * N(rng)});
+      Scan s = synth::simulateScan(rc, truth, 181, kPi, 12, 0.01, rng);
+      for (auto& r : s.ranges)
+        if (r < 12) r += float(bias);
+      ekf.updateScan(s);
+      const double e = std::hypot(ekf.pose().x - truth.x, ekf.pose().y - truth.y);
+      if (k >= 50) sumSq += e * e, ++n;
+    }
+    learnt = ekf.rangeBias();
+    return std::sqrt(sumSq / n);
+  };
+  double learnt = 0, unused = 0;
+  const double exact = tour(0.0, true, learnt);
+  std::cout << "exact ranges: ATE " << exact << " m, range bias " << learnt << " m\n";
+  EXPECT_LT(std::abs(learnt), 0.005);
+  const double withBias = tour(0.03, true, learnt), without = tour(0.03, false, unused);
+  std::cout << "ranges 3 cm long: ATE " << withBias << " m, range bias " << learnt << " m; without it " << without
+            << " m\n";
+  EXPECT_NEAR(learnt, 0.03, 0.008);
+  EXPECT_LT(withBias, without);
+}
+
 TEST(LikelihoodFieldUpdate, TheScansInformationFollowsItsOwnNoise) {
   // One update in the room from a broad prior, 50 noise draws at each of two range sigmas. With the scan's
   // information from its residuals (and no map error), the posterior covariance scales with the noise's variance

@@ -151,7 +151,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
       sa = sa * ci + ca * si;
       ca = t;
     }
-    const double z = scan.ranges[size_t(beams[i])];
+    const double z = scan.ranges[size_t(beams[i])] - rangeBias_;
     local[i] = {scan.sensorPose.x + z * ca, scan.sensorPose.y + z * sa};
     dir[i] = {ca, sa};
   }
@@ -488,20 +488,66 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
   // beams' field values at the estimate, within [-1.5, 0.5] cells (from the
   // predictions at the scan's fit, moved to first order by the split fusion's small step).
   if (field && st.applied && c.learnFieldBias && st.used >= c.minBeams) {
+    // With the range bias as well (learnRangeBias): an endpoint whose range is d too long lies d cos(theta) deeper
+    // behind its surface (theta the incidence, c = cos(theta) = -grad f . u along the unit ray u), whereas an offset
+    // of the surfaces moves every endpoint alike, so the field values f_i = b - d c_i are regressed on (1, -c_i).
+    // A ray caster that samples its ray in steps (MRPT's COccupancyGridMap2D::laserScanSimulator, 0.8 cell) stops
+    // inside the first occupied cell: ranges too long by ~0.4 cell, which the offset alone fits for one incidence
+    // only (the front walls, seen face on by a forward-looking scan, then pull the pose back along its heading).
     double sum = 0;
     int n = 0;
+    // For the range bias: the normal equations of f_u = b - d c + H dx over the used beams, the pose's correction
+    // dx a nuisance (H = d f / d pose): its columns are projected out (Frisch-Waugh-Lovell), so that what the pose
+    // explains -- a start still off, a wrong basin -- is not taken for a range bias.
+    // Their Gram matrix: the sum of v v^T over the beams, v = (H, 1, -c, f_u) (the lower triangle).
+    double G[6][6] = {};
     const bool useCache = cacheHolds(xFit);
     const Eigen::Vector3d dFit = poseError(x_, xFit);
+    const double cx = std::cos(x_.yaw), sx = std::sin(x_.yaw);
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used) continue;
-      const double f = useCache && !behind[i] ? cached[i].predicted + cached[i].H.dot(dFit) : predict(x_, i).predicted;
-      if (std::abs(f - fieldBias_) * std::abs(f - fieldBias_) <= gate * R0[i]) sum += f, ++n;
+      const bool fromCache = useCache && !behind[i];
+      const BeamPrediction bp = fromCache ? cached[i] : predict(x_, i);
+      const double f = fromCache ? bp.predicted + bp.H.dot(dFit) : bp.predicted;
+      if (!(std::abs(f - fieldBias_) * std::abs(f - fieldBias_) <= gate * R0[i])) continue;
+      sum += f, ++n;
+      if (!c.learnRangeBias) continue;
+      const double ux = cx * dir[i].x() - sx * dir[i].y(), uy = sx * dir[i].x() + cx * dir[i].y();
+      const double ci = -(bp.H(0) * ux + bp.H(1) * uy);
+      const double fu = f - rangeBias_ * ci;  // the value at the uncorrected range
+      const double v[6] = {bp.H(0), bp.H(1), bp.H(2), 1.0, -ci, fu};
+      for (int r = 0; r < 6; ++r)
+        for (int q = 0; q <= r; ++q) G[r][q] += v[r] * v[q];
     }
     if (n >= c.minBeams) {
       // Beyond the zero level (positive) the surface stays inside its border cell: at most half a cell; before it
       // (negative) a map built from noisy scans has grown its walls toward the free space: up to 1.5 cells.
       const double res = lf_->resolution();
-      fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * sum / n, -1.5 * res, 0.5 * res);
+      double b = sum / n;
+      Eigen::Matrix<double, 6, 6> Gs;
+      for (int r = 0; r < 6; ++r)
+        for (int q = 0; q <= r; ++q) Gs(r, q) = Gs(q, r) = G[r][q];
+      const Eigen::Matrix3d HtH = Gs.topLeftCorner<3, 3>();
+      if (c.learnRangeBias && HtH.determinant() > 0) {
+        const Eigen::Matrix<double, 3, 2> HtX = Gs.block<3, 2>(0, 3);
+        const Eigen::Vector3d Htf = Gs.block<3, 1>(0, 5);
+        const Eigen::Matrix2d XtX = Gs.block<2, 2>(3, 3);
+        const Eigen::Vector2d Xtf = Gs.block<2, 1>(3, 5);
+        // Recursive least squares with forgetting over the scans (memory about 1 / (1 - kForget) scans), each
+        // scan weighing in by what its incidences tell beyond the pose; a weak prior d ~ N(0, (cell / 2)^2) in
+        // units of the field's variance holds d at 0 until the scans say otherwise.
+        constexpr double kForget = 0.99;
+        const Eigen::Matrix3d HtHinv = HtH.inverse();
+        rbA_ = kForget * rbA_ + (XtX - HtX.transpose() * HtHinv * HtX);
+        rbY_ = kForget * rbY_ + (Xtf - HtX.transpose() * HtHinv * Htf);
+        Eigen::Matrix2d A = rbA_;
+        A(1, 1) += R0[0] / (0.25 * res * res);
+        A(0, 0) += 1e-9;
+        const Eigen::Vector2d bd = A.inverse() * rbY_;
+        rangeBias_ = std::clamp(bd(1), -res, res);
+        b = bd(0);
+      }
+      fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * b, -1.5 * res, 0.5 * res);
     }
   }
   watch(st);

@@ -22,6 +22,7 @@ EkfConfig defaultEkfConfig() {
   c.scan.model = ScanMeasurement::LikelihoodField;
   c.scan.fieldStd = 0.1;
   c.scan.learnFieldBias = true;
+  c.scan.learnRangeBias = true;
   c.scan.scanInformation = ScanInformationModel::Residuals;
   c.scan.maxBeams = 120;
   c.scan.rangeStd = 0.05;
@@ -400,6 +401,7 @@ LocalizationRunSummary runLocalization(EkfLocalizer& ekf, const std::vector<io::
   sum.motionNoiseScale = ekf.motionNoiseScale();
   sum.odometryScales = ekf.odometryCalibration().scales();
   sum.fieldBias = ekf.fieldBias();
+  sum.rangeBias = ekf.rangeBias();
   sum.odometryScalesCov = ekf.odometryCalibration().covariance();
   return sum;
 }

@@ -76,6 +76,8 @@ class EkfLocalizer {
   /// The smooth field the LikelihoodField scan model uses (with or instead of the ray caster).
   void setLikelihoodField(const LikelihoodField* field) { lf_ = field; }
   double fieldBias() const { return fieldBias_; }
+  /// The learnt range bias (m; the measured ranges' excess, ScanModelConfig::learnRangeBias).
+  double rangeBias() const { return rangeBias_; }
   /// The learnt sigma of a surface's offset in the map (ScanModelConfig::mapErrorStd < 0; NaN before any scan).
   double mapErrorStd() const { return mapVar_ >= 0 ? std::sqrt(mapVar_) : std::nan(""); }
   bool hasMap() const { return rc_ != nullptr || lf_ != nullptr; }
@@ -118,6 +120,9 @@ class EkfLocalizer {
   const LandmarkMap* lm_;
   const LikelihoodField* lf_ = nullptr;
   double fieldBias_ = 0;  // learnt field value of a surface endpoint (m)
+  double rangeBias_ = 0;  // learnt excess of the measured ranges (m), taken off before the endpoints are placed
+  Eigen::Matrix2d rbA_ = Eigen::Matrix2d::Zero();  // range bias: normal equations (forgetting) of (b, d)
+  Eigen::Vector2d rbY_ = Eigen::Vector2d::Zero();
   double mapVar_ = -1;    // learnt variance of a surface's offset in the map (m^2; < 0: not yet, cell^2 / 12)
   Pose2 x_;
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();

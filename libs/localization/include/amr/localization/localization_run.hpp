@@ -111,6 +111,7 @@ struct LocalizationRunSummary {
   Eigen::Vector2d odometryScales{1, 1};  ///< the learnt odometry scales (k_s, k_theta) at the end
   Eigen::Matrix2d odometryScalesCov = Eigen::Matrix2d::Zero();
   double fieldBias = 0;  ///< the likelihood field's learnt endpoint offset from the surfaces' zero level (m) at the end
+  double rangeBias = 0;  ///< the learnt range bias (m) at the end
   double sumMs = 0, maxMs = 0;
   TrackingError error;
 };

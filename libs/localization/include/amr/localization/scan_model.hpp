@@ -38,6 +38,9 @@ struct ScanModelConfig {
   ScanMeasurement model = ScanMeasurement::RayCast;
   double fieldStd = 0.05;     ///< likelihood field: sigma of an endpoint's distance to the surface (m)
   bool learnFieldBias = false; ///< likelihood field: learn the endpoints' offset from the zero level (-1.5 to +0.5 cells)
+  /// Likelihood field, with learnFieldBias: also learn a range bias (the ranges' excess over the distance to the
+  /// surface, within +-1 cell), told apart from the surfaces' offset by the beams' incidence (see EkfLocalizer).
+  bool learnRangeBias = false;
   bool rejectBehindSurface = true;  ///< likelihood field: reject endpoints whose ray crossed an obstacle (BehindSurface)
   /// Likelihood field: what a scan's beams say about the pose. FieldStd: every beam independent with sigma
   /// fieldStd. Residuals: the scan's own residuals (independent part) and one offset per surface, repeated by every
