@@ -66,8 +66,8 @@ nlohmann::json localizeOnMrptScans(const maps::OccupancyGrid& map, fs::path mapF
 class MrptSimulation : public ::testing::TestWithParam<MrptSim> {};
 
 // A noisy laser (sigma 0.3 m, declared in the scans) on the maze, the map built from its own scans: the field's
-// sigma follows the declared one (0.103 m, 0.142 m without the range bias; with the field's own 0.1 m the gates cut the larger errors and the track
-// was lost, 2.92 m).
+// sigma follows the declared one (0.103 m, 0.142 m without the range bias; with the field's own 0.1 m the gates cut
+// the larger errors and the track was lost, 2.92 m).
 TEST(MrptSimulationNoisyLaser, MazeStaysTrackedOnAMapFromItsScans) {
   const fs::path dir = test::tempDir("mrpt_sim_noisy_maze");
   const maps::OccupancyGrid map = maps::loadMap(fs::path(AMR_SOURCE_DIR) / "maps" / "maze.yaml");
