@@ -25,6 +25,27 @@ struct RunResult {
   bool finite = true;
 };
 
+// The motion of a closed tour through the room from (2, 2, 0): toward each waypoint at 0.1 m per step (0.02 m while
+// turning hard), at most 0.2 rad of turn per step.
+std::vector<Pose2> roomTourIncrements() {
+  const std::vector<std::pair<double, double>> wps = {{2, 2}, {10, 1.5}, {18, 1.5}, {18, 12}, {11, 6}, {5, 12}, {1.5, 7}, {2, 2}};
+  std::vector<Pose2> incs;
+  Pose2 truth{2, 2, 0};
+  size_t wp = 1;
+  for (int k = 0; k < 3000 && wp < wps.size(); ++k) {
+    const double dx = wps[wp].first - truth.x, dy = wps[wp].second - truth.y;
+    if (std::hypot(dx, dy) < 0.2) {
+      ++wp;
+      continue;
+    }
+    const double turn = std::clamp(wrapAngle(std::atan2(dy, dx) - truth.yaw), -0.2, 0.2);
+    const Pose2 inc = unicyclePredict(Pose2{}, {std::abs(turn) > 0.15 ? 0.02 : 0.1, turn}, Integration::Exact);
+    truth = truth.compose(inc);
+    incs.push_back(inc);
+  }
+  return incs;
+}
+
 // A closed tour through the room; odometry with Gaussian noise; scans with noise, 10% NaN/negative beams,
 // and a "person" (a 0.4 m disc not in the map) walking in front of the robot.
 RunResult runRoom(Integration integ, const Pose2& initOffset, double initSx, double initSyawDeg, unsigned seed,
@@ -34,7 +55,6 @@ RunResult runRoom(Integration integ, const Pose2& initOffset, double initSx, dou
   std::mt19937 rng(seed);
   std::normal_distribution<double> N(0, 1);
   std::uniform_real_distribution<double> U(0, 1);
-  const std::vector<std::pair<double, double>> wps = {{2, 2}, {10, 1.5}, {18, 1.5}, {18, 12}, {11, 6}, {5, 12}, {1.5, 7}, {2, 2}};
   const double sOdoXY = 0.005, sOdoYaw = deg2rad(0.3), sRange = 0.02;
   EkfConfig cfg;
   cfg.integration = integ;
@@ -49,16 +69,9 @@ RunResult runRoom(Integration integ, const Pose2& initOffset, double initSx, dou
   ekf.reset(truth.compose(initOffset), P0);
   RunResult out;
   double sumSq = 0, sumNees = 0;
-  size_t wp = 1;
-  for (int k = 0; k < 3000 && wp < wps.size(); ++k) {
-    // Drive toward the next waypoint at 0.1 m per step.
-    const double dx = wps[wp].first - truth.x, dy = wps[wp].second - truth.y;
-    if (std::hypot(dx, dy) < 0.2) {
-      ++wp;
-      continue;
-    }
-    const double turn = std::clamp(wrapAngle(std::atan2(dy, dx) - truth.yaw), -0.2, 0.2);
-    const Pose2 inc = unicyclePredict(Pose2{}, {std::abs(turn) > 0.15 ? 0.02 : 0.1, turn}, Integration::Exact);
+  const std::vector<Pose2> incs = roomTourIncrements();
+  for (size_t k = 0; k < incs.size(); ++k) {
+    const Pose2& inc = incs[k];
     truth = truth.compose(inc);
     const Pose2 odo{inc.x + sOdoXY * N(rng), inc.y + sOdoXY * N(rng), inc.yaw + sOdoYaw * N(rng)};
     ekf.predictOdometry(odo);
@@ -271,7 +284,7 @@ TEST(LikelihoodFieldUpdate, LearnsARangeBiasApartFromThePose) {
   const OccupancyGrid map = synth::roomMap();
   const RayCaster rc(map);
   const LikelihoodField field(map);
-  const std::vector<std::pair<double, double>> wps = {{2, 2}, {10, 1.5}, {18, 1.5}, {18, 12}, {11, 6}, {5, 12}, {1.5, 7}, {2, 2}};
+  const std::vector<Pose2> incs = roomTourIncrements();
   const auto tour = [&](double bias, bool learn, double& learnt) {
     EkfConfig cfg = defaultEkfConfig();
     cfg.scan.learnRangeBias = learn;
@@ -283,15 +296,8 @@ TEST(LikelihoodFieldUpdate, LearnsARangeBiasApartFromThePose) {
     ekf.reset(truth, Eigen::Vector3d(1e-4, 1e-4, 1e-4).asDiagonal());
     double sumSq = 0;
     int n = 0;
-    size_t wp = 1;
-    for (int k = 0; k < 3000 && wp < wps.size(); ++k) {
-      const double dx = wps[wp].first - truth.x, dy = wps[wp].second - truth.y;
-      if (std::hypot(dx, dy) < 0.2) {
-        ++wp;
-        continue;
-      }
-      const double turn = std::clamp(wrapAngle(std::atan2(dy, dx) - truth.yaw), -0.2, 0.2);
-      const Pose2 inc = unicyclePredict(Pose2{}, {std::abs(turn) > 0.15 ? 0.02 : 0.1, turn}, Integration::Exact);
+    for (size_t k = 0; k < incs.size(); ++k) {
+      const Pose2& inc = incs[k];
       truth = truth.compose(inc);
       ekf.predictOdometry({inc.x + 0.005 * N(rng), inc.y + 0.005 * N(rng), inc.yaw + 0.005 * N(rng)});
       Scan s = synth::simulateScan(rc, truth, 181, kPi, 12, 0.01, rng);
