@@ -544,8 +544,13 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
         A(1, 1) += R0[0] / (0.25 * res * res);
         A(0, 0) += 1e-9;
         const Eigen::Vector2d bd = A.inverse() * rbY_;
-        rangeBias_ = std::clamp(bd(1), -res, res);
-        b = bd(0);
+        if (bd.allFinite()) {
+          rangeBias_ = std::clamp(bd(1), -res, res);
+          b = bd(0);
+        } else {  // never happens on finite data; start the normal equations again
+          rbA_.setZero();
+          rbY_.setZero();
+        }
       }
       fieldBias_ = std::clamp(0.9 * fieldBias_ + 0.1 * b, -1.5 * res, 0.5 * res);
     }
