@@ -59,7 +59,9 @@ TEST(RawlogReader, KfSlamDemo) {
         EXPECT_GT(m.range, 0);
         EXPECT_LE(std::abs(m.bearing), kPi);
       }
-  std::cout << "kf-slam_demo: " << steps.size() << " steps, " << obs << " range-bearing observations\n";
+  std::cout << "kf-slam_demo: " << steps.size() << " steps, " << obs << " range-bearing observations (" << withId
+            << " with an id)\n";
+  EXPECT_EQ(withId, obs);  // kf-slam_demo's landmarks carry their ids
   EXPECT_GT(steps.size(), 50u);
   EXPECT_GT(obs, 100u);
 }

@@ -347,7 +347,12 @@ std::vector<Figure> figuresFor(const std::vector<RunRecord>& runs) {
         }
       } else {
         f.kind = Figure::Kind::Bar;
-        for (const auto& g : groups) f.series.push_back({g.first, {}, {rate(g)}});
+        for (const auto& g : groups) {
+          Figure::Series bar;
+          bar.label = g.first;
+          bar.y = {rate(g)};
+          f.series.push_back(std::move(bar));
+        }
       }
       figs.push_back(std::move(f));
       std::vector<RunRecord> pr;

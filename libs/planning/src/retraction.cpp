@@ -553,8 +553,6 @@ class RetractionPlanner : public Planner {
   std::vector<double> weight_;
   std::vector<std::vector<std::pair<int, int>>> adj_;
   double buildMs_ = 0, buildCpuMs_ = 0;  ///< wall and CPU (this thread) time of buildRasterGvd
-
-  friend std::unique_ptr<Planner> makeRetractionPlanner();
 };
 
 }  // namespace
