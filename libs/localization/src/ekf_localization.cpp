@@ -524,15 +524,15 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
       // (negative) a map built from noisy scans has grown its walls toward the free space: up to 1.5 cells.
       const double res = lf_->resolution();
       double b = sum / n;
-      Eigen::Matrix<double, 6, 6> Gs;
-      for (int r = 0; r < 6; ++r)
-        for (int q = 0; q <= r; ++q) Gs(r, q) = Gs(q, r) = G[r][q];
-      const Eigen::Matrix3d HtH = Gs.topLeftCorner<3, 3>();
+      Eigen::Matrix3d HtH;
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q <= r; ++q) HtH(r, q) = HtH(q, r) = G[r][q];
       if (c.learnRangeBias && HtH.determinant() > 0) {
-        const Eigen::Matrix<double, 3, 2> HtX = Gs.block<3, 2>(0, 3);
-        const Eigen::Vector3d Htf = Gs.block<3, 1>(0, 5);
-        const Eigen::Matrix2d XtX = Gs.block<2, 2>(3, 3);
-        const Eigen::Vector2d Xtf = Gs.block<2, 1>(3, 5);
+        Eigen::Matrix<double, 3, 2> HtX;
+        Eigen::Vector3d Htf;
+        for (int r = 0; r < 3; ++r) HtX(r, 0) = G[3][r], HtX(r, 1) = G[4][r], Htf(r) = G[5][r];
+        const Eigen::Matrix2d XtX{{G[3][3], G[4][3]}, {G[4][3], G[4][4]}};
+        const Eigen::Vector2d Xtf(G[5][3], G[5][4]);
         // Recursive least squares with forgetting over the scans (memory about 1 / (1 - kForget) scans), each
         // scan weighing in by what its incidences tell beyond the pose; a weak prior d ~ N(0, (cell / 2)^2) in
         // units of the field's variance holds d at 0 until the scans say otherwise.
@@ -541,7 +541,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
         rbA_ = kForget * rbA_ + (XtX - HtX.transpose() * HtHinv * HtX);
         rbY_ = kForget * rbY_ + (Xtf - HtX.transpose() * HtHinv * Htf);
         Eigen::Matrix2d A = rbA_;
-        A(1, 1) += R0[0] / (0.25 * res * res);
+        A(1, 1) += fieldStd * fieldStd / (0.25 * res * res);
         A(0, 0) += 1e-9;
         const Eigen::Vector2d bd = A.inverse() * rbY_;
         if (bd.allFinite()) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include "amr/core/graph_search.hpp"
+#include "amr/planning/funnel.hpp"
 
 namespace amr::planning::detail {
 
@@ -94,7 +95,7 @@ PortalPath searchPortals(const std::vector<Portal>& portals, const std::vector<s
     left.push_back(drawnIn(p, aLeft));
     right.push_back(drawnIn(p, !aLeft));
   }
-  out.points = amr::planning::funnelPath(start, goal, left, right);
+  out.points = funnelPath(start, goal, left, right);
   // The funnel's path lies in the channel; should rounding put a segment on an obstacle, Dijkstra's points stand.
   for (size_t k = 0; k + 1 < out.points.size(); ++k)
     if (!segmentOk(out.points[k], out.points[k + 1])) {

@@ -5,7 +5,6 @@
 #include <functional>
 #include <vector>
 
-#include "amr/planning/funnel.hpp"
 #include "amr/planning/planner.hpp"
 
 namespace amr::planning::detail {
@@ -22,7 +21,6 @@ struct PortalPath {
   Polyline searchPoints;       ///< start, the portal points (and cell centres) Dijkstra chose, goal
   std::vector<int> cells;      ///< the channel: cells from the start cell to the goal cell
 };
-
 
 /// `cellPortals[c]` lists the portals of cell c. Segments inside a cell are accepted if `segmentOk`; the funnel's
 /// path is kept if each of its segments passes it, else the points Dijkstra chose are. `portalPoints` 1: Dijkstra
