@@ -1,8 +1,9 @@
 // amr-localize with its defaults on scans made by MRPT's ray caster (COccupancyGridMap2D::laserScanSimulator,
-// through amr::io::resimulateScansWithMrpt), not by ours: the bundled office and maze images read at 0.05 m and
-// at 0.10 m cells, 400 steps of amr-simulate's tour (as bench/localization/sim_mrpt.sh), start 0.28 m / 5 deg
-// off; pf-localization's ATE on the bench's runs is 0.064-0.100 m. On the 0.10-m maze the multi-start alone
-// converges 0.4 m along the corridor from this start (ATE 0.164 m): the correlative search over the wide prior
+// through amr::io::resimulateScansWithMrpt), not by ours: the bundled maps (office, maze, polygons, u_trap,
+// narrow_passage) read at 0.05 m and at 0.10 m cells, 400 steps of amr-simulate's tour (as
+// bench/localization/sim_mrpt.sh), start 0.28 m / 5 deg off; pf-localization's ATE on the bench's runs is
+// 0.064-0.100 m. On the 0.10-m maze the multi-start alone converges 0.4 m along the corridor from this start
+// (ATE 0.164 m): the correlative search over the wide prior
 // finds the true pose's basin; on office's 0.2 m walls the search scores endpoints past a wall's middle by their depth
 // behind its near face (it had matched 0.15 m inside the wall from this start: ATE 0.014 / 0.027 m at 0.05 / 0.10 m,
 // now 0.008 / 0.014 m).
@@ -27,6 +28,7 @@ using namespace amr;
 struct MrptSim {
   const char* image;
   double resolution, ateBound;
+  bool neesInBand;
 };
 void PrintTo(const MrptSim& m, std::ostream* os) { *os << m.image << "@" << m.resolution; }
 
@@ -89,25 +91,36 @@ TEST_P(MrptSimulation, DefaultsTrackScansFromMrptsRayCaster) {
   std::cout << P.image << " at " << P.resolution << " m: ATE " << ate << " m, mean NEES " << double(m["nees_mean"])
             << "\n";
   EXPECT_LT(ate, P.ateBound);
-  // Mean NEES within a factor 2 of the band above and 3 below (the scan's information from its residuals, the
-  // surfaces' offsets learnt from the runs of beams on them, split covariance intersection: 0.99-3.39 here, polygons
-  // at 0.05 m inside the band; with every beam independent at the field's sigma 0.47-1.66, with the offsets fixed
-  // at cell / sqrt(12) 0.93-1.42). Below the band on the maze (0.99 / 1.19): with the range bias learnt its error
-  // falls to 4.5 / 7.9 mm, while MRPT's ranges, whole multiples of its 0.8-cell ray step, scatter from run to run as
-  // much as a surface's offset would, and the offsets' sigma is learnt from that scatter. Without the behind-surface check (BeamStatus::BehindSurface) the field fitted the far faces of the
-  // office's thick walls with a few-mm sigma (single steps of NEES 400-6400).
-  EXPECT_LT(double(m["nees_mean"]), 2 * double(m["nees_band95"][1]));
-  EXPECT_GT(double(m["nees_mean"]), double(m["nees_band95"][0]) / 3);
-  // These scans are cast on the map's own cells: its surfaces are placed better than a cell allows.
-  EXPECT_LT(double(m["map_error_std_m"]), P.resolution / std::sqrt(12.0));
+  // Mean NEES (the scan's information from its residuals, the surfaces' offsets that persist from scan to scan,
+  // split covariance intersection): inside the band on office at 0.10 m and the maze at 0.05 and 0.10 m (2.83 / 2.83
+  // / 3.15), office at 0.05 m on its lower edge (2.78 against 2.765), below it on narrow_passage at 0.10 m (2.67) and
+  // u_trap (2.30), above it on polygons (3.98 / 4.74: its oblique edges are staircases of cells). With every run's
+  // offset counted as persistent (the offsets' whole scatter within a scan, of which MRPT's ray caster makes most anew
+  // at every step: its ranges are whole multiples of a 0.8-cell ray step) the covariance was 2-3x too wide: 0.99-3.39.
+  // Without the behind-surface check (BeamStatus::BehindSurface) the field fitted the far faces of the office's
+  // thick walls with a few-mm sigma (single steps of NEES 400-6400).
+  const double nees = m["nees_mean"], bandLo = m["nees_band95"][0], bandHi = m["nees_band95"][1];
+  if (P.neesInBand) {
+    EXPECT_GT(nees, bandLo);
+    EXPECT_LT(nees, bandHi);
+  }
+  EXPECT_LT(nees, 2 * bandHi);
+  EXPECT_GT(nees, bandLo / 1.5);
+  // These scans are cast on the map's own cells: what persists of its surfaces' offsets is below half of a cell's
+  // sigma (0.7-5.1 mm; maps built from real scans: 12-28 mm, test_real.cpp).
+  EXPECT_LT(double(m["map_error_std_m"]), 0.5 * P.resolution / std::sqrt(12.0));
   fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
-                         ::testing::Values(MrptSim{"office.png", 0.05, 0.012}, MrptSim{"office.png", 0.10, 0.022},
-                                           MrptSim{"maze.png", 0.05, 0.012}, MrptSim{"maze.png", 0.10, 0.02},
-                                           MrptSim{"polygons.png", 0.05, 0.01},
-                                           MrptSim{"polygons.png", 0.10, 0.015}),
+                         ::testing::Values(MrptSim{"office.png", 0.05, 0.012, false},
+                                           MrptSim{"office.png", 0.10, 0.022, true},
+                                           MrptSim{"maze.png", 0.05, 0.012, true},
+                                           MrptSim{"maze.png", 0.10, 0.02, true},
+                                           MrptSim{"polygons.png", 0.05, 0.01, false},
+                                           MrptSim{"polygons.png", 0.10, 0.015, false},
+                                           MrptSim{"u_trap.png", 0.05, 0.01, false},
+                                           MrptSim{"narrow_passage.png", 0.10, 0.012, false}),
                          [](const ::testing::TestParamInfo<MrptSim>& i) {
                            return std::string(i.param.image).substr(0, std::string(i.param.image).find('.')) +
                                   (i.param.resolution < 0.07 ? "_5cm" : "_10cm");
@@ -117,7 +130,8 @@ INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulation,
 // depot (0.05 m) and warehouse (0.03 m, its origin off MRPT's cell lattice), made by SLAM with ragged walls and
 // sparse clutter, scans from MRPT's ray caster as above. The truncated least-squares step control lets the
 // iteration converge where the prior-weighted one stopped 0.4 deg off (depot: ATE 0.0131 -> 0.0113 m, mean NEES
-// 122 -> 69); the NEES stays far above the band on these maps (multiple near-equal fits of a ragged wall).
+// 122 -> 69); the NEES stays far above the band on these maps (multiple near-equal fits of a ragged wall), 91 / 181
+// since only the surfaces' persistent offsets widen the covariance (69 / 148 with their whole scatter).
 struct RosMap {
   const char* name;
   double ateBound, neesBound;
@@ -139,7 +153,7 @@ TEST_P(MrptSimulationRosMaps, DefaultsTrackScansFromMrptsRayCaster) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, MrptSimulationRosMaps,
-                         ::testing::Values(RosMap{"depot", 0.013, 90}, RosMap{"warehouse", 0.011, 200}),
+                         ::testing::Values(RosMap{"depot", 0.013, 120}, RosMap{"warehouse", 0.011, 200}),
                          [](const ::testing::TestParamInfo<RosMap>& i) { return std::string(i.param.name); });
 
 // MRPT puts a grid's origin on a multiple of its resolution (-15.1 -> -15.09 for warehouse's 0.03 m): the

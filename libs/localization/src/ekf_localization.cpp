@@ -112,6 +112,18 @@ void EkfLocalizer::watch(UpdateStats& s) {
   aboveCount_ = s.nisAboveBound ? aboveCount_ + 1 : 0;
 }
 
+namespace {
+// The block of size b x b (m; inverseB = 1 / b) that holds (x, y): its column in the high 32 bits, its row in the
+// low (offset by 2^31, so that rows order as numbers), so that blocks sort by column, then row.
+int64_t runBlock(double x, double y, double inverseB) {
+  const auto floorOf = [](double v) {  // (std::floor is a library call without SSE4.1)
+    const auto i = int64_t(v);
+    return i - (v < double(i));
+  };
+  return (floorOf(x * inverseB) << 32) + floorOf(y * inverseB) + (int64_t(1) << 31);
+}
+}  // namespace
+
 UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, bool onlyExtraStart) {
   UpdateStats st;
   const ScanModelConfig& c = cfg_.scan;
@@ -273,13 +285,21 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
     };
     int n = 0;
     // Per run: beams, sum of e, sum of e^2 (the one-way random-effects ANOVA below).
-    double rn = 0, rs = 0, rss = 0, ssw = 0, ssb = 0, sumE = 0, sumN2 = 0;
+    double rn = 0, rs = 0, rss = 0, ssw = 0, ssb = 0, sumE = 0, sumN2 = 0, rpx = 0, rpy = 0;
     int runs = 0, dfw = 0;
+    std::vector<SurfaceRun>& scanRuns = runsScratch_;
+    scanRuns.clear();
+    const bool collectRuns = c.mapErrorStd < 0 && runPhase_ < 2;  // (see the persistent offsets below)
+    const double inverseBlock = 0.5 / res;
     const auto closeRun = [&] {
       if (rn <= 0) return;
       ssw += rss - rs * rs / rn, dfw += int(rn) - 1;
       ssb += rs * rs / rn, sumN2 += rn * rn, ++runs;
-      rn = rs = rss = 0;
+      if (collectRuns) {
+        const double mx = rpx / rn, my = rpy / rn;
+        scanRuns.push_back({runBlock(mx, my, inverseBlock), float(mx), float(my), float(rs / rn), int(rn)});
+      }
+      rn = rs = rss = rpx = rpy = 0;
     };
     for (size_t i = 0; i < beams.size(); ++i) {
       if (meas[i] != BeamStatus::Used || behind[i]) continue;
@@ -306,7 +326,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
         closeRun();
       }
       w0 += h0, w1 += h1, w2 += h2;
-      rn += 1, rs += e, rss += e * e;
+      rn += 1, rs += e, rss += e * e, rpx += px, rpy += py;
       lx = px, ly = py;
     }
     if (n < c.minBeams) return;
@@ -326,6 +346,48 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
         const double v = std::clamp((msb - msw) / n0, -4 * cell2, 4 * cell2);
         mapVar_ = std::max(0.0, 0.9 * mapVar_ + 0.1 * v);
       }
+      // Which part of that repeats in the next scan: the product of a surface's centred offsets in two
+      // consecutive scans estimates the offsets' covariance from scan to scan (the lag-1 autocovariance, method of
+      // moments). A map drawn or built from scans has its own offsets, which persist; a ray caster that samples its
+      // rays in steps (MRPT's) adds offsets that change with every move of the sensor and so do not. One scan in
+      // four keeps its runs (sorted by the block of 2 x 2 cells of their mean endpoint), the next one pairs each of
+      // its runs with the nearest kept one within two cells (the run's own tolerance; the 3 x 3 blocks around it);
+      // the other two skip this (a slow average of a property of the map; 0.8 % more instructions on Intel).
+      // With their offsets o, o' (centred by each scan's mean residual m, m') and weight w: the sum of
+      // w (o - m)(o' - m'), over the sum of w.
+      const double mean = sumE / N;
+      if (persistVar_ < 0) persistVar_ = mapVar_;
+      const auto byBlock = [](const SurfaceRun& a, const SurfaceRun& b) { return a.block < b.block; };
+      if (runPhase_ == 0) {
+        std::sort(scanRuns.begin(), scanRuns.end(), byBlock);
+        keptRuns_.swap(scanRuns);
+        keptMean_ = mean;
+      } else if (runPhase_ == 1) {
+        const double near2 = 4 * res * res;
+        double cross = 0, wsum = 0;
+        for (const SurfaceRun& r : scanRuns) {
+          const SurfaceRun* best = nullptr;
+          double bestD2 = near2;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int64_t column = r.block + (int64_t(dx) << 32);
+            auto q = std::lower_bound(keptRuns_.begin(), keptRuns_.end(), SurfaceRun{column - 1, 0, 0, 0, 0}, byBlock);
+            for (; q != keptRuns_.end() && q->block <= column + 1; ++q) {
+              const double d2 = (q->x - r.x) * (q->x - r.x) + (q->y - r.y) * (q->y - r.y);
+              if (d2 < bestD2) bestD2 = d2, best = &*q;
+            }
+          }
+          if (!best) continue;
+          const double w = std::min(r.beams, best->beams);
+          cross += w * (r.offset - mean) * (best->offset - keptMean_), wsum += w;
+        }
+        // A running mean of the pairings (the start, mapVar_, counting as one) until it weighs 0.1, then a slow
+        // average as above.
+        if (wsum > 0) {
+          const double a = std::max(0.1, 1.0 / (++pairings_ + 1));
+          persistVar_ = std::clamp((1 - a) * persistVar_ + a * cross / wsum, 0.0, mapVar_);
+        }
+      }
+      runPhase_ = (runPhase_ + 1) % 4;
     }
     const auto full = [](const double* m) {
       Eigen::Matrix3d M;
@@ -335,8 +397,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
     ScanInformation si;
     si.G = full(g), si.Bind = full(bi), si.Bdep = full(bd);
     si.score = {sc[0], sc[1], sc[2]};
-    const double mapStd = c.mapErrorStd >= 0 ? c.mapErrorStd : std::sqrt(mapVar_);
-    si.Bdep *= mapStd * mapStd;
+    si.Bdep *= c.mapErrorStd >= 0 ? c.mapErrorStd * c.mapErrorStd : std::min(persistVar_, mapVar_);
     si.Bind += c.residualStdFloor * c.residualStdFloor * si.G;
     const SplitFusion f = splitCovarianceIntersection(P_ - Pdep_, Pdep_, poseError(xbar, x), si);
     if (!f.ok) return;

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -78,8 +79,9 @@ class EkfLocalizer {
   double fieldBias() const { return fieldBias_; }
   /// The learnt range bias (m; the measured ranges' excess, ScanModelConfig::learnRangeBias).
   double rangeBias() const { return rangeBias_; }
-  /// The learnt sigma of a surface's offset in the map (ScanModelConfig::mapErrorStd < 0; NaN before any scan).
-  double mapErrorStd() const { return mapVar_ >= 0 ? std::sqrt(mapVar_) : std::nan(""); }
+  /// The learnt sigma of the surfaces' offsets in the map that persist from scan to scan (ScanModelConfig::mapErrorStd
+  /// < 0; NaN before any scan).
+  double mapErrorStd() const { return mapVar_ >= 0 ? std::sqrt(std::min(persistVar_, mapVar_)) : std::nan(""); }
   bool hasMap() const { return rc_ != nullptr || lf_ != nullptr; }
   bool hasLandmarks() const { return lm_ != nullptr; }
 
@@ -124,6 +126,20 @@ class EkfLocalizer {
   Eigen::Matrix2d rbA_ = Eigen::Matrix2d::Zero();  // range bias: normal equations (forgetting) of (b, d)
   Eigen::Vector2d rbY_ = Eigen::Vector2d::Zero();
   double mapVar_ = -1;    // learnt variance of a surface's offset in the map (m^2; < 0: not yet, cell^2 / 12)
+  // The part of mapVar_ that the next scan repeats (its surfaces' offsets persist: the map's own errors), learnt
+  // from the offsets of the same surfaces in consecutive scans (< 0: not yet, all of mapVar_).
+  double persistVar_ = -1;
+  // The runs of beams on one surface that a scan keeps for the next (ScanInformation's persistent offsets): mean
+  // endpoint, sorted by its block of 2 x 2 cells; and that scan's mean residual.
+  struct SurfaceRun {
+    int64_t block;       // column of blocks in the high 32 bits, row (offset to be unsigned) in the low
+    float x, y, offset;  // mean endpoint, mean residual (not centred)
+    int beams;
+  };
+  std::vector<SurfaceRun> keptRuns_, runsScratch_;
+  double keptMean_ = 0;
+  int pairings_ = 0;  // scans that paired their runs
+  int runPhase_ = 0;  // 0: this scan keeps its runs, 1: it pairs its runs with the kept ones, 2-3: neither
   Pose2 x_;
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d Pdep_ = Eigen::Matrix3d::Zero();  // the part of P_ from the map's errors (correlated from scan to scan)

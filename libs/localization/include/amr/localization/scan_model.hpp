@@ -47,7 +47,8 @@ struct ScanModelConfig {
   /// scan of it (sigma mapErrorStd, or learnt), fused by split covariance intersection.
   ScanInformationModel scanInformation = ScanInformationModel::FieldStd;
   double mapErrorStd = -1;         ///< m: sigma of a surface's position in the map (< 0: learnt from the runs of
-                                   ///< beams on one surface, starting at cell size / sqrt(12))
+                                   ///< beams on one surface, what persists of their offsets from scan to scan,
+                                   ///< starting at cell size / sqrt(12))
   double residualStdFloor = 0.002;  ///< m: Residuals' per-beam residual sigma is at least this
   int beamStep = 1;           ///< use every beamStep-th beam
   int maxBeams = 0;           ///< then at most this many, evenly spread (0 = no cap)
