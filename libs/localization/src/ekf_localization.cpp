@@ -115,12 +115,13 @@ void EkfLocalizer::watch(UpdateStats& s) {
 namespace {
 // The block of size b x b (m; inverseB = 1 / b) that holds (x, y): its column in the high 32 bits, its row in the
 // low (offset by 2^31, so that rows order as numbers), so that blocks sort by column, then row.
+constexpr int64_t kBlockColumn = int64_t(1) << 32;  // one column of blocks (multiplied: columns can be negative)
 int64_t runBlock(double x, double y, double inverseB) {
   const auto floorOf = [](double v) {  // (std::floor is a library call without SSE4.1)
     const auto i = int64_t(v);
     return i - (v < double(i));
   };
-  return (floorOf(x * inverseB) << 32) + floorOf(y * inverseB) + (int64_t(1) << 31);
+  return floorOf(x * inverseB) * kBlockColumn + floorOf(y * inverseB) + kBlockColumn / 2;
 }
 }  // namespace
 
@@ -369,7 +370,7 @@ UpdateStats EkfLocalizer::updateScan(const Scan& scan, const Pose2* extraStart, 
           const SurfaceRun* best = nullptr;
           double bestD2 = near2;
           for (int dx = -1; dx <= 1; ++dx) {
-            const int64_t column = r.block + (int64_t(dx) << 32);
+            const int64_t column = r.block + dx * kBlockColumn;
             auto q = std::lower_bound(keptRuns_.begin(), keptRuns_.end(), SurfaceRun{column - 1, 0, 0, 0, 0}, byBlock);
             for (; q != keptRuns_.end() && q->block <= column + 1; ++q) {
               const double d2 = (q->x - r.x) * (q->x - r.x) + (q->y - r.y) * (q->y - r.y);
